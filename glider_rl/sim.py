@@ -1,0 +1,148 @@
+"""The JSBSim wrapper: one FGFDMExec flying the glider, stepped at 120 Hz, read as eq. (2)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from pathlib import Path
+
+import jsbsim
+import numpy as np
+
+from glider_rl import properties as prop
+from glider_rl.assets import AIRCRAFT_NAME, aircraft_xml, jsbsim_root
+from glider_rl.launch import LaunchCondition, get_launch
+
+SIM_RATE_HZ = 120.0  # Sec. 2.1 leaves it open; JSBSim's customary rate
+_WGS84_A_FT = 20_925_646.3  # semi-major axis
+_WGS84_E2 = 6.69437999014e-3  # first eccentricity squared
+
+
+class SimulationError(RuntimeError):
+    """JSBSim refused the aircraft or an initial condition."""
+
+
+class GliderSim:
+    """Owns one ``jsbsim.FGFDMExec`` loaded with the glider.
+
+    The 12-state vector of eq. (2) is ``[U, V, W, phi, theta, psi, P, Q, R, h, P_N, P_E]`` in
+    ft/s, rad, rad/s and ft; P_N and P_E are ft north and east of the launch point. Fin
+    commands are the normalised ``fcs/rcf-cmd-norm`` and ``fcs/lcf-cmd-norm`` in [-1, 1].
+    Per-step reads and writes go through property nodes, not string look-ups.
+    """
+
+    def __init__(self, root: str | Path | None = None, aircraft: str = AIRCRAFT_NAME,
+                 rate_hz: float = SIM_RATE_HZ) -> None:
+        root_path = Path(root) if root is not None else jsbsim_root()
+        aircraft_xml(root_path, aircraft)  # raises AircraftNotFoundError naming the path
+        jsbsim.FGJSBBase().debug_lvl = 0
+        self.fdm = jsbsim.FGFDMExec(str(root_path), None)
+        self.fdm.set_debug_level(0)
+        if not self.fdm.load_model(aircraft):
+            raise SimulationError(f"JSBSim could not load aircraft {aircraft!r} from {root_path}")
+        self.fdm.set_dt(1.0 / rate_hz)
+        self.rate_hz = rate_hz
+        manager = self.fdm.get_property_manager()
+        self._node = manager.get_node
+        self._state_nodes = [self._node(p.name) for p in prop.STATE[:10]]
+        self._lat = self._node(prop.LAT_GEOD_RAD)
+        self._lon = self._node(prop.LONG_GC_RAD)
+        self._rcf = self._node(prop.RCF_CMD_NORM)
+        self._lcf = self._node(prop.LCF_CMD_NORM)
+        self._h_agl = self._node(prop.H_AGL_FT)
+        self._origin = (0.0, 0.0)
+        self._metres_per_rad = (1.0, 1.0)
+        self.launch: LaunchCondition | None = None
+
+    # ----------------------------------------------------------------- properties
+    def get(self, name: str) -> float:
+        """Any JSBSim property by name (slow path, for occasional reads)."""
+        return self.fdm.get_property_value(name)
+
+    def set(self, name: str, value: float) -> None:
+        """Set any JSBSim property by name."""
+        self.fdm.set_property_value(name, float(value))
+
+    # ----------------------------------------------------------------- initialisation
+    def initialise(self, ic: Mapping[str, float], fins: tuple[float, float] = (0.0, 0.0)) -> np.ndarray:
+        """Apply initial-condition properties and fin commands, run JSBSim's ``run_ic``.
+
+        The actuators pass the commands straight through at initialisation (trim status),
+        so the state starts with the fins already at the commanded position.
+        """
+        for name, value in ic.items():
+            self.set(name, value)
+        self.set_fins(*fins)
+        self.fdm.set_trim_status(True)
+        ok = self.fdm.run_ic()
+        self.fdm.set_trim_status(False)
+        if not ok:
+            raise SimulationError(f"JSBSim run_ic failed for initial conditions {dict(ic)}")
+        self._set_origin()
+        return self.state()
+
+    def apply_launch(self, launch: str | LaunchCondition, fins: tuple[float, float] = (0.0, 0.0),
+                     **overrides: float) -> np.ndarray:
+        """Start a glide at a launch condition; ``overrides`` replace its fields (e.g. alpha_deg)."""
+        lc = get_launch(launch)
+        if overrides:
+            lc = LaunchCondition(**{**lc.__dict__, **overrides})
+        self.launch = lc
+        return self.initialise(launch_ic(lc), fins)
+
+    def _set_origin(self) -> None:
+        lat = self._lat.get_double_value()
+        self._origin = (lat, self._lon.get_double_value())
+        sin2 = math.sin(lat) ** 2
+        n_ft = _WGS84_A_FT / math.sqrt(1.0 - _WGS84_E2 * sin2)
+        m_ft = n_ft * (1.0 - _WGS84_E2) / (1.0 - _WGS84_E2 * sin2)
+        self._metres_per_rad = (m_ft, n_ft * math.cos(lat))
+
+    # ----------------------------------------------------------------- stepping
+    def set_fins(self, rcf: float, lcf: float) -> None:
+        """Normalised fin commands; the FCS clips them to [-1, 1]."""
+        self._rcf.set_double_value(rcf)
+        self._lcf.set_double_value(lcf)
+
+    def step(self, substeps: int = 1) -> bool:
+        """Advance ``substeps`` JSBSim frames; False once the vehicle is on the ground."""
+        run = self.fdm.run
+        for _ in range(substeps):
+            run()
+        return self._h_agl.get_double_value() > 0.0
+
+    def state(self) -> np.ndarray:
+        """The 12-state vector of eq. (2) (float64)."""
+        x = np.empty(12)
+        for i, node in enumerate(self._state_nodes):
+            x[i] = node.get_double_value()
+        x[10] = (self._lat.get_double_value() - self._origin[0]) * self._metres_per_rad[0]
+        x[11] = (self._lon.get_double_value() - self._origin[1]) * self._metres_per_rad[1]
+        return x
+
+    @property
+    def h_agl_ft(self) -> float:
+        return self._h_agl.get_double_value()
+
+    @property
+    def time_s(self) -> float:
+        return self.get(prop.SIM_TIME_SEC)
+
+
+def launch_ic(lc: LaunchCondition) -> dict[str, float]:
+    """JSBSim initial-condition properties for a launch condition (insertion order matters)."""
+    return {
+        prop.IC_TERRAIN_ELEVATION_FT: 0.0,
+        prop.IC_LAT_GEOD_DEG: lc.latitude_deg,
+        prop.IC_LONG_GC_DEG: lc.longitude_deg,
+        prop.IC_H_SL_FT: lc.altitude_ft,
+        prop.IC_PSI_TRUE_RAD: math.radians(lc.heading_deg),
+        prop.IC_PHI_RAD: 0.0,
+        prop.IC_BETA_RAD: 0.0,
+        prop.IC_P_RAD_SEC: 0.0,
+        prop.IC_Q_RAD_SEC: 0.0,
+        prop.IC_R_RAD_SEC: 0.0,
+        prop.IC_MACH: lc.mach,
+        prop.IC_GAMMA_RAD: math.radians(lc.gamma_deg),
+        prop.IC_ALPHA_RAD: math.radians(lc.alpha_deg),
+    }
