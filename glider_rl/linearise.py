@@ -72,8 +72,9 @@ class Mode:
         return self.real < 0
 
     def as_dict(self) -> dict:
+        period = self.period_s if math.isfinite(self.period_s) else None
         return {"name": self.name, "real": self.real, "imag": self.imag, "damping": self.damping,
-                "wn_rad_s": self.wn, "period_s": self.period_s, "stable": self.stable}
+                "wn_rad_s": self.wn, "period_s": period, "stable": self.stable}
 
 
 def derivatives(sim: GliderSim, lc_ic: dict[str, float], x: np.ndarray, u: np.ndarray) -> np.ndarray:

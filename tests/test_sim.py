@@ -1,0 +1,60 @@
+"""GliderSim: the eq. (2) state, stepping to the ground, determinism and clear errors."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from glider_rl import properties as prop
+from glider_rl.assets import AircraftNotFoundError
+from glider_rl.launch import LaunchCondition, UnknownLaunchConditionError
+from glider_rl.sim import GliderSim
+
+
+def test_launch_state_matches_the_launch_condition(sim):
+    x = sim.apply_launch("LC1")
+    speed = math.sqrt(x[0] ** 2 + x[1] ** 2 + x[2] ** 2)
+    assert speed == pytest.approx(0.85 * sim.get("atmosphere/a-fps"), rel=1e-9)
+    assert x[9] == pytest.approx(35_500.0)
+    assert math.atan2(x[2], x[0]) == pytest.approx(0.0, abs=1e-12)  # LC1 alpha 0
+    assert x[10] == 0.0 and x[11] == 0.0
+    assert prop.STATE_NAMES[9] == "h" and len(x) == 12
+
+
+def test_north_position_integrates_the_ground_speed(sim):
+    sim.apply_launch("LC2")
+    v_north = sim.get(prop.V_NORTH_FPS)
+    sim.step(120)
+    assert sim.state()[10] == pytest.approx(v_north, rel=0.01)  # 1 s of flight
+
+
+def test_same_inputs_give_identical_trajectories():
+    def fly() -> np.ndarray:
+        s = GliderSim()
+        s.apply_launch("LC2", fins=(-0.2, -0.25))
+        for _ in range(50):
+            s.step(12)
+        return s.state()
+
+    np.testing.assert_array_equal(fly(), fly())
+
+
+def test_step_returns_false_at_touchdown(sim):
+    sim.apply_launch(LaunchCondition("low", altitude_ft=60.0, mach=0.3, alpha_deg=0.0, gamma_deg=-20.0))
+    steps = 0
+    while sim.step(12):
+        steps += 1
+        assert steps < 200
+    assert sim.h_agl_ft <= 0.0
+
+
+def test_missing_aircraft_names_the_path(tmp_path):
+    with pytest.raises(AircraftNotFoundError, match="aircraft/vtail_glider/vtail_glider.xml"):
+        GliderSim(root=tmp_path)
+
+
+def test_unknown_launch_lists_valid_ones(sim):
+    with pytest.raises(UnknownLaunchConditionError, match="valid: LC1, LC2"):
+        sim.apply_launch("LC9")
