@@ -123,8 +123,7 @@ def trim_glide(sim: GliderSim, launch: str | LaunchCondition, *, tol: float = 1e
 
 def _result(sim: GliderSim, lc: LaunchCondition, x: np.ndarray, r: np.ndarray, iterations: int) -> TrimResult:
     rcf, lcf = mix(x[2], 0.0)
-    lift = -sim.get("forces/fwz-aero-lbs")
-    drag = -sim.get("forces/fwx-aero-lbs")
+    lift, drag = sim.get(prop.LIFT_LBS), sim.get(prop.DRAG_LBS)
     return TrimResult(
         launch=lc.name, altitude_ft=lc.altitude_ft, mach=lc.mach,
         alpha_deg=math.degrees(x[0]), theta_deg=math.degrees(sim.get(prop.STATE[4].name)),

@@ -41,7 +41,9 @@ def test_it_is_a_glider(launched):
     assert launched.fdm.get_propulsion().get_num_engines() == 0
 
 
-@pytest.mark.parametrize(("pitch", "yaw", "rcf", "lcf"), [(0.5, 0.0, 0.5, 0.5), (0.2, 0.3, 0.5, -0.1), (0.8, 0.6, 1.0, 0.2)])
+@pytest.mark.parametrize(
+    ("pitch", "yaw", "rcf", "lcf"), [(0.5, 0.0, 0.5, 0.5), (0.2, 0.3, 0.5, -0.1), (0.8, 0.6, 1.0, 0.2)]
+)
 def test_mixer_rcf_is_pitch_plus_yaw_clipped(sim, pitch, yaw, rcf, lcf):
     sim.initialise({prop.IC_H_SL_FT: 30_000.0, prop.IC_MACH: 0.7})
     sim.set(prop.PITCH_CMD_NORM, pitch)

@@ -51,7 +51,7 @@ def test_step_returns_false_at_touchdown(sim):
 
 
 def test_missing_aircraft_names_the_path(tmp_path):
-    with pytest.raises(AircraftNotFoundError, match="aircraft/vtail_glider/vtail_glider.xml"):
+    with pytest.raises(AircraftNotFoundError, match=r"aircraft/vtail_glider/vtail_glider\.xml"):
         GliderSim(root=tmp_path)
 
 
