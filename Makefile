@@ -18,7 +18,7 @@ demo: $(STAMP)
 	$(BIN)/glider-trim --launch LC1
 	$(BIN)/glider-trim --launch LC2
 	$(BIN)/glider-trim --launch LC2 --json > results/demo/trim_lc2.json
-	cd results/demo && ../../$(BIN)/jsbsim --root ../.. ../../scripts/vtail_glider_lc2.xml --logdirectivefile=../../scripts/output_csv.xml > jsbsim_lc2.log
+	$(BIN)/jsbsim --root . scripts/vtail_glider_lc2.xml --outputpath results/demo > results/demo/jsbsim_lc2.log
 	$(BIN)/python -m glider_rl.script_summary results/demo/vtail_glider_lc2.csv
 
 test: $(STAMP)
