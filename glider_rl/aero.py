@@ -15,7 +15,7 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -83,7 +83,7 @@ class AeroTables:
 
     alpha_deg: tuple[float, ...]
     mach: tuple[float, ...]
-    coefficients: dict[str, np.ndarray] = field(default_factory=dict)
+    coefficients: dict[str, np.ndarray]
 
 
 def _airfoils(geometry: Geometry):
@@ -281,7 +281,6 @@ _TERMS: tuple[tuple[str, str, str, tuple[str, ...]], ...] = (
     ("YAW", "Cn_lcf", "Yaw due to LCF", ("fcs/lcf-pos-rad",)),
 )
 _AXIS_LENGTH = {"ROLL": "metrics/bw-ft", "PITCH": "metrics/cbarw-ft", "YAW": "metrics/bw-ft"}
-_AXIS_UNIT = {"ROLL": ' unit="LBSFT"', "PITCH": ' unit="LBSFT"', "YAW": ' unit="LBSFT"'}
 
 
 def _table_xml(values: np.ndarray, tables: AeroTables, indent: str) -> list[str]:
@@ -306,7 +305,8 @@ def aerodynamics_xml(tables: AeroTables) -> str:
     """The ``<aerodynamics>`` element for the JSBSim aircraft, as text."""
     lines = [BEGIN_MARKER, "<aerodynamics>"]
     for axis in ("DRAG", "SIDE", "LIFT", "ROLL", "PITCH", "YAW"):
-        lines.append(f'  <axis name="{axis}"{_AXIS_UNIT.get(axis, "")}>')
+        unit = ' unit="LBSFT"' if axis in _AXIS_LENGTH else ""  # moment axes only
+        lines.append(f'  <axis name="{axis}"{unit}>')
         for ax, key, description, props in _TERMS:
             if ax != axis:
                 continue
