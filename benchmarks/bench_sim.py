@@ -5,28 +5,13 @@ Run by hand: ``.venv/bin/python benchmarks/bench_sim.py``; writes results/benchm
 
 from __future__ import annotations
 
-import json
-import platform
-import time
-from pathlib import Path
-
-import jsbsim
+from common import best_of, save
 
 from glider_rl.sim import GliderSim
 from glider_rl.trim import trim_glide
 
 SUBSTEPS = 12  # one 10 Hz agent step at 120 Hz
 AGENT_STEPS = 3000
-REPEATS = 5
-
-
-def _best_of(fn) -> float:
-    best = float("inf")
-    for _ in range(REPEATS):
-        start = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - start)
-    return best
 
 
 def main() -> None:
@@ -49,7 +34,7 @@ def main() -> None:
             sim.step(SUBSTEPS)
             sim.state()
 
-    raw_s, wrapped_s = _best_of(raw), _best_of(wrapped)
+    raw_s, wrapped_s = best_of(raw), best_of(wrapped)
     frames = AGENT_STEPS * SUBSTEPS
     result = {
         "raw_frames_per_s": frames / raw_s,
@@ -57,16 +42,8 @@ def main() -> None:
         "ratio_wrapper_over_raw": raw_s / wrapped_s,
         "substeps": SUBSTEPS,
         "agent_steps": AGENT_STEPS,
-        "jsbsim": jsbsim.__version__,
-        "python": platform.python_version(),
-        "machine": platform.machine(),
     }
-    out = Path(__file__).resolve().parents[1] / "results" / "benchmarks" / "bench_sim.json"
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_suffix(".json.tmp")
-    tmp.write_text(json.dumps(result, indent=2) + "\n")
-    tmp.replace(out)
-    print(json.dumps(result, indent=2))
+    save("bench_sim", result)
 
 
 if __name__ == "__main__":

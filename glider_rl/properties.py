@@ -106,3 +106,25 @@ STATE: tuple[Prop, ...] = (
     Prop("", "east position P_E from launch", "ft", -1.0e6, 1.0e6),
 )
 STATE_NAMES: tuple[str, ...] = ("U", "V", "W", "phi", "theta", "psi", "P", "Q", "R", "h", "P_N", "P_E")
+
+# Atmosphere disturbances (FGWinds): steady wind, Milspec turbulence, cosine gust.
+# run_ic overwrites atmosphere/wind-* from the (zero) ic/vw-*, so they are set after it.
+WIND_NORTH_FPS = "atmosphere/wind-north-fps"  # velocity of the air mass, toward north
+WIND_EAST_FPS = "atmosphere/wind-east-fps"
+TURB_TYPE = "atmosphere/turb-type"  # 0 none, 3 Milspec (Dryden), 4 Tustin (Dryden)
+TURB_W20_FPS = "atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps"
+TURB_SEVERITY = "atmosphere/turbulence/milspec/severity"  # probability-of-exceedance index 0..7
+TURB_NORTH_FPS = "atmosphere/turb-north-fps"
+TURB_EAST_FPS = "atmosphere/turb-east-fps"
+TURB_DOWN_FPS = "atmosphere/turb-down-fps"
+GUST_STARTUP_SEC = "atmosphere/cosine-gust/startup-duration-sec"
+GUST_STEADY_SEC = "atmosphere/cosine-gust/steady-duration-sec"
+GUST_END_SEC = "atmosphere/cosine-gust/end-duration-sec"
+GUST_MAGNITUDE_FPS = "atmosphere/cosine-gust/magnitude-ft_sec"
+GUST_FRAME = "atmosphere/cosine-gust/frame"  # 1 body, 2 wind, 3 local NED
+GUST_X_FPS = "atmosphere/cosine-gust/X-velocity-ft_sec"  # direction vector, normalised by JSBSim
+GUST_Y_FPS = "atmosphere/cosine-gust/Y-velocity-ft_sec"
+GUST_Z_FPS = "atmosphere/cosine-gust/Z-velocity-ft_sec"
+GUST_START = "atmosphere/cosine-gust/start"
+TOTAL_WIND_NORTH_FPS = "atmosphere/total-wind-north-fps"  # steady + turbulence + gust
+TOTAL_WIND_EAST_FPS = "atmosphere/total-wind-east-fps"

@@ -63,7 +63,20 @@ class GliderSim:
         """Set any JSBSim property by name."""
         self.fdm.set_property_value(name, float(value))
 
+    def node(self, name: str) -> jsbsim.FGPropertyNode:
+        """A property node, for fast repeated reads (``get_double_value``)."""
+        return self._node(name)
+
     # ----------------------------------------------------------------- initialisation
+    def reset_models(self, seed: int) -> None:
+        """Return every JSBSim model to its initial state and reseed JSBSim's random generator.
+
+        ``run_ic`` alone keeps the turbulence filters' memory and the clock of the previous
+        flight, so a reused sim would not repeat a seeded turbulence history.
+        """
+        self.fdm.reset_to_initial_conditions(0)
+        self.set(prop.RANDOM_SEED, seed)
+
     def initialise(self, ic: Mapping[str, float], fins: tuple[float, float] = (0.0, 0.0)) -> np.ndarray:
         """Apply initial-condition properties and fin commands, run JSBSim's ``run_ic``.
 
@@ -113,11 +126,13 @@ class GliderSim:
 
     def state(self) -> np.ndarray:
         """The 12-state vector of eq. (2) (float64)."""
-        x = np.empty(12)
-        for i, node in enumerate(self._state_nodes):
-            x[i] = node.get_double_value()
-        x[10] = (self._lat.get_double_value() - self._origin[0]) * self._metres_per_rad[0]
-        x[11] = (self._lon.get_double_value() - self._origin[1]) * self._metres_per_rad[1]
+        return np.array(self.state_values())
+
+    def state_values(self) -> list[float]:
+        """The 12-state vector of eq. (2) as Python floats (the cheapest read)."""
+        x = [node.get_double_value() for node in self._state_nodes]
+        x.append((self._lat.get_double_value() - self._origin[0]) * self._metres_per_rad[0])
+        x.append((self._lon.get_double_value() - self._origin[1]) * self._metres_per_rad[1])
         return x
 
     @property
@@ -130,19 +145,23 @@ class GliderSim:
 
 
 def launch_ic(lc: LaunchCondition) -> dict[str, float]:
-    """JSBSim initial-condition properties for a launch condition (insertion order matters)."""
+    """JSBSim initial-condition properties for a launch condition.
+
+    Insertion order matters: FGInitialCondition derives the attitude from the velocity
+    vector, so the speed is set before the angles (beta set at zero speed zeroes psi).
+    """
     return {
         prop.IC_TERRAIN_ELEVATION_FT: 0.0,
         prop.IC_LAT_GEOD_DEG: lc.latitude_deg,
         prop.IC_LONG_GC_DEG: lc.longitude_deg,
         prop.IC_H_SL_FT: lc.altitude_ft,
-        prop.IC_PSI_TRUE_RAD: math.radians(lc.heading_deg),
-        prop.IC_PHI_RAD: 0.0,
+        prop.IC_MACH: lc.mach,
         prop.IC_BETA_RAD: 0.0,
+        prop.IC_PHI_RAD: 0.0,
+        prop.IC_PSI_TRUE_RAD: math.radians(lc.heading_deg),
         prop.IC_P_RAD_SEC: 0.0,
         prop.IC_Q_RAD_SEC: 0.0,
         prop.IC_R_RAD_SEC: 0.0,
-        prop.IC_MACH: lc.mach,
         prop.IC_GAMMA_RAD: math.radians(lc.gamma_deg),
         prop.IC_ALPHA_RAD: math.radians(lc.alpha_deg),
     }

@@ -1,0 +1,331 @@
+"""The Gymnasium environment: the glide UAV in JSBSim, eq. (2) states, eq. (3) fin actions."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from glider_rl import properties as prop
+from glider_rl.conditions import Conditions, get_conditions
+from glider_rl.launch import LaunchCondition, get_launch
+from glider_rl.reward import Flight, Reward, make_reward
+from glider_rl.sim import SIM_RATE_HZ, GliderSim
+
+CONTROL_HZ = 10.0  # agent rate; the paper leaves it open
+MAX_FLIGHT_TIME_S = 1500.0  # about twice the longest glide measured (LC1, 679 s)
+ACTION_NAMES = ("RCF", "LCF")
+OBSERVATIONS = ("state", "extended")
+EXTENDED_NAMES = ("alpha", "beta", "mach", "crossrange", "course_error", "prev_RCF", "prev_LCF")
+_EXTENDED_LOW = np.array([-math.pi / 2, -math.pi / 2, 0.0, -1.0e6, -math.pi, -1.0, -1.0])
+_EXTENDED_HIGH = np.array([math.pi / 2, math.pi / 2, 3.0, 1.0e6, math.pi, 1.0, 1.0])
+FT_TO_M = 0.3048
+RAD_TO_DEG = 180.0 / math.pi
+
+
+@dataclass(frozen=True)
+class Envelope:
+    """Where the aero model holds: the alpha and Mach span of its tables (aero.py)."""
+
+    alpha_deg: tuple[float, float] = (-10.0, 20.0)
+    beta_deg: float = 20.0  # |beta| limit; the tables are linear in beta
+    mach: tuple[float, float] = (0.2, 0.95)
+
+
+@dataclass(frozen=True)
+class Dispersion:
+    """One-sigma Gaussian launch dispersions, drawn from the env's ``np_random``."""
+
+    altitude_ft: float = 500.0
+    mach: float = 0.02
+    alpha_deg: float = 0.5
+    heading_deg: float = 2.0
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    """Everything that selects a scenario. ``gymnasium.make`` keywords override fields."""
+
+    launch: str | LaunchCondition = "LC1"  # Sec. 3
+    condition: str | Conditions = "calm"
+    reward: str | Reward = "paper"  # eqs. (7)-(8)
+    observation: str = "state"  # eq. (2); "extended" appends EXTENDED_NAMES
+    control_hz: float = CONTROL_HZ
+    max_flight_time_s: float = MAX_FLIGHT_TIME_S
+    dispersion: Dispersion | None = None
+    envelope: Envelope = field(default_factory=Envelope)
+    initial_fins: tuple[float, float] = (0.0, 0.0)  # Sec. 3.1: the glide starts with fins neutral
+
+
+class GliderEnv(gym.Env):
+    """An unpowered inverted-V-tail glide UAV flown by its two fins in JSBSim.
+
+    Din et al. (2022), *Processes* 10:1307, Secs. 2.2-2.4 and 3: from a high, fast launch
+    the agent commands the right and left control fins (ruddervators) and is rewarded for
+    gliding far along the course without lateral drift. The dynamics are JSBSim's 6-DOF
+    model of ``aircraft/vtail_glider`` at 120 Hz; the agent acts every
+    ``120 / control_hz`` frames.
+
+    ## Action Space
+
+    ``Box(-1, 1, (2,), float32)``: normalised fin commands (eq. 3); 1 is 20 deg of
+    trailing edge down. Values outside [-1, 1] are clipped; NaN or inf raises
+    ``ValueError`` and leaves the env untouched.
+
+    | Num | Action | Min | Max | JSBSim property |
+    |-----|--------|-----|-----|-----------------|
+    | 0 | right control fin RCF | -1 | 1 | `fcs/rcf-cmd-norm` |
+    | 1 | left control fin LCF | -1 | 1 | `fcs/lcf-cmd-norm` |
+
+    ## Observation Space
+
+    ``Box(low, high, (12,), float32)``, the state vector of eq. (2) in JSBSim units,
+    clipped into the bounds (leaving them ends the episode, see below):
+
+    | Num | Observation | Unit | Min | Max |
+    |-----|-------------|------|-----|-----|
+    | 0-2 | body velocities U, V, W | ft/s | -2000 | 2000 |
+    | 3 | roll phi | rad | -pi | pi |
+    | 4 | pitch theta | rad | -pi/2 | pi/2 |
+    | 5 | heading psi | rad | 0 | 2 pi |
+    | 6-8 | body rates P, Q, R | rad/s | -20 | 20 |
+    | 9 | altitude h above sea level | ft | -1000 | 60000 |
+    | 10-11 | north P_N, east P_E of the launch point | ft | -1e6 | 1e6 |
+
+    ``observation="extended"`` appends (19 in all):
+
+    | Num | Observation | Unit | Min | Max |
+    |-----|-------------|------|-----|-----|
+    | 12 | angle of attack alpha | rad | -pi/2 | pi/2 |
+    | 13 | sideslip beta | rad | -pi/2 | pi/2 |
+    | 14 | Mach | - | 0 | 3 |
+    | 15 | cross-range from the course, positive right | ft | -1e6 | 1e6 |
+    | 16 | course error (ground track minus course) | rad | -pi | pi |
+    | 17-18 | previous action RCF, LCF | - | -1 | 1 |
+
+    ## Rewards
+
+    Chosen by name (``reward=``), see ``glider_rl.reward``:
+
+    | name | reward |
+    |------|--------|
+    | `paper` | eqs. (7)-(8): ``1e-3 xcurr^2 + (36000 - zcurr) - pen`` (default) |
+    | `range` | progress along the course per unit energy, minus course and rate penalties |
+
+    Every term of the step is in ``info["reward_terms"]``.
+
+    ## Starting State
+
+    Launch condition ``LC1`` (35,500 ft, Mach 0.85, alpha 0) or ``LC2`` (35,000 ft, Mach
+    0.7, alpha 2 deg), level flight, wings level, rates zero, fins at ``initial_fins``;
+    or a user's ``LaunchCondition`` (or a dict of its fields) through ``launch=`` or
+    ``reset(options={"launch": ...})``. With ``dispersion=Dispersion()`` the altitude,
+    Mach, alpha and heading are drawn around it. The course is the launch heading (before
+    dispersion); downrange and cross-range are measured along and across it.
+
+    ## Episode End
+
+    Terminated (``info["termination"]`` names why, ``info["termination_value"]`` the value):
+
+    | termination | when |
+    |-------------|------|
+    | `ground` | h above ground <= 0: the paper's terminal state |
+    | `alpha` | alpha outside ``envelope.alpha_deg`` (default -10..20 deg) |
+    | `beta` | abs(beta) > ``envelope.beta_deg`` (default 20 deg) |
+    | `mach` | Mach outside ``envelope.mach`` (default 0.2..0.95) |
+    | `state_bounds` | a state left the observation bounds |
+    | `nonfinite` | the simulation produced NaN or inf |
+
+    Truncated when the flight time reaches ``max_flight_time_s`` (default 1500 s).
+    ``info`` also carries ``time_s``, ``downrange_m``, ``crossrange_m``, ``h_ft``,
+    ``alpha_deg``, ``beta_deg`` and ``mach``.
+
+    ## Arguments
+
+    ``gymnasium.make("glider_rl/VTailGlider-v0", **kwargs)`` or ``GliderEnv(config, **kwargs)``
+    with the fields of :class:`EnvConfig`: ``launch`` ("LC1", "LC2" or a LaunchCondition),
+    ``condition`` ("calm", "wind", "turbulence", "gusts", combined with "+", or a
+    ``Conditions``), ``reward`` ("paper", "range" or a callable), ``observation``,
+    ``control_hz`` (a divisor of 120), ``max_flight_time_s``, ``dispersion``,
+    ``envelope``, ``initial_fins``. ``reset(seed=...)`` also seeds JSBSim's turbulence.
+
+    ## Version History
+
+    * v0: initial version.
+    """
+
+    metadata: dict[str, Any] = {"render_modes": []}  # noqa: RUF012 (Gymnasium's convention)
+
+    def __init__(self, config: EnvConfig | None = None, render_mode: str | None = None, **overrides: Any) -> None:
+        if render_mode is not None:
+            raise ValueError(f"render_mode {render_mode!r} is not supported; GliderEnv does not render")
+        self.config = cfg = replace(config or EnvConfig(), **overrides)
+        self.launch = _launch(cfg.launch)
+        self.conditions = get_conditions(cfg.condition)
+        self.reward_fn = make_reward(cfg.reward)
+        if cfg.observation not in OBSERVATIONS:
+            raise ValueError(f"unknown observation {cfg.observation!r}; valid: {', '.join(OBSERVATIONS)}")
+        self.substeps = _substeps(cfg.control_hz)
+        self.dt_s = self.substeps / SIM_RATE_HZ
+
+        self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
+        low = np.array([p.low for p in prop.STATE])
+        high = np.array([p.high for p in prop.STATE])
+        if cfg.observation == "extended":
+            low, high = np.concatenate([low, _EXTENDED_LOW]), np.concatenate([high, _EXTENDED_HIGH])
+        self._low, self._high = low, high
+        self._state_low, self._state_high = low[:12].tolist(), high[:12].tolist()
+        self.observation_space = gym.spaces.Box(low.astype(np.float32), high.astype(np.float32), dtype=np.float32)
+
+        self.sim = GliderSim()
+        self._alpha = self.sim.node(prop.ALPHA_RAD)
+        self._beta = self.sim.node(prop.BETA_RAD)
+        self._mach = self.sim.node(prop.MACH)
+        self._vt = self.sim.node(prop.VTRUE_FPS)
+        self._v_north = self.sim.node(prop.V_NORTH_FPS)
+        self._v_east = self.sim.node(prop.V_EAST_FPS)
+        self._course = 0.0
+        self._steps = 0
+        self._flight: Flight | None = None
+        self._action = (0.0, 0.0)
+        self._gust_pending = False
+
+    # ----------------------------------------------------------------- Gymnasium API
+    def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None
+              ) -> tuple[np.ndarray, dict[str, Any]]:
+        super().reset(seed=seed)
+        options = dict(options or {})
+        launch = _launch(options.pop("launch", self.launch))
+        conditions = get_conditions(options.pop("condition", self.conditions))
+        if options:
+            raise ValueError(f"unknown reset options {sorted(options)}; valid: launch, condition")
+        self._course = math.radians(launch.heading_deg)
+        jsbsim_seed = int(self.np_random.integers(0, 2**31 - 1))
+        if self.config.dispersion is not None:
+            launch = self._disperse(launch, self.config.dispersion)
+        self.active_launch, self.active_conditions = launch, conditions
+        conditions.set_turbulence(self.sim)
+        self.sim.reset_models(jsbsim_seed)
+        self.sim.apply_launch(launch, self.config.initial_fins)
+        conditions.set_wind(self.sim, self._course)
+        self._steps = 0
+        self._action = tuple(float(a) for a in self.config.initial_fins)
+        self._gust_pending = conditions.gust is not None
+        x = self.sim.state_values()
+        self._flight = self._read_flight(x)
+        info = self._info(self._flight, None, 0.0, {})
+        info["jsbsim_seed"] = jsbsim_seed
+        return self._observe(x, self._flight), info
+
+    def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        if self._flight is None:
+            raise RuntimeError("call reset() before step()")
+        rcf, lcf = _checked_action(action)
+        self.sim.set_fins(rcf, lcf)
+        airborne = self.sim.step(self.substeps)
+        self._steps += 1
+        time_s = self._steps * self.dt_s
+        if self._gust_pending and time_s >= self.active_conditions.gust.start_s:
+            self.active_conditions.start_gust(self.sim, self._course)
+            self._gust_pending = False
+        x = self.sim.state_values()
+        flight = self._read_flight(x)
+        termination, value = self._termination(x, flight, airborne)
+        self._action = (rcf, lcf)
+        reward, terms = self.reward_fn(self._flight, flight, self._action, termination)
+        self._flight = flight
+        truncated = termination is None and time_s >= self.config.max_flight_time_s
+        return (self._observe(x, flight), float(reward), termination is not None, truncated,
+                self._info(flight, termination, value, terms))
+
+    def close(self) -> None:
+        self._flight = None
+
+    # ----------------------------------------------------------------- internals
+    def _read_flight(self, x: list[float]) -> Flight:
+        north, east = x[10], x[11]
+        cos_c, sin_c = math.cos(self._course), math.sin(self._course)
+        track = math.atan2(self._v_east.get_double_value(), self._v_north.get_double_value())
+        return Flight(  # positional: this runs every step
+            x[6], x[7], x[8], x[9],
+            north * cos_c + east * sin_c,  # downrange_ft
+            -north * sin_c + east * cos_c,  # crossrange_ft
+            (track - self._course + math.pi) % (2.0 * math.pi) - math.pi,  # course_error_rad
+            self._vt.get_double_value(), self._alpha.get_double_value(), self._beta.get_double_value(),
+        )
+
+    def _observe(self, x: list[float], flight: Flight) -> np.ndarray:
+        if self.config.observation == "extended":
+            x = [*x, flight.alpha_rad, flight.beta_rad, self._mach.get_double_value(),
+                 flight.crossrange_ft, flight.course_error_rad, *self._action]
+        obs = np.array(x)
+        np.maximum(obs, self._low, out=obs)
+        np.minimum(obs, self._high, out=obs)
+        return obs.astype(np.float32)
+
+    def _termination(self, x: list[float], flight: Flight, airborne: bool) -> tuple[str | None, float]:
+        env = self.config.envelope
+        for v, low, high in zip(x, self._state_low, self._state_high, strict=True):
+            if not low <= v <= high:  # NaN fails every comparison
+                return ("state_bounds", v) if math.isfinite(v) else ("nonfinite", v)
+        if not airborne:
+            return "ground", self.sim.h_agl_ft
+        alpha_deg = flight.alpha_rad * RAD_TO_DEG
+        if not env.alpha_deg[0] <= alpha_deg <= env.alpha_deg[1]:
+            return "alpha", alpha_deg
+        beta_deg = flight.beta_rad * RAD_TO_DEG
+        if abs(beta_deg) > env.beta_deg:
+            return "beta", beta_deg
+        mach = self._mach.get_double_value()
+        if not env.mach[0] <= mach <= env.mach[1]:
+            return "mach", mach
+        return None, 0.0
+
+    def _info(self, flight: Flight, termination: str | None, value: float,
+              terms: Mapping[str, float]) -> dict[str, Any]:
+        return {
+            "time_s": self._steps * self.dt_s,
+            "downrange_m": flight.downrange_ft * FT_TO_M,
+            "crossrange_m": flight.crossrange_ft * FT_TO_M,
+            "h_ft": flight.h_ft,
+            "alpha_deg": flight.alpha_rad * RAD_TO_DEG,
+            "beta_deg": flight.beta_rad * RAD_TO_DEG,
+            "mach": self._mach.get_double_value(),
+            "termination": termination,
+            "termination_value": value,
+            "reward_terms": terms,
+        }
+
+    def _disperse(self, lc: LaunchCondition, d: Dispersion) -> LaunchCondition:
+        n = self.np_random.normal(size=4)
+        return replace(lc, altitude_ft=lc.altitude_ft + d.altitude_ft * n[0], mach=lc.mach + d.mach * n[1],
+                       alpha_deg=lc.alpha_deg + d.alpha_deg * n[2], heading_deg=lc.heading_deg + d.heading_deg * n[3])
+
+
+def _launch(launch: str | LaunchCondition | Mapping[str, float]) -> LaunchCondition:
+    if isinstance(launch, Mapping):
+        return LaunchCondition(**{"name": "custom", **launch})
+    return get_launch(launch)
+
+
+def _substeps(control_hz: float) -> int:
+    substeps = round(SIM_RATE_HZ / control_hz) if control_hz > 0 else 0
+    if substeps < 1 or not math.isclose(substeps * control_hz, SIM_RATE_HZ):
+        raise ValueError(f"control_hz={control_hz} must divide the {SIM_RATE_HZ:g} Hz sim rate (e.g. 10, 20, 40)")
+    return substeps
+
+
+def _checked_action(action: Any) -> tuple[float, float]:
+    """Clip to [-1, 1]; refuse NaN/inf and wrong shapes before anything reaches JSBSim."""
+    a = np.asarray(action, dtype=np.float64)
+    if a.shape != (2,):
+        raise ValueError(f"action must have shape (2,) = [RCF, LCF], got shape {a.shape}")
+    rcf, lcf = a.tolist()
+    if not (math.isfinite(rcf) and math.isfinite(lcf)):
+        name, v = ("RCF", rcf) if not math.isfinite(rcf) else ("LCF", lcf)
+        raise ValueError(f"action component {name} is {v}; fin commands must be finite")
+    return min(max(rcf, -1.0), 1.0), min(max(lcf, -1.0), 1.0)

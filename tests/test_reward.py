@@ -1,0 +1,94 @@
+"""Rewards against hand computations on constructed flight snapshots."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+
+from glider_rl.reward import (
+    FT_TO_M,
+    G_FT_S2,
+    PAPER_PENALTY_TERMS,
+    Flight,
+    PaperReward,
+    PaperRewardConfig,
+    RangeReward,
+    UnknownRewardError,
+    calibrate_paper_weights,
+    make_reward,
+)
+
+D = math.radians
+
+
+def flight(**kw: float) -> Flight:
+    base = dict(p=0.0, q=0.0, r=0.0, h_ft=30_000.0, downrange_ft=0.0, crossrange_ft=0.0,
+                course_error_rad=0.0, vt_fps=700.0, alpha_rad=0.05, beta_rad=0.0)
+    return Flight(**{**base, **kw})
+
+
+def test_paper_reward_matches_eqs_7_and_8_by_hand() -> None:
+    weights = tuple(float(i) for i in range(1, 11))
+    reward = PaperReward(PaperRewardConfig(weights=weights, ideal_rates_dps=(1.0, 2.0, -1.0)))
+    prev = flight(p=D(2.0), q=D(-1.0), r=D(0.5))
+    now = flight(p=D(-3.0), q=D(4.0), r=D(1.5), h_ft=20_000.0, downrange_ft=50_000.0, crossrange_ft=-700.0)
+    value, terms = reward(prev, now, (0.0, 0.0), None)
+    pen = (1 * 3 + 2 * 4 + 3 * 1.5 + 4 * 5 + 5 * 5 + 6 * 1.0 + 7 * 4 + 8 * 2 + 9 * 2.5 + 10 * 700)
+    r = 1e-3 * 50_000.0**2 + (36_000.0 - 20_000.0)
+    assert terms["pen"] == pytest.approx(pen, rel=1e-12)
+    assert terms["r"] == pytest.approx(r, rel=1e-12)
+    assert value == pytest.approx(r - pen, rel=1e-12)
+    assert terms["w10_ydis"] == pytest.approx(7000.0)
+
+
+def test_calibration_gives_each_term_its_share() -> None:
+    rng = np.random.default_rng(0)
+    raw = rng.uniform(0.0, 5.0, size=(500, 10))
+    raw[:, 3] = 0.0  # a term that never moved keeps its weight
+    r_values = rng.uniform(1e4, 3e4, size=500)
+    cfg = calibrate_paper_weights(raw, r_values, shares=0.02)
+    weighted_means = np.asarray(cfg.weights) * raw.mean(axis=0)
+    expected = 0.02 * np.abs(r_values).mean()
+    for i, name in enumerate(PAPER_PENALTY_TERMS):
+        if i == 3:
+            assert cfg.weights[i] == 1.0
+        else:
+            assert weighted_means[i] == pytest.approx(expected, rel=1e-12), name
+
+
+def test_calibration_rejects_wrong_shape() -> None:
+    with pytest.raises(ValueError, match="N x 10"):
+        calibrate_paper_weights(np.zeros((5, 9)), np.ones(5))
+
+
+def test_range_reward_telescopes_to_range_plus_energy() -> None:
+    reward = RangeReward()
+    k, scale = reward.config.glide_ratio_reference, reward.config.distance_scale_ft
+    path = [flight(downrange_ft=1000.0 * i, h_ft=30_000.0 - 90.0 * i, vt_fps=700.0 - i) for i in range(50)]
+    progress = sum(reward(a, b, (0.0, 0.0), None)[1]["progress"] for a, b in itertools.pairwise(path))
+    energy = path[-1].energy_height_ft - path[0].energy_height_ft
+    assert energy == pytest.approx(-90.0 * 49 + (651.0**2 - 700.0**2) / (2 * G_FT_S2))
+    assert progress == pytest.approx((49_000.0 + k * energy) / scale, rel=1e-12)
+
+
+def test_range_reward_penalties_by_hand() -> None:
+    reward = RangeReward()
+    cfg = reward.config
+    now = flight(crossrange_ft=3280.84, course_error_rad=-0.1, p=0.2, r=-0.1, beta_rad=0.02)
+    value, terms = reward(now, now, (0.0, 0.0), "alpha")
+    assert terms["crossrange"] == pytest.approx(cfg.crossrange_weight * 3280.84 * FT_TO_M / 1000.0)
+    assert terms["rates"] == pytest.approx(cfg.rate_weight * 0.05)
+    assert terms["termination"] == cfg.termination_penalty
+    assert value == pytest.approx(-(terms["crossrange"] + 0.1 * cfg.course_error_weight + terms["rates"]
+                                    + 0.02 * cfg.sideslip_weight + cfg.termination_penalty))
+    assert reward(now, now, (0.0, 0.0), "ground")[1]["termination"] == 0.0
+
+
+def test_rewards_by_name_and_unknown() -> None:
+    assert isinstance(make_reward("paper"), PaperReward)
+    assert make_reward("range", crossrange_weight=2.0).config.crossrange_weight == 2.0
+    with pytest.raises(UnknownRewardError, match="unknown reward 'speed'; valid: paper, range"):
+        make_reward("speed")
