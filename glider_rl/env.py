@@ -58,7 +58,8 @@ class EnvConfig:
     max_flight_time_s: float = MAX_FLIGHT_TIME_S
     dispersion: Dispersion | None = None
     envelope: Envelope = field(default_factory=Envelope)
-    initial_fins: tuple[float, float] = (0.0, 0.0)  # Sec. 3.1: the glide starts with fins neutral
+    initial_fins: tuple[float, float] = (0.0, 0.0)  # Sec. 3: "all 3 rates initialized at zero"; fins neutral
+    course_deg: float | None = None  # None: the launch heading
 
 
 class GliderEnv(gym.Env):
@@ -125,7 +126,8 @@ class GliderEnv(gym.Env):
     or a user's ``LaunchCondition`` (or a dict of its fields) through ``launch=`` or
     ``reset(options={"launch": ...})``. With ``dispersion=Dispersion()`` the altitude,
     Mach, alpha and heading are drawn around it. The course is the launch heading (before
-    dispersion); downrange and cross-range are measured along and across it.
+    dispersion) unless ``course_deg`` is given; downrange and cross-range are measured
+    along and across it.
 
     ## Episode End
 
@@ -133,7 +135,7 @@ class GliderEnv(gym.Env):
 
     | termination | when |
     |-------------|------|
-    | `ground` | h above ground <= 0: the paper's terminal state |
+    | `ground` | h above ground <= 0 or the airframe touches the ground: the paper's terminal state |
     | `alpha` | alpha outside ``envelope.alpha_deg`` (default -10..20 deg) |
     | `beta` | abs(beta) > ``envelope.beta_deg`` (default 20 deg) |
     | `mach` | Mach outside ``envelope.mach`` (default 0.2..0.95) |
@@ -142,7 +144,7 @@ class GliderEnv(gym.Env):
 
     Truncated when the flight time reaches ``max_flight_time_s`` (default 1500 s).
     ``info`` also carries ``time_s``, ``downrange_m``, ``crossrange_m``, ``h_ft``,
-    ``alpha_deg``, ``beta_deg`` and ``mach``.
+    ``alpha_deg``, ``beta_deg``, ``mach`` and the fin positions ``rcf_deg``, ``lcf_deg``.
 
     ## Arguments
 
@@ -151,7 +153,7 @@ class GliderEnv(gym.Env):
     ``condition`` ("calm", "wind", "turbulence", "gusts", combined with "+", or a
     ``Conditions``), ``reward`` ("paper", "range" or a callable), ``observation``,
     ``control_hz`` (a divisor of 120), ``max_flight_time_s``, ``dispersion``,
-    ``envelope``, ``initial_fins``. ``reset(seed=...)`` also seeds JSBSim's turbulence.
+    ``envelope``, ``initial_fins``, ``course_deg``. ``reset(seed=...)`` also seeds JSBSim's turbulence.
 
     ## Version History
 
@@ -188,6 +190,8 @@ class GliderEnv(gym.Env):
         self._vt = self.sim.node(prop.VTRUE_FPS)
         self._v_north = self.sim.node(prop.V_NORTH_FPS)
         self._v_east = self.sim.node(prop.V_EAST_FPS)
+        self._rcf_pos = self.sim.node(prop.RCF_POS_RAD)
+        self._lcf_pos = self.sim.node(prop.LCF_POS_RAD)
         self._course = 0.0
         self._steps = 0
         self._flight: Flight | None = None
@@ -203,7 +207,8 @@ class GliderEnv(gym.Env):
         conditions = get_conditions(options.pop("condition", self.conditions))
         if options:
             raise ValueError(f"unknown reset options {sorted(options)}; valid: launch, condition")
-        self._course = math.radians(launch.heading_deg)
+        course_deg = launch.heading_deg if self.config.course_deg is None else self.config.course_deg
+        self._course = math.radians(course_deg)
         jsbsim_seed = int(self.np_random.integers(0, 2**31 - 1))
         if self.config.dispersion is not None:
             launch = self._disperse(launch, self.config.dispersion)
@@ -269,11 +274,11 @@ class GliderEnv(gym.Env):
 
     def _termination(self, x: list[float], flight: Flight, airborne: bool) -> tuple[str | None, float]:
         env = self.config.envelope
+        if not airborne:
+            return "ground", self.sim.h_agl_ft
         for v, low, high in zip(x, self._state_low, self._state_high, strict=True):
             if not low <= v <= high:  # NaN fails every comparison
                 return ("state_bounds", v) if math.isfinite(v) else ("nonfinite", v)
-        if not airborne:
-            return "ground", self.sim.h_agl_ft
         alpha_deg = flight.alpha_rad * RAD_TO_DEG
         if not env.alpha_deg[0] <= alpha_deg <= env.alpha_deg[1]:
             return "alpha", alpha_deg
@@ -295,6 +300,8 @@ class GliderEnv(gym.Env):
             "alpha_deg": flight.alpha_rad * RAD_TO_DEG,
             "beta_deg": flight.beta_rad * RAD_TO_DEG,
             "mach": self._mach.get_double_value(),
+            "rcf_deg": self._rcf_pos.get_double_value() * RAD_TO_DEG,
+            "lcf_deg": self._lcf_pos.get_double_value() * RAD_TO_DEG,
             "termination": termination,
             "termination_value": value,
             "reward_terms": terms,

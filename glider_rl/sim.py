@@ -14,6 +14,7 @@ from glider_rl.assets import AIRCRAFT_NAME, aircraft_xml, jsbsim_root
 from glider_rl.launch import LaunchCondition, get_launch
 
 SIM_RATE_HZ = 120.0  # Sec. 2.1 leaves it open; JSBSim's customary rate
+NEAR_GROUND_FT = 30.0  # below this, contacts are watched every frame (wing tips are within 1 ft of the cg)
 _WGS84_A_FT = 20_925_646.3  # semi-major axis
 _WGS84_E2 = 6.69437999014e-3  # first eccentricity squared
 
@@ -50,6 +51,8 @@ class GliderSim:
         self._rcf = self._node(prop.RCF_CMD_NORM)
         self._lcf = self._node(prop.LCF_CMD_NORM)
         self._h_agl = self._node(prop.H_AGL_FT)
+        units = int(self.get(prop.CONTACT_UNITS))
+        self._wow = [self._node(prop.CONTACT_WOW_FMT.format(i)) for i in range(units)]
         self._origin = (0.0, 0.0)
         self._metres_per_rad = (1.0, 1.0)
         self.launch: LaunchCondition | None = None
@@ -118,11 +121,20 @@ class GliderSim:
         self._lcf.set_double_value(lcf)
 
     def step(self, substeps: int = 1) -> bool:
-        """Advance ``substeps`` JSBSim frames; False once the vehicle is on the ground."""
-        run = self.fdm.run
+        """Advance up to ``substeps`` JSBSim frames; False (and stop) once the vehicle touches the ground.
+
+        Touching is h above ground <= 0 or any contact point on the ground: the airframe
+        meets the ground before its cg does, and the contact forces would spin it up.
+        """
+        run, h_agl = self.fdm.run, self._h_agl.get_double_value
         for _ in range(substeps):
             run()
-        return self._h_agl.get_double_value() > 0.0
+            if h_agl() < NEAR_GROUND_FT and self.on_ground():
+                return False
+        return True
+
+    def on_ground(self) -> bool:
+        return self._h_agl.get_double_value() <= 0.0 or any(n.get_double_value() > 0.0 for n in self._wow)
 
     def state(self) -> np.ndarray:
         """The 12-state vector of eq. (2) (float64)."""

@@ -28,3 +28,15 @@ def test_unknown_launch_is_one_line_and_exit_2(capsys):
     assert trim_main(["--launch", "LC3"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert err == ["glider-trim: error: unknown launch condition 'LC3'; valid: LC1, LC2"]
+
+
+def test_lqr_report_gains_eigenvalues_and_margins(capsys):
+    assert trim_main(["--launch", "LC2", "--lqr", "--json"]) == 0
+    lqr = json.loads(capsys.readouterr().out)["lqr"]
+    assert lqr["variant"] == "lqr" and len(lqr["K"]) == 2 and len(lqr["K"][0]) == 10
+    assert max(re for re, _ in lqr["open_loop_eigenvalues"]) > 0.0
+    assert max(re for re, _ in lqr["closed_loop_eigenvalues"]) < 0.0
+    assert all(m["phase_margin_deg"] >= 60.0 for m in lqr["margins"])  # LQR's guaranteed 60 deg
+    assert trim_main(["--launch", "LC1", "--lqr", "lqr-decoupled"]) == 0
+    out = capsys.readouterr().out
+    assert "lqr-decoupled at 35500 ft" in out and "PM" in out

@@ -47,7 +47,9 @@ def test_step_returns_false_at_touchdown(sim):
     while sim.step(12):
         steps += 1
         assert steps < 200
-    assert sim.h_agl_ft <= 0.0
+    assert sim.on_ground()
+    assert sim.h_agl_ft < 2.0  # the nose contact, 3.8 ft ahead of the cg, touches first nose-down
+    assert abs(sim.get("velocities/p-rad_sec")) < 0.1  # stopped at first contact, not spun up by it
 
 
 def test_missing_aircraft_names_the_path(tmp_path):

@@ -1,0 +1,240 @@
+"""The LQR baseline: designed with python-control on JSBSim's trim and linearisation, gain-scheduled.
+
+At design points along the glide (altitudes from the launch down to near the ground, each
+trimmed at the launch's dynamic pressure, so the schedule keeps the launch's lift
+coefficient and alpha), the 12-state model of eq. (2) is reduced to the regulated states
+
+    z = [U, V, W, phi, theta, psi - course, P, Q, R, y]     (ft/s, rad, rad/s, ft)
+
+with ``y`` the cross-range from the course, and ``control.lqr`` gives the gain ``K`` that
+minimises
+
+    J = integral of (dz' Q dz + du' R du) dt,    u = u0(h) - K(h) (z - z0(h)),
+
+with Q and R from Bryson's rule (``Q_ii = 1 / dz_max_i^2``, ``R_jj = 1 / du_max_j^2``). K, the
+trim state z0 and the trim fins u0 are interpolated linearly in altitude between design
+points. ``lqr-decoupled`` is the paper's architecture (Sec. 4): the same design without the
+psi and y states, so nothing steers the glide back to the course.
+"""
+
+from __future__ import annotations
+
+import bisect
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field, replace
+
+import control
+import numpy as np
+
+from glider_rl import properties as prop
+from glider_rl.launch import LaunchCondition, get_launch
+from glider_rl.linearise import LinearModel, linearise
+from glider_rl.sim import GliderSim, launch_ic
+from glider_rl.trim import TrimResult
+
+FULL_STATES = ("U", "V", "W", "phi", "theta", "psi", "P", "Q", "R", "y")
+DECOUPLED_STATES = ("U", "V", "W", "phi", "theta", "P", "Q", "R")
+INPUTS = ("RCF", "LCF")
+_STATE_INDEX = {"U": 0, "V": 1, "W": 2, "phi": 3, "theta": 4, "psi": 5, "P": 6, "Q": 7, "R": 8}
+VARIANTS = ("lqr", "lqr-decoupled")
+
+
+class UnknownControllerError(ValueError):
+    """A controller name that is not one of VARIANTS."""
+
+
+@dataclass(frozen=True)
+class BrysonLimits:
+    """Largest acceptable deviations from trim (Bryson's rule); angles in degrees."""
+
+    U_fps: float = 50.0
+    V_fps: float = 10.0  # about 1 deg of sideslip at 600 ft/s
+    W_fps: float = 10.0  # about 1 deg of alpha
+    phi_deg: float = 10.0
+    theta_deg: float = 5.0
+    psi_deg: float = 5.0
+    P_dps: float = 20.0
+    Q_dps: float = 5.0
+    R_dps: float = 5.0
+    y_ft: float = 1000.0
+    fin_norm: float = 0.25  # 5 deg of fin
+
+    def state_limits(self, states: Sequence[str]) -> np.ndarray:
+        """The limits of ``states`` in the model's units (ft, ft/s, rad, rad/s)."""
+        values = {"U": self.U_fps, "V": self.V_fps, "W": self.W_fps, "phi": math.radians(self.phi_deg),
+                  "theta": math.radians(self.theta_deg), "psi": math.radians(self.psi_deg),
+                  "P": math.radians(self.P_dps), "Q": math.radians(self.Q_dps), "R": math.radians(self.R_dps),
+                  "y": self.y_ft}
+        return np.array([values[s] for s in states])
+
+
+@dataclass(frozen=True)
+class LQRConfig:
+    """The design: which states are regulated, Bryson limits, and the schedule."""
+
+    course_hold: bool = True  # False: the paper's decoupled architecture (Sec. 4)
+    limits: BrysonLimits = field(default_factory=BrysonLimits)
+    scheduled: bool = True  # False: one design at the launch, held to the ground
+    schedule_points: int = 6
+    lowest_design_altitude_ft: float = 2000.0  # JSBSim cannot trim on the ground; held below
+
+    @property
+    def states(self) -> tuple[str, ...]:
+        return FULL_STATES if self.course_hold else DECOUPLED_STATES
+
+
+@dataclass(frozen=True)
+class DesignPoint:
+    """One LQR design: the trim, the reduced model (A, B), the weights and the gain."""
+
+    trim: TrimResult
+    A: np.ndarray
+    B: np.ndarray
+    Q: np.ndarray
+    R: np.ndarray
+    K: np.ndarray
+    z0: np.ndarray
+    u0: np.ndarray
+
+    @property
+    def closed_loop_eigenvalues(self) -> np.ndarray:
+        return np.linalg.eigvals(self.A - self.B @ self.K)
+
+    @property
+    def open_loop_eigenvalues(self) -> np.ndarray:
+        return np.linalg.eigvals(self.A)
+
+
+def reduce_model(model: LinearModel, states: Sequence[str], course_rad: float) -> tuple[np.ndarray, np.ndarray]:
+    """A, B of the regulated states: rows of eq. (2) and the cross-range ``y`` from P_N, P_E.
+
+    ``T`` has orthonormal rows, so ``A_z = T A T'`` (the dynamics do not depend on the
+    position, and the weak altitude dependence is left out).
+    """
+    T = np.zeros((len(states), 12))
+    for i, name in enumerate(states):
+        if name == "y":
+            T[i, 10], T[i, 11] = -math.sin(course_rad), math.cos(course_rad)
+        else:
+            T[i, _STATE_INDEX[name]] = 1.0
+    return T @ model.A @ T.T, T @ model.B
+
+
+def design_point(sim: GliderSim, launch: LaunchCondition, config: LQRConfig) -> DesignPoint:
+    """Trim and linearise at ``launch``, then ``control.lqr`` with Bryson weights."""
+    trim, model = linearise(sim, launch)
+    states = config.states
+    A, B = reduce_model(model, states, math.radians(launch.heading_deg))
+    Q = np.diag(1.0 / config.limits.state_limits(states) ** 2)
+    R = np.diag(np.full(len(INPUTS), 1.0 / config.limits.fin_norm**2))
+    K, _, _ = control.lqr(A, B, Q, R)
+    z0 = np.array([0.0 if s in ("psi", "y") else model.x0[_STATE_INDEX[s]] for s in states])
+    return DesignPoint(trim, A, B, Q, R, np.asarray(K), z0, model.u0.copy())
+
+
+def schedule_altitudes(launch: LaunchCondition, config: LQRConfig) -> list[float]:
+    """Design altitudes from the launch down to ``lowest_design_altitude_ft``."""
+    if not config.scheduled:
+        return [launch.altitude_ft]
+    return list(np.linspace(launch.altitude_ft, config.lowest_design_altitude_ft, config.schedule_points))
+
+
+def static_pressure_psf(sim: GliderSim, launch: LaunchCondition, altitude_ft: float) -> float:
+    sim.initialise(launch_ic(replace(launch, altitude_ft=altitude_ft)))
+    return sim.get(prop.STATIC_PRESSURE_PSF)
+
+
+def design(launch: str | LaunchCondition, config: LQRConfig | None = None,
+           sim: GliderSim | None = None) -> list[DesignPoint]:
+    """The design points of the schedule, highest first, at the launch's dynamic pressure."""
+    lc, cfg, sim = get_launch(launch), config or LQRConfig(), sim or GliderSim()
+    p0 = static_pressure_psf(sim, lc, lc.altitude_ft)
+    points = []
+    for h in schedule_altitudes(lc, cfg):
+        mach = lc.mach * math.sqrt(p0 / static_pressure_psf(sim, lc, h))  # qbar = 0.7 p M^2 held
+        points.append(design_point(sim, replace(lc, altitude_ft=h, mach=mach), cfg))
+    return points
+
+
+class LQRController:
+    """The scheduled LQR as a :class:`~glider_rl.policy.Policy` over ``GliderEnv``'s observation.
+
+    Reads the 12-state observation (eq. 2), forms ``z`` for the designed states and returns
+    ``clip(u0(h) - K(h) (z - z0(h)), -1, 1)`` with K, z0, u0 interpolated in altitude.
+    """
+
+    def __init__(self, points: Sequence[DesignPoint], states: Sequence[str], course_deg: float = 0.0) -> None:
+        by_altitude = sorted(points, key=lambda p: p.trim.altitude_ft)
+        self.points = tuple(by_altitude)
+        self.states = tuple(states)
+        self._h = [p.trim.altitude_ft for p in by_altitude]
+        K, z0, u0 = (np.stack([getattr(p, k) for p in by_altitude]) for k in ("K", "z0", "u0"))
+        # Per segment: value at its lower end and its change across it (one point: no change).
+        self._K, self._dK = K, np.diff(K, axis=0, append=K[-1:])
+        self._z0, self._dz0 = z0, np.diff(z0, axis=0, append=z0[-1:])
+        self._u0, self._du0 = u0, np.diff(u0, axis=0, append=u0[-1:])
+        course = math.radians(course_deg)
+        self._course, self._sin, self._cos = course, math.sin(course), math.cos(course)
+        self._pick = [_STATE_INDEX[s] for s in self.states if s not in ("psi", "y")]
+        self._course_hold = "y" in self.states
+
+    def reset(self) -> None:
+        """Stateless: nothing to clear."""
+
+    def _segment(self, altitude_ft: float) -> tuple[int, float]:
+        h = self._h
+        if len(h) == 1 or altitude_ft <= h[0]:
+            return 0, 0.0
+        i = min(bisect.bisect_right(h, altitude_ft) - 1, len(h) - 2)
+        return i, min((altitude_ft - h[i]) / (h[i + 1] - h[i]), 1.0)
+
+    def gains(self, altitude_ft: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """K, z0, u0 interpolated linearly at ``altitude_ft`` (held beyond the end points)."""
+        i, f = self._segment(altitude_ft)
+        return self._K[i] + f * self._dK[i], self._z0[i] + f * self._dz0[i], self._u0[i] + f * self._du0[i]
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        x = obs.tolist() if isinstance(obs, np.ndarray) else list(obs)
+        z = [x[j] for j in self._pick]
+        if self._course_hold:
+            z.insert(5, (x[5] - self._course + math.pi) % (2.0 * math.pi) - math.pi)
+            z.append(-x[10] * self._sin + x[11] * self._cos)
+        K, z0, u0 = self.gains(x[9])
+        rcf, lcf = (u0 - K @ (np.array(z) - z0)).tolist()
+        return np.array([min(max(rcf, -1.0), 1.0), min(max(lcf, -1.0), 1.0)], dtype=np.float32)
+
+
+def make_lqr(name: str, launch: str | LaunchCondition, config: LQRConfig | None = None,
+             sim: GliderSim | None = None, course_deg: float | None = None) -> LQRController:
+    """``lqr`` (course hold) or ``lqr-decoupled`` (the paper's), designed for ``launch``."""
+    if name not in VARIANTS:
+        raise UnknownControllerError(f"unknown controller {name!r}; valid: {', '.join(VARIANTS)}")
+    lc = get_launch(launch)
+    cfg = replace(config or LQRConfig(), course_hold=name == "lqr")
+    points = design(lc, cfg, sim)
+    return LQRController(points, cfg.states, lc.heading_deg if course_deg is None else course_deg)
+
+
+@dataclass(frozen=True)
+class LoopMargins:
+    """Stability margins of one fin loop broken at the plant input, the other loop closed."""
+
+    loop: str
+    gain_margin_db: float
+    phase_margin_deg: float
+    gain_crossover_rad_s: float
+    phase_crossover_rad_s: float
+
+
+def loop_margins(point: DesignPoint) -> list[LoopMargins]:
+    """``control.stability_margins`` of ``L_j(s) = K_j (sI - A + B_o K_o)^-1 B_j`` per fin."""
+    margins = []
+    for j, name in enumerate(INPUTS):
+        other = [k for k in range(len(INPUTS)) if k != j]
+        A_closed = point.A - point.B[:, other] @ point.K[other, :]
+        loop = control.ss(A_closed, point.B[:, [j]], point.K[[j], :], 0.0)
+        gm, pm, _, wpc, wgc, _ = control.stability_margins(loop)
+        margins.append(LoopMargins(name, 20.0 * math.log10(gm) if np.isfinite(gm) and gm > 0 else math.inf,
+                                   float(pm), float(wgc), float(wpc)))
+    return margins

@@ -1,0 +1,76 @@
+"""The LQR: the gain against scipy's Riccati solution, and full nonlinear glides in JSBSim."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+import scipy.linalg
+
+from glider_rl.env import GliderEnv
+from glider_rl.launch import get_launch
+from glider_rl.lqr import DECOUPLED_STATES, FULL_STATES, LQRConfig, UnknownControllerError, design, make_lqr
+from glider_rl.policy import Policy
+from glider_rl.rollout import Episode, fly
+from glider_rl.sim import GliderSim
+
+
+@pytest.mark.parametrize("course_hold", [True, False])
+def test_gain_is_the_riccati_solution(sim: GliderSim, course_hold: bool) -> None:
+    points = design("LC1", LQRConfig(course_hold=course_hold), sim)
+    assert len(points) == 6
+    for p in points:
+        P = scipy.linalg.solve_continuous_are(p.A, p.B, p.Q, p.R)
+        np.testing.assert_allclose(p.K, np.linalg.solve(p.R, p.B.T @ P), rtol=1e-6, atol=1e-10)
+        assert p.K.shape == (2, len(FULL_STATES if course_hold else DECOUPLED_STATES))
+        assert np.all(p.closed_loop_eigenvalues.real < 0)
+    assert max(points[0].open_loop_eigenvalues.real) > 0  # the Dutch roll the LQR stabilises
+
+
+def test_schedule_holds_the_launch_dynamic_pressure(sim: GliderSim) -> None:
+    points = design("LC2", LQRConfig(), sim)
+    alphas = [p.trim.alpha_deg for p in points]
+    assert points[0].trim.altitude_ft == 35_000.0 and points[-1].trim.altitude_ft == 2000.0
+    assert max(alphas) - min(alphas) < 0.3  # same lift coefficient all the way down
+    assert points[-1].trim.mach < points[0].trim.mach
+
+
+def glide(name: str, launch: str, condition: str = "calm", **env_kwargs) -> tuple[Episode, object]:
+    env = GliderEnv(launch=launch, condition=condition, **env_kwargs)
+    controller = make_lqr(name, env.launch, sim=GliderSim(), course_deg=env_kwargs.get("course_deg"))
+    assert isinstance(controller, Policy)
+    return fly(env, controller, seed=0), controller
+
+
+@pytest.mark.parametrize("launch", ["LC1", "LC2"])
+def test_lqr_glides_to_the_ground_on_course(launch: str) -> None:
+    episode, controller = glide("lqr", launch)
+    s, t = episode.summary, episode.trajectory.iloc[1:]
+    assert s.termination == "ground"
+    assert abs(s.crosstrack_km) < 1.0
+    assert 60.0 < s.range_km < 130.0
+    h = [p.trim.altitude_ft for p in controller.points]
+    trim_alpha = np.interp(t.h_ft, h, [p.trim.alpha_deg for p in controller.points])
+    assert np.mean(np.abs(t.alpha_deg - trim_alpha) < 1.0) > 0.9
+
+
+def test_lqr_survives_moderate_turbulence() -> None:
+    episode, _ = glide("lqr", "LC2", "turbulence")
+    assert episode.summary.termination == "ground"
+    assert abs(episode.summary.crosstrack_km) < 1.0
+    assert episode.summary.max_abs_beta_deg > 1.0  # the turbulence was really there
+
+
+def test_decoupled_drifts_from_an_initial_heading_error() -> None:
+    """The paper's LQR (no psi/cross-track feedback) keeps a 5 deg launch heading error."""
+    launch = replace(get_launch("LC2"), heading_deg=5.0)
+    full, _ = glide("lqr", launch, course_deg=0.0)
+    decoupled, _ = glide("lqr-decoupled", launch, course_deg=0.0)
+    assert abs(full.summary.crosstrack_km) < 1.0
+    assert abs(decoupled.summary.crosstrack_km) > 5.0  # about 89 km * sin(5 deg) = 7.8 km
+
+
+def test_unknown_controller_lists_variants() -> None:
+    with pytest.raises(UnknownControllerError, match="unknown controller 'pid'; valid: lqr, lqr-decoupled"):
+        make_lqr("pid", "LC1")
