@@ -1,10 +1,12 @@
-"""Command-line entry points: ``glider-trim`` (trim, modes, the LQR analysis and the JSON report)."""
+"""Command-line entry points: ``glider-trim`` (trim, modes, LQR analysis) and ``glider-train``."""
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
+from pathlib import Path
 
 from glider_rl.assets import AircraftNotFoundError
 from glider_rl.launch import LAUNCH_CONDITIONS, UnknownLaunchConditionError
@@ -95,3 +97,147 @@ def _print_lqr(variant: str, points: list[DesignPoint]) -> None:
     for row in report["schedule"]:
         print(f"  {row['altitude_ft']:>8.0f} ft  Mach {row['mach']:.3f}  alpha {row['alpha_deg']:5.2f} deg  "
               f"max Re(closed loop) {row['max_closed_loop_real']:.4f}")
+
+
+def train_main(argv: list[str] | None = None) -> int:
+    """``glider-train``: train the DDPG agent (Sec. 2.3) on the glider env and keep the best model."""
+    from glider_rl.conditions import UnknownConditionError
+    from glider_rl.ddpg import CheckpointError
+    from glider_rl.reward import UnknownRewardError
+    from glider_rl.train import Trainer
+
+    parser = argparse.ArgumentParser(prog="glider-train", description=train_main.__doc__)
+    parser.add_argument("--launch", default=None, help=f"launch condition: {', '.join(LAUNCH_CONDITIONS)} (LC1)")
+    parser.add_argument("--condition", default=None, help="calm, wind, turbulence, gusts or a + combination (calm)")
+    parser.add_argument("--reward", default=None, help="paper (eqs. 7-8) or range (paper)")
+    budget = parser.add_mutually_exclusive_group()
+    budget.add_argument("--episodes", type=int, default=None, help="training budget in episodes")
+    budget.add_argument("--steps", type=int, default=None, help="training budget in env steps")
+    parser.add_argument("--seed", type=int, default=None, help="seed of the env, the networks and the noise (0)")
+    parser.add_argument("--out", type=Path, required=True, help="run directory")
+    parser.add_argument("--resume", action="store_true", help="continue the run in --out from its last.pt")
+    parser.add_argument("--force", action="store_true", help="overwrite an existing run directory")
+    parser.add_argument("--config", type=Path, default=None, help="JSON file of TrainConfig fields (agent: DDPGConfig)")
+    parser.add_argument("--save-buffer", action="store_true", help="also save the replay buffer for --resume")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    args = parser.parse_args(argv)
+    try:
+        config = _train_config(args)
+        trainer = Trainer(config, args.out, save_buffer=args.save_buffer)
+        if args.resume:
+            trainer.resume()
+        elif args.out.exists() and any(args.out.iterdir()) and not args.force:
+            raise FileExistsError(f"run directory {args.out} is not empty; use --resume to continue or --force")
+        args.out.mkdir(parents=True, exist_ok=True)
+        trainer.write_config()
+        outcome = trainer.run(progress=not args.quiet)
+        trainer.write_config()  # now with the calibrated reward weights
+    except (UnknownLaunchConditionError, UnknownConditionError, UnknownRewardError, CheckpointError,
+            FileExistsError, ValueError, OSError) as error:
+        return _fail("glider-train", error)
+    where = args.out / "last.pt"
+    if outcome == "interrupted":
+        print(f"glider-train: interrupted after {trainer.episode} episodes; saved {where} (continue with --resume)")
+    else:
+        print(f"glider-train: {trainer.episode} episodes, {trainer.env_steps} env steps in {trainer.wall_s:.0f} s; "
+              f"best evaluation return {trainer.best_score:.6g} in {args.out / 'best.pt'}")
+    return 0
+
+
+def _train_config(args: argparse.Namespace):
+    from glider_rl.conditions import get_conditions
+    from glider_rl.launch import get_launch
+    from glider_rl.reward import make_reward
+    from glider_rl.train import TrainConfig
+
+    if args.resume:
+        saved = json.loads((args.out / "config.json").read_text()) if (args.out / "config.json").is_file() else None
+        if saved is None:
+            raise FileNotFoundError(f"cannot resume: {args.out / 'config.json'} does not exist")
+        base = TrainConfig.from_dict(saved["train"])
+    elif args.config is not None:
+        base = TrainConfig.from_dict(json.loads(args.config.read_text()))
+    else:
+        base = TrainConfig(episodes=None, steps=None)
+    overrides = {k: getattr(args, k) for k in ("launch", "condition", "reward", "seed", "episodes", "steps")
+                 if getattr(args, k) is not None}
+    if "episodes" in overrides:
+        overrides.setdefault("steps", None)
+    if "steps" in overrides and "episodes" not in overrides:
+        overrides["episodes"] = None
+    config = dataclasses.replace(base, **overrides)
+    get_launch(config.launch), get_conditions(config.condition), make_reward(config.reward)  # name errors first
+    config.validate()
+    return config
+
+
+def compare_main(argv: list[str] | None = None) -> int:
+    """``glider-compare``: fly controllers on identical seeded scenarios; write CSVs, stats and figures."""
+    import os
+
+    from tqdm import tqdm
+
+    from glider_rl import compare, plots
+    from glider_rl.conditions import UnknownConditionError
+    from glider_rl.ddpg import CheckpointError
+    from glider_rl.records import run_metadata, write_json, write_text
+
+    parser = argparse.ArgumentParser(prog="glider-compare", description=compare_main.__doc__)
+    parser.add_argument("--policy", default=None,
+                        help="the learned controller 'ddpg': a glider-train checkpoint (.pt), a Stable-Baselines3 "
+                             "model (.zip, TD3/SAC/DDPG/PPO trained on GliderEnv's observation), or module:attr "
+                             "naming a Policy (reset(), __call__(obs) -> action) or a callable returning one")
+    parser.add_argument("--controllers", nargs="+", default=list(compare.CONTROLLERS),
+                        help=f"any of {', '.join(compare.CONTROLLERS)}")
+    parser.add_argument("--launch", nargs="+", default=["LC1", "LC2"], help="launch conditions")
+    parser.add_argument("--condition", nargs="+", default=["calm"], help="calm, wind, turbulence, gusts or a + mix")
+    parser.add_argument("--runs", type=int, default=5, help="dispersed runs per launch and condition")
+    parser.add_argument("--seed", type=int, default=0, help="base seed of the scenarios")
+    parser.add_argument("--out", type=Path, required=True, help="output directory")
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="worker processes (all cores)")
+    parser.add_argument("--no-dispersion", action="store_true", help="fly every run from the nominal launch")
+    parser.add_argument("--figure-run", type=int, default=0, help="the run whose trajectories the figures show")
+    parser.add_argument("--max-flight-time-s", type=float, default=None, help="truncate glides (default: the env's)")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    args = parser.parse_args(argv)
+    try:
+        compare.check_inputs(args.controllers, args.launch, args.condition, args.runs, args.policy)
+        if args.jobs < 1:
+            raise compare.CompareError(f"--jobs must be at least 1, got {args.jobs}")
+    except (compare.CompareError, CheckpointError, UnknownLaunchConditionError, UnknownConditionError) as error:
+        return _fail("glider-compare", error)
+    launches = [a.upper() for a in args.launch]
+    todo = compare.scenarios(args.controllers, launches, args.condition, args.runs, args.seed)
+
+    def bar(it):
+        return tqdm(it, total=len(todo), unit="glide", disable=args.quiet, dynamic_ncols=True)
+
+    env_kwargs = {} if args.max_flight_time_s is None else {"max_flight_time_s": args.max_flight_time_s}
+    summary = compare.run_all(todo, args.policy, args.out / "trajectories", args.jobs,
+                              disperse=not args.no_dispersion, progress=bar, env_kwargs=env_kwargs)
+    stats = compare.statistics(summary)
+    write_text(args.out / "summary.csv", summary.to_csv(index=False))
+    write_text(args.out / "stats.csv", stats.to_csv(index=False))
+    table = compare.markdown(stats)
+    write_text(args.out / "summary.md", table)
+    write_json(args.out / "config.json", {"argv": argv if argv is not None else sys.argv[1:],
+                                          "scenarios": len(todo), **run_metadata(args.seed)})
+    _compare_figures(args, summary, stats, launches, plots)
+    print(table, end="")
+    return 0
+
+
+def _compare_figures(args: argparse.Namespace, summary, stats, launches: list[str], plots) -> None:
+    import pandas as pd
+
+    launch, condition = launches[0], args.condition[0]
+    name = f"{launch}_{condition.replace('+', '-')}_{args.figure_run}"
+    trajectories = {}
+    for controller in args.controllers:
+        path = args.out / "trajectories" / f"{controller}_{name}.csv"
+        if path.is_file():
+            trajectories[controller] = pd.read_csv(path)
+    progress = [Path(args.policy).parent / "progress.csv"] if args.policy and args.policy.endswith(".pt") else []
+    if trajectories:
+        plots.all_figures(trajectories, summary, stats, args.out, f"{launch} {condition} run {args.figure_run}",
+                          [p for p in progress if p.is_file()])

@@ -132,13 +132,13 @@ def calibrate_paper_weights(raw_terms: np.ndarray, r_values: np.ndarray, shares:
 class RangeRewardConfig:
     """Weights of the range reward; the paper has no counterpart (our design)."""
 
-    glide_ratio_reference: float = 8.0  # below the trimmed L/D of 8.5-10 (glider-trim), so progress pays
-    distance_scale_ft: float = 100.0  # makes one 10 Hz step of progress O(1)
-    crossrange_weight: float = 0.5  # per km of |cross-range|, per step
-    course_error_weight: float = 1.0  # per rad of |course error|, per step
-    rate_weight: float = 0.5  # per (rad/s)^2 of P^2 + R^2, per step
-    sideslip_weight: float = 2.0  # per rad of |beta|, per step
-    termination_penalty: float = 100.0  # leaving the envelope (not reaching the ground)
+    glide_ratio_reference: float = 6.0  # below any usable glide (trimmed L/D 8.5-12, glider-trim)
+    distance_scale_ft: float = 100.0  # makes one 10 Hz step of progress O(0.1)
+    crossrange_weight: float = 0.02  # per km of |cross-range|, per step: 1 km held all glide ~ 4 km of range
+    course_error_weight: float = 0.2  # per rad of |course error|, per step
+    rate_weight: float = 0.1  # per (rad/s)^2 of P^2 + R^2, per step
+    sideslip_weight: float = 0.5  # per rad of |beta|, per step
+    envelope_penalty: float = 20.0  # leaving the envelope (not reaching the ground)
 
 
 @dataclass(frozen=True)
@@ -147,12 +147,16 @@ class RangeReward:
 
         progress = [dx + k (E_now - E_prev)] / scale     (E = h + V^2/2g, k = reference L/D)
 
-    summed over a glide telescopes to ``(range + k (E_impact - E_launch)) / scale``: the
-    return is the range plus a constant, yet each step already tells the agent whether it
-    spent its energy at a better glide ratio than ``k`` (potential-based shaping: diving for
-    speed earns no progress). The penalties hold the course (cross-range and track error),
-    damp roll and yaw, keep sideslip small, and make leaving the envelope cost more than
-    any step earns.
+    Summed over a glide to the ground this telescopes to ``(range + k (E_impact -
+    E_launch)) / scale``: the return is the range plus a constant. Yet each step already
+    tells the agent whether it spent its energy at a better glide ratio than ``k``
+    (potential-based shaping), so diving for speed earns nothing; and since every usable
+    glide beats ``k``, a step flown is always worth more than a crash, which forfeits the
+    rest of the glide. The penalties hold the course (cross-range and track error), damp
+    roll and yaw, keep sideslip small, and make leaving the envelope cost a little more.
+    Charging the crash with the energy left unspent (``k E / scale``) makes the return
+    exactly the range, but its thousands-sized penalty stopped TD3 learning (the
+    issue-5 note has the run).
     """
 
     config: RangeRewardConfig = field(default_factory=RangeRewardConfig)
@@ -168,7 +172,7 @@ class RangeReward:
             "course_error": cfg.course_error_weight * abs(now.course_error_rad),
             "rates": cfg.rate_weight * (now.p * now.p + now.r * now.r),
             "sideslip": cfg.sideslip_weight * abs(now.beta_rad),
-            "termination": cfg.termination_penalty if termination not in (None, "ground") else 0.0,
+            "termination": cfg.envelope_penalty if termination not in (None, "ground") else 0.0,
         }
         value = terms["progress"] - sum(v for k, v in terms.items() if k != "progress")
         return value, terms

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 
-from glider_rl.cli import trim_main
+from glider_rl.cli import train_main, trim_main
 
 
 def test_json_report_has_the_trim_and_modes(capsys):
@@ -40,3 +40,45 @@ def test_lqr_report_gains_eigenvalues_and_margins(capsys):
     assert trim_main(["--launch", "LC1", "--lqr", "lqr-decoupled"]) == 0
     out = capsys.readouterr().out
     assert "lqr-decoupled at 35500 ft" in out and "PM" in out
+
+
+TINY_TRAIN = ["--launch", "LC2", "--reward", "range", "--episodes", "2", "--quiet"]
+
+
+def _tiny_config(tmp_path):
+    path = tmp_path / "tiny.json"
+    path.write_text(json.dumps({"exploration_steps": 30, "chunk_size": 16, "eval_interval": 1,
+                                "agent": {"buffer_size": 5000}}))
+    return ["--config", str(path)]
+
+
+def test_glider_train_writes_the_run_and_resumes(tmp_path, capsys):
+    out = tmp_path / "run"
+    assert train_main([*TINY_TRAIN, *_tiny_config(tmp_path), "--out", str(out)]) == 0
+    config = json.loads((out / "config.json").read_text())
+    assert config["train"]["episodes"] == 2 and config["seed"] == 0 and "torch" in config["versions"]
+    assert "git_revision" in config
+    assert train_main(["--episodes", "3", "--out", str(out), "--resume", "--quiet"]) == 0
+    assert "3 episodes" in capsys.readouterr().out
+
+
+def test_glider_train_bad_inputs_are_one_line_exit_2(tmp_path, capsys):
+    out = tmp_path / "run"
+    cases = [
+        (["--launch", "LC7", "--episodes", "1", "--out", str(out)], "unknown launch condition 'LC7'"),
+        (["--condition", "hail", "--episodes", "1", "--out", str(out)], "unknown condition 'hail'"),
+        (["--reward", "fun", "--episodes", "1", "--out", str(out)], "unknown reward 'fun'"),
+        (["--episodes", "-3", "--out", str(out)], "budget must be positive"),
+        (["--episodes", "1", "--out", str(out), "--resume"], "cannot resume"),
+    ]
+    for argv, message in cases:
+        assert train_main(argv) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and message in err[0], (argv, err)
+    assert train_main([*TINY_TRAIN, *_tiny_config(tmp_path), "--out", str(out)]) == 0
+    assert train_main([*TINY_TRAIN, "--out", str(out)]) == 2
+    assert "is not empty" in capsys.readouterr().err
+    (out / "last.pt").write_bytes(b"garbage")
+    assert train_main(["--out", str(out), "--resume", "--episodes", "3"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "corrupt" in err[0]

@@ -81,9 +81,9 @@ def test_range_reward_penalties_by_hand() -> None:
     value, terms = reward(now, now, (0.0, 0.0), "alpha")
     assert terms["crossrange"] == pytest.approx(cfg.crossrange_weight * 3280.84 * FT_TO_M / 1000.0)
     assert terms["rates"] == pytest.approx(cfg.rate_weight * 0.05)
-    assert terms["termination"] == cfg.termination_penalty
+    assert terms["termination"] == cfg.envelope_penalty
     assert value == pytest.approx(-(terms["crossrange"] + 0.1 * cfg.course_error_weight + terms["rates"]
-                                    + 0.02 * cfg.sideslip_weight + cfg.termination_penalty))
+                                    + 0.02 * cfg.sideslip_weight + cfg.envelope_penalty))
     assert reward(now, now, (0.0, 0.0), "ground")[1]["termination"] == 0.0
 
 

@@ -1,0 +1,227 @@
+"""Controllers against each other on identical seeded scenarios: the work behind ``glider-compare``.
+
+Every controller flies the same scenarios: one seed per (launch, condition, run), shared by
+all controllers (common random numbers). The seed fixes the launch dispersions and
+JSBSim's turbulence, so differences between rows are differences between controllers.
+Runs are independent and go to a process pool; the results do not depend on its size.
+"""
+
+from __future__ import annotations
+
+import importlib
+import math
+import multiprocessing as mp
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from glider_rl.conditions import get_conditions
+from glider_rl.env import Dispersion, GliderEnv
+from glider_rl.launch import get_launch
+from glider_rl.lqr import VARIANTS, make_lqr
+from glider_rl.policy import Policy
+from glider_rl.records import write_text
+from glider_rl.rollout import fly
+
+LEARNED = "ddpg"
+CONTROLLERS = (LEARNED, *VARIANTS)
+SUMMARY_COLUMNS = ("controller", "launch", "condition", "run", "seed", "range_km", "crosstrack_km", "flight_time_s",
+                   "impact_north_km", "impact_east_km", "mean_alpha_deg", "max_abs_beta_deg", "rms_p_dps",
+                   "rms_r_dps", "fin_effort", "termination")
+NOMINAL_RUN = -1  # the undispersed calm glide each CEP is also measured about
+
+
+class CompareError(ValueError):
+    """Bad comparison input: unknown names, no policy for ddpg, a non-positive run count."""
+
+
+@dataclass(frozen=True)
+class Scenario:
+    controller: str
+    launch: str
+    condition: str
+    run: int
+    seed: int
+
+    @property
+    def name(self) -> str:
+        return f"{self.controller}_{self.launch}_{self.condition.replace('+', '-')}_{self.run}"
+
+
+def scenario_seed(seed: int, launch: str, condition: str, run: int) -> int:
+    """The same for every controller: common random numbers across them."""
+    key = [seed, *(ord(c) for c in f"{launch}|{condition}"), run + 1]
+    return int(np.random.SeedSequence(key).generate_state(1)[0])
+
+
+def scenarios(controllers: Sequence[str], launches: Sequence[str], conditions: Sequence[str], runs: int,
+              seed: int) -> list[Scenario]:
+    """Every controller x launch x condition x run, plus each controller's nominal calm glide."""
+    out = []
+    for launch in launches:
+        for controller in controllers:
+            out.append(Scenario(controller, launch, "calm", NOMINAL_RUN, scenario_seed(seed, launch, "calm", -1)))
+            for condition in conditions:
+                out += [Scenario(controller, launch, condition, run, scenario_seed(seed, launch, condition, run))
+                        for run in range(runs)]
+    return out
+
+
+def check_inputs(controllers: Sequence[str], launches: Sequence[str], conditions: Sequence[str], runs: int,
+                 policy: str | None) -> None:
+    """Raise CompareError (or the name's own error) before any glide is flown."""
+    unknown = [c for c in controllers if c not in CONTROLLERS]
+    if unknown:
+        raise CompareError(f"unknown controller {unknown[0]!r}; valid: {', '.join(CONTROLLERS)}")
+    if runs < 1:
+        raise CompareError(f"--runs must be at least 1, got {runs}")
+    for launch in launches:
+        get_launch(launch)
+    for condition in conditions:
+        get_conditions(condition)
+    if LEARNED in controllers:
+        if policy is None:
+            raise CompareError("controller 'ddpg' needs --policy (a glider-train .pt, an SB3 .zip or module:attr)")
+        load_learned(policy, 0.0)  # fail now, not in a worker
+
+
+# ----------------------------------------------------------------------------- policies
+class SB3Policy:
+    """A Stable-Baselines3 model (trained on GliderEnv's observation) as a Policy."""
+
+    def __init__(self, model: Any) -> None:
+        self.model = model
+
+    def reset(self) -> None:
+        """Stateless."""
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        return self.model.predict(obs, deterministic=True)[0]
+
+
+def load_learned(spec: str, course_deg: float) -> Policy:
+    """``--policy``: a glider-train checkpoint (.pt), an SB3 model (.zip) or ``module:attr``.
+
+    ``module:attr`` names a Policy object, or a callable that returns one.
+    """
+    from glider_rl.ddpg import CheckpointError, DDPGPolicy
+
+    if spec.endswith(".zip"):
+        if not Path(spec).is_file():
+            raise CheckpointError(f"policy {spec} does not exist")
+        import stable_baselines3 as sb3
+
+        for algo in ("TD3", "SAC", "DDPG", "PPO"):
+            try:
+                return SB3Policy(getattr(sb3, algo).load(spec, device="cpu"))
+            except (ValueError, KeyError, TypeError, AssertionError):
+                continue
+        raise CheckpointError(f"policy {spec} is not a Stable-Baselines3 TD3/SAC/DDPG/PPO model")
+    if spec.endswith(".pt"):
+        return DDPGPolicy.load(spec, course_deg)
+    if ":" in spec:
+        module, _, attr = spec.partition(":")
+        try:
+            obj = getattr(importlib.import_module(module), attr)
+        except (ImportError, AttributeError) as error:
+            raise CompareError(f"cannot import policy {spec!r}: {error}") from None
+        policy = obj() if callable(obj) and not isinstance(obj, Policy) else obj
+        if not isinstance(policy, Policy):
+            raise CompareError(f"{spec} is not a Policy (needs reset() and __call__(obs) -> action)")
+        return policy
+    raise CompareError(f"policy {spec!r}: expected a .pt checkpoint, an SB3 .zip or module:attr")
+
+
+# ----------------------------------------------------------------------------- flying
+_CACHE: dict[tuple[str, str, str | None], Policy] = {}  # per worker process
+
+
+def _policy(controller: str, launch: str, policy_spec: str | None) -> Policy:
+    key = (controller, launch, policy_spec)
+    if key not in _CACHE:
+        course = get_launch(launch).heading_deg
+        _CACHE[key] = (load_learned(policy_spec, course) if controller == LEARNED
+                       else make_lqr(controller, launch))
+    return _CACHE[key]
+
+
+def fly_scenario(args: tuple[Scenario, str | None, str | None, bool, dict[str, Any]]) -> dict[str, Any]:
+    """One glide; writes its trajectory CSV and returns its summary row (never raises)."""
+    scenario, policy_spec, trajectory_dir, disperse, env_kwargs = args
+    nominal = scenario.run == NOMINAL_RUN
+    row: dict[str, Any] = {"controller": scenario.controller, "launch": scenario.launch,
+                           "condition": scenario.condition, "run": scenario.run, "seed": scenario.seed}
+    try:
+        env = GliderEnv(launch=scenario.launch, condition=scenario.condition,
+                        dispersion=Dispersion() if disperse and not nominal else None, **env_kwargs)
+        episode = fly(env, _policy(scenario.controller, scenario.launch, policy_spec), seed=scenario.seed)
+    except Exception as error:  # a broken run is a result, not the end of the comparison
+        return {**row, **{c: math.nan for c in SUMMARY_COLUMNS[5:-1]}, "termination": f"error: {error}"}
+    if trajectory_dir is not None:
+        path = Path(trajectory_dir) / f"{scenario.name.replace('_-1', '_nominal')}.csv"
+        write_text(path, episode.trajectory.to_csv(index=False, float_format="%.6g"))
+    summary = episode.summary.as_dict()
+    return {**row, **{c: summary[c] for c in SUMMARY_COLUMNS[5:]}}
+
+
+def run_all(todo: Sequence[Scenario], policy_spec: str | None, trajectory_dir: Path | None, jobs: int,
+            disperse: bool = True, progress: Callable[[Iterable], Iterable] = lambda it: it,
+            env_kwargs: dict[str, Any] | None = None) -> pd.DataFrame:
+    """Fly every scenario on ``jobs`` processes; rows sorted, so the table is independent of ``jobs``."""
+    where = str(trajectory_dir) if trajectory_dir else None
+    work = [(s, policy_spec, where, disperse, env_kwargs or {}) for s in todo]
+    if jobs == 1:
+        rows = [fly_scenario(w) for w in progress(work)]
+    else:
+        with mp.get_context("fork").Pool(jobs) as pool:
+            rows = list(progress(pool.imap_unordered(fly_scenario, work)))
+    table = pd.DataFrame(rows, columns=SUMMARY_COLUMNS)
+    return table.sort_values(["controller", "launch", "condition", "run"], ignore_index=True)
+
+
+# ----------------------------------------------------------------------------- statistics
+def cep50(points: np.ndarray, center: np.ndarray | None = None) -> float:
+    """Circular error probable: the median distance of the points from ``center`` (default their mean)."""
+    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    if len(pts) == 0:
+        return math.nan
+    c = pts.mean(axis=0) if center is None else np.asarray(center, dtype=float)
+    return float(np.median(np.linalg.norm(pts - c, axis=1)))
+
+
+def statistics(summary: pd.DataFrame) -> pd.DataFrame:
+    """Per controller x launch x condition: success, range, cross-track, CEP50, flight time."""
+    rows = []
+    runs = summary[summary.run != NOMINAL_RUN]
+    for (controller, launch, condition), group in runs.groupby(["controller", "launch", "condition"], sort=True):
+        nominal = summary[(summary.controller == controller) & (summary.launch == launch)
+                          & (summary.run == NOMINAL_RUN)]
+        impacts = group[["impact_north_km", "impact_east_km"]].dropna().to_numpy()
+        center = nominal[["impact_north_km", "impact_east_km"]].to_numpy()[0] if len(nominal) else None
+        rows.append({
+            "controller": controller, "launch": launch, "condition": condition, "runs": len(group),
+            "success_rate": float((group.termination == "ground").mean()),
+            "range_mean_km": group.range_km.mean(), "range_std_km": group.range_km.std(ddof=0),
+            "crosstrack_mean_km": group.crosstrack_km.mean(),
+            "abs_crosstrack_mean_km": group.crosstrack_km.abs().mean(),
+            "cep50_about_mean_km": cep50(impacts),
+            "cep50_about_nominal_km": cep50(impacts, center) if center is not None else math.nan,
+            "flight_time_mean_s": group.flight_time_s.mean(),
+        })
+    return pd.DataFrame(rows)
+
+
+def markdown(stats: pd.DataFrame) -> str:
+    """stats.csv as the table summary.md and the README show."""
+    header = ("| controller | launch | condition | runs | success | range km (mean ± std) | |cross-track| km "
+              "| CEP50 about mean km | CEP50 about nominal km | flight s |")
+    lines = [header, "|" + "---|" * 10]
+    for r in stats.itertuples():
+        lines.append(f"| {r.controller} | {r.launch} | {r.condition} | {r.runs} | {r.success_rate:.0%} | "
+                     f"{r.range_mean_km:.1f} ± {r.range_std_km:.1f} | {r.abs_crosstrack_mean_km:.2f} | "
+                     f"{r.cep50_about_mean_km:.2f} | {r.cep50_about_nominal_km:.2f} | {r.flight_time_mean_s:.0f} |")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,281 @@
+"""DDPG (Lillicrap et al. 2016) with the paper's architecture and hyperparameters (Sec. 2.3).
+
+Read top to bottom: the config, the input features, the networks, the agent's act and
+update steps, the checkpoint, and the Policy used for evaluation. The update is
+
+    y      = r + discount * Q'(s', mu'(s'))                 (discount = gamma, 0 at termination)
+    L_Q    = mean (Q(s, a) - y)^2                           (critic)
+    L_mu   = -mean Q(s, mu(s))                              (actor)
+    theta' <- tau theta + (1 - tau) theta'                   (soft target update)
+
+Options off by default keep the paper's configuration reproducible: TD3's twin critics,
+target smoothing and delayed actor (``td3=True``), a running observation normaliser in
+place of batch normalisation (``input_norm="running"``), and n-step returns (``n_step``).
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+from torch import nn
+
+from glider_rl.buffer import Batch
+
+FEATURE_NAMES = ("U", "V", "W", "phi", "theta", "psi_error", "P", "Q", "R", "h", "crossrange")
+INPUT_NORMS = ("batchnorm", "running", "none")
+
+
+class CheckpointError(RuntimeError):
+    """A missing, corrupt or incompatible checkpoint."""
+
+
+@dataclass(frozen=True)
+class DDPGConfig:
+    """Agent hyperparameters; defaults are the paper's (Sec. 2.3) unless marked."""
+
+    hidden: tuple[int, int] = (400, 300)  # Sec. 2.3: actor and critic 400-300, relu, tanh output
+    actor_lr: float = 1e-3  # Sec. 2.3
+    critic_lr: float = 1e-3  # Sec. 2.3
+    betas: tuple[float, float] = (0.9, 0.999)  # Sec. 2.3: Adam moments
+    buffer_size: int = 1_000_000  # Sec. 2.3
+    batch_size: int = 64  # Sec. 2.3
+    gamma: float = 0.95  # Sec. 2.3
+    tau: float = 0.005  # Sec. 2.3
+    exploration_sigma: float = 0.25  # Sec. 2.3: Gaussian action noise
+    input_norm: str = "batchnorm"  # Sec. 2.3: "batch normalization ... before feeding the data"
+    td3: bool = False  # option: twin critics, target smoothing, delayed actor (Fujimoto et al. 2018)
+    target_noise: float = 0.2  # TD3 only
+    target_noise_clip: float = 0.5  # TD3 only
+    policy_delay: int = 2  # TD3 only
+    n_step: int = 1  # option: n-step returns
+    action_scale: float = 1.0  # option: env action = action_scale * actor output (1: the full fin travel)
+
+
+def features(obs: np.ndarray, course_rad: float) -> np.ndarray:
+    """The network input from the env's 12-state observation (eq. 2), float32, shape (..., 11).
+
+    psi becomes the heading error to the course (wrapped, so north is not split between 0
+    and 2 pi), and P_N, P_E become the cross-range; the downrange is left out so the policy
+    cannot depend on how far it has come (it would extrapolate past its longest glide).
+    """
+    x = np.asarray(obs, dtype=np.float32)
+    psi_error = (x[..., 5] - course_rad + math.pi) % (2.0 * math.pi) - math.pi
+    crossrange = -x[..., 10] * math.sin(course_rad) + x[..., 11] * math.cos(course_rad)
+    return np.concatenate([x[..., :5], psi_error[..., None], x[..., 6:10], crossrange[..., None]],
+                          axis=-1).astype(np.float32)
+
+
+class RunningNorm(nn.Module):
+    """Observation normaliser from running mean and variance (the ``input_norm="running"`` option)."""
+
+    def __init__(self, dim: int) -> None:
+        super().__init__()
+        self.register_buffer("mean", torch.zeros(dim))
+        self.register_buffer("var", torch.ones(dim))
+        self.register_buffer("count", torch.tensor(1e-4))
+
+    @torch.no_grad()
+    def update(self, x: torch.Tensor) -> None:
+        """Chan et al.'s parallel update with a batch ``x``."""
+        n, mean, var = x.shape[0], x.mean(0), x.var(0, unbiased=False)
+        total = self.count + n
+        delta = mean - self.mean
+        self.var.copy_((self.var * self.count + var * n + delta**2 * self.count * n / total) / total)
+        self.mean.add_(delta * n / total)
+        self.count.copy_(total)
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return torch.clamp((x - self.mean) / torch.sqrt(self.var + 1e-8), -10.0, 10.0)
+
+
+def _input_norm(kind: str, dim: int) -> nn.Module:
+    if kind not in INPUT_NORMS:
+        raise ValueError(f"unknown input_norm {kind!r}; valid: {', '.join(INPUT_NORMS)}")
+    return {"batchnorm": lambda: nn.BatchNorm1d(dim), "running": lambda: RunningNorm(dim),
+            "none": nn.Identity}[kind]()
+
+
+class Actor(nn.Module):
+    """mu(s): input norm, 400-300 relu, tanh output in [-1, 1] (Sec. 2.3)."""
+
+    def __init__(self, obs_dim: int, act_dim: int, config: DDPGConfig) -> None:
+        super().__init__()
+        h1, h2 = config.hidden
+        self.norm = _input_norm(config.input_norm, obs_dim)
+        self.net = nn.Sequential(nn.Linear(obs_dim, h1), nn.ReLU(), nn.Linear(h1, h2), nn.ReLU(),
+                                 nn.Linear(h2, act_dim), nn.Tanh())
+
+    def forward(self, obs: torch.Tensor) -> torch.Tensor:
+        return self.net(self.norm(obs))
+
+
+class Critic(nn.Module):
+    """Q(s, a): the state normalised, joined by the action, 400-300 relu, linear output."""
+
+    def __init__(self, obs_dim: int, act_dim: int, config: DDPGConfig) -> None:
+        super().__init__()
+        h1, h2 = config.hidden
+        self.norm = _input_norm(config.input_norm, obs_dim)
+        self.net = nn.Sequential(nn.Linear(obs_dim + act_dim, h1), nn.ReLU(), nn.Linear(h1, h2), nn.ReLU(),
+                                 nn.Linear(h2, 1))
+
+    def forward(self, obs: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
+        return self.net(torch.cat([self.norm(obs), action], dim=1))
+
+
+@torch.no_grad()
+def polyak_update(source: nn.Module, target: nn.Module, tau: float) -> None:
+    """theta' <- tau theta + (1 - tau) theta'; batch-norm statistics are copied (as SB3 does)."""
+    for p, p_target in zip(source.parameters(), target.parameters(), strict=True):
+        p_target.mul_(1.0 - tau).add_(p, alpha=tau)
+    for b, b_target in zip(source.buffers(), target.buffers(), strict=True):
+        b_target.copy_(b)
+
+
+class DDPG:
+    """The agent: networks, target networks, optimisers and the noise generator."""
+
+    def __init__(self, obs_dim: int, act_dim: int, config: DDPGConfig | None = None, seed: int = 0) -> None:
+        self.config = cfg = config or DDPGConfig()
+        self.obs_dim, self.act_dim = obs_dim, act_dim
+        torch.manual_seed(seed)
+        self.rng = np.random.default_rng(seed)  # exploration noise and minibatch sampling
+        self.actor = Actor(obs_dim, act_dim, cfg)
+        self.critics = nn.ModuleList([Critic(obs_dim, act_dim, cfg) for _ in range(2 if cfg.td3 else 1)])
+        self.actor_target, self.critics_target = copy.deepcopy(self.actor), copy.deepcopy(self.critics)
+        for net in (self.actor_target, self.critics_target):
+            net.eval()  # targets only ever evaluate: their statistics come from the online nets
+        # foreach: one fused kernel per step over all parameters instead of a Python loop over them
+        self.actor_opt = torch.optim.Adam(self.actor.parameters(), lr=cfg.actor_lr, betas=cfg.betas, foreach=True)
+        self.critic_opt = torch.optim.Adam(self.critics.parameters(), lr=cfg.critic_lr, betas=cfg.betas, foreach=True)
+        self.updates = 0
+        self._obs_t = torch.zeros(1, obs_dim)  # reused by act()
+
+    # ----------------------------------------------------------------- acting
+    @torch.no_grad()
+    def act(self, obs: np.ndarray, explore: bool) -> np.ndarray:
+        """mu(s) for one feature vector, plus Gaussian noise when exploring; in [-1, 1].
+
+        This is the actor's own action; the env gets ``action_scale`` times it.
+        """
+        self.actor.eval()  # acting must not move batch-norm statistics
+        self._obs_t[0] = torch.from_numpy(obs)
+        action = self.actor(self._obs_t)[0].numpy()
+        if explore:
+            action = action + self.rng.normal(0.0, self.config.exploration_sigma, size=self.act_dim)
+        return np.clip(action, -1.0, 1.0).astype(np.float32)
+
+    def observe(self, obs: np.ndarray) -> None:
+        """Feed new observations to a running normaliser (no-op for batch norm)."""
+        if self.config.input_norm == "running":
+            batch = torch.from_numpy(np.asarray(obs, dtype=np.float32))
+            for net in (self.actor, *self.critics):
+                net.norm.update(batch)
+
+    # ----------------------------------------------------------------- learning
+    def update(self, batch: Batch) -> dict[str, float]:
+        """One gradient step of the critic(s), and of the actor every ``policy_delay`` steps (TD3)."""
+        cfg = self.config
+        with torch.no_grad():
+            next_action = self.actor_target(batch.next_obs)
+            if cfg.td3:
+                noise = (torch.randn_like(next_action) * cfg.target_noise).clamp(-cfg.target_noise_clip,
+                                                                                cfg.target_noise_clip)
+                next_action = (next_action + noise).clamp(-1.0, 1.0)
+            next_q = torch.min(torch.stack([q(batch.next_obs, next_action) for q in self.critics_target]), dim=0)[0]
+            y = batch.reward + batch.discount * next_q
+        self.critics.train()
+        critic_loss = sum(nn.functional.mse_loss(q(batch.obs, batch.action), y) for q in self.critics)
+        self.critic_opt.zero_grad(set_to_none=True)
+        critic_loss.backward()
+        self.critic_opt.step()
+        self.updates += 1
+        losses = {"critic_loss": float(critic_loss.detach())}
+        if not cfg.td3 or self.updates % cfg.policy_delay == 0:
+            self.actor.train()
+            self.critics.eval()  # the actor's loss reads Q without moving the critic's statistics
+            self.critics.requires_grad_(False)  # dQ/da only: no critic weight gradients to compute
+            actor_loss = -self.critics[0](batch.obs, self.actor(batch.obs)).mean()
+            self.actor_opt.zero_grad(set_to_none=True)
+            actor_loss.backward()
+            self.critics.requires_grad_(True)
+            self.actor_opt.step()
+            polyak_update(self.actor, self.actor_target, cfg.tau)
+            polyak_update(self.critics, self.critics_target, cfg.tau)
+            losses["actor_loss"] = float(actor_loss.detach())
+        return losses
+
+    # ----------------------------------------------------------------- checkpoint
+    def state_dict(self) -> dict[str, Any]:
+        return {
+            "config": asdict(self.config), "obs_dim": self.obs_dim, "act_dim": self.act_dim,
+            "actor": self.actor.state_dict(), "critics": self.critics.state_dict(),
+            "actor_target": self.actor_target.state_dict(), "critics_target": self.critics_target.state_dict(),
+            "actor_opt": self.actor_opt.state_dict(), "critic_opt": self.critic_opt.state_dict(),
+            "rng": self.rng.bit_generator.state, "torch_rng": torch.get_rng_state(), "updates": self.updates,
+        }
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        for name in ("actor", "critics", "actor_target", "critics_target", "actor_opt", "critic_opt"):
+            getattr(self, name).load_state_dict(state[name])
+        self.rng.bit_generator.state = state["rng"]
+        torch.set_rng_state(state["torch_rng"])
+        self.updates = int(state["updates"])
+
+    @staticmethod
+    def config_from_state(state: dict[str, Any]) -> DDPGConfig:
+        return DDPGConfig(**{k: tuple(v) if isinstance(v, list) else v for k, v in state["config"].items()})
+
+
+def load_checkpoint(path: str | Path) -> dict[str, Any]:
+    """A checkpoint written by glider-train, or CheckpointError naming the file and the problem."""
+    path = Path(path)
+    if not path.is_file():
+        raise CheckpointError(f"checkpoint {path} does not exist")
+    try:
+        state = torch.load(path, map_location="cpu", weights_only=True)
+    except Exception as error:  # torch raises several types for a damaged zip or pickle
+        reason = (str(error).strip().splitlines() or [type(error).__name__])[0]
+        raise CheckpointError(f"checkpoint {path} is corrupt or not a glider-train checkpoint: {reason}") from None
+    if not isinstance(state, dict) or "agent" not in state:
+        raise CheckpointError(f"checkpoint {path} is not a glider-train checkpoint (no 'agent' entry)")
+    return state
+
+
+class DDPGPolicy:
+    """A trained actor as a :class:`~glider_rl.policy.Policy` over GliderEnv's 12-state observation."""
+
+    def __init__(self, actor: Actor, course_deg: float = 0.0, action_scale: float = 1.0) -> None:
+        self.actor = actor.eval()
+        self.course_rad = math.radians(course_deg)
+        self.action_scale = action_scale
+        self._obs_t = torch.zeros(1, len(FEATURE_NAMES))
+
+    @classmethod
+    def load(cls, path: str | Path, course_deg: float = 0.0) -> DDPGPolicy:
+        """The actor of ``path`` (``best.pt`` / ``last.pt`` / a shipped policy)."""
+        agent = load_checkpoint(path)["agent"]
+        try:
+            actor = Actor(int(agent["obs_dim"]), int(agent["act_dim"]), DDPG.config_from_state(agent))
+            actor.load_state_dict(agent["actor"])
+        except (KeyError, RuntimeError, TypeError, ValueError) as error:
+            reason = (str(error).strip().splitlines() or [type(error).__name__])[0]
+            raise CheckpointError(f"checkpoint {path} does not match this DDPG: {reason}") from None
+        if actor.net[0].in_features != len(FEATURE_NAMES):
+            raise CheckpointError(f"checkpoint {path} expects {actor.net[0].in_features} inputs, "
+                                  f"not the {len(FEATURE_NAMES)} features {FEATURE_NAMES}")
+        return cls(actor, course_deg, DDPG.config_from_state(agent).action_scale)
+
+    def reset(self) -> None:
+        """Stateless: nothing to clear."""
+
+    @torch.no_grad()
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        self._obs_t[0] = torch.from_numpy(features(obs, self.course_rad))
+        return self.actor(self._obs_t)[0].numpy() * np.float32(self.action_scale)

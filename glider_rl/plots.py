@@ -1,0 +1,148 @@
+"""The paper's figures from comparison trajectories: Figs. 2-7 overlays, 9/10 ground tracks, impacts.
+
+Each function takes ``{controller: trajectory DataFrame}`` (the CSV columns of
+``rollout.TRAJECTORY_COLUMNS``) and writes one PNG atomically.
+"""
+
+from __future__ import annotations
+
+import io
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+
+from glider_rl.records import atomic_write
+
+Trajectories = Mapping[str, pd.DataFrame]
+# figure file -> (title, [(column, axis label)])
+TIME_FIGURES: dict[str, tuple[str, list[tuple[str, str]]]] = {
+    "fig2_rates.png": ("Body rates (cf. Fig. 2)", [("P_dps", "P [deg/s]"), ("Q_dps", "Q [deg/s]"),
+                                                   ("R_dps", "R [deg/s]")]),
+    "fig3_euler.png": ("Euler angles (cf. Fig. 3)", [("phi_deg", "phi [deg]"), ("theta_deg", "theta [deg]"),
+                                                     ("psi_deg", "psi [deg]")]),
+    "fig5_alpha_beta.png": ("Angle of attack and sideslip (cf. Fig. 5)", [("alpha_deg", "alpha [deg]"),
+                                                                          ("beta_deg", "beta [deg]")]),
+    "fig6_velocity.png": ("Body velocities (cf. Fig. 6)", [("U_fps", "U [ft/s]"), ("V_fps", "V [ft/s]"),
+                                                           ("W_fps", "W [ft/s]")]),
+    "fig7_altitude.png": ("Altitude (cf. Fig. 7)", [("h_ft", "h [ft]")]),
+}
+
+
+def _save(fig: plt.Figure, path: Path) -> None:
+    buffer = io.BytesIO()
+    fig.tight_layout()
+    fig.savefig(buffer, format="png", dpi=90)
+    plt.close(fig)
+    atomic_write(path, lambda f: f.write(buffer.getvalue()))
+
+
+def time_histories(trajectories: Trajectories, out: Path, label: str) -> list[Path]:
+    """Figs. 2, 3, 5, 6, 7: each quantity against time, the controllers overlaid."""
+    written = []
+    for name, (title, panels) in TIME_FIGURES.items():
+        fig, axes = plt.subplots(len(panels), 1, figsize=(7, 2.2 * len(panels) + 0.6), sharex=True, squeeze=False)
+        for ax, (column, ylabel) in zip(axes[:, 0], panels, strict=True):
+            for controller, t in trajectories.items():
+                ax.plot(t.t_s, t[column], lw=1.0, label=controller)
+            ax.set_ylabel(ylabel)
+            ax.grid(alpha=0.3)
+        axes[0, 0].set_title(f"{title}: {label}")
+        axes[0, 0].legend(fontsize=8)
+        axes[-1, 0].set_xlabel("time [s]")
+        _save(fig, out / name)
+        written.append(out / name)
+    return written
+
+
+def glide_path(trajectories: Trajectories, out: Path, label: str) -> Path:
+    """Fig. 4: the glide path in 3-D beside its ground track."""
+    fig = plt.figure(figsize=(11, 4.5))
+    ax3 = fig.add_subplot(1, 2, 1, projection="3d")
+    ax2 = fig.add_subplot(1, 2, 2)
+    for controller, t in trajectories.items():
+        ax3.plot(t.crossrange_m / 1000, t.downrange_m / 1000, t.h_ft * 0.3048 / 1000, label=controller)
+        ax2.plot(t.crossrange_m / 1000, t.downrange_m / 1000, label=controller)
+    ax3.set_xlabel("cross-range [km]")
+    ax3.set_ylabel("downrange [km]")
+    ax3.set_zlabel("altitude [km]")
+    ax3.set_title(f"Glide path (cf. Fig. 4): {label}")
+    ax2.set_xlabel("cross-range [km]")
+    ax2.set_ylabel("downrange [km]")
+    ax2.set_title("Ground track")
+    ax2.grid(alpha=0.3)
+    ax2.legend(fontsize=8)
+    _save(fig, out / "fig4_glide_path.png")
+    return out / "fig4_glide_path.png"
+
+
+def ground_tracks(trajectories: Trajectories, out: Path, label: str) -> Path:
+    """Figs. 9 and 10: the controllers' ground tracks side by side, on the same axes limits."""
+    fig, axes = plt.subplots(1, len(trajectories), figsize=(4 * len(trajectories), 4.5), sharey=True,
+                             squeeze=False)
+    xmax = max(float(np.abs(t.crossrange_m).max()) for t in trajectories.values()) / 1000 * 1.2 + 0.1
+    for ax, (controller, t) in zip(axes[0], trajectories.items(), strict=True):
+        ax.plot(t.crossrange_m / 1000, t.downrange_m / 1000)
+        ax.axvline(0.0, color="grey", lw=0.8, ls="--")
+        ax.set_xlim(-xmax, xmax)
+        ax.set_title(f"{controller} (cf. Figs. 9-10)")
+        ax.set_xlabel("cross-range [km]")
+        ax.grid(alpha=0.3)
+    axes[0, 0].set_ylabel(f"downrange [km] ({label})")
+    _save(fig, out / "fig9_10_ground_tracks.png")
+    return out / "fig9_10_ground_tracks.png"
+
+
+def impact_scatter(summary: pd.DataFrame, stats: pd.DataFrame, out: Path) -> Path:
+    """Impact points per controller and launch, with the CEP50 circle about their mean."""
+    runs = summary[summary.run >= 0].dropna(subset=["impact_north_km"])
+    launches = sorted(runs.launch.unique())
+    fig, axes = plt.subplots(1, len(launches), figsize=(5.5 * len(launches), 4.8), squeeze=False)
+    for ax, launch in zip(axes[0], launches, strict=True):
+        for controller, group in runs[runs.launch == launch].groupby("controller"):
+            pts = group[["impact_east_km", "impact_north_km"]].to_numpy()
+            (dots,) = ax.plot(pts[:, 0], pts[:, 1], "o", ms=4, label=controller)
+            radius = stats[(stats.controller == controller) & (stats.launch == launch)].cep50_about_mean_km
+            center = pts.mean(axis=0)
+            r = float(np.nanmean(radius)) if len(radius) else 0.0
+            ax.add_patch(plt.Circle(center, r, fill=False, color=dots.get_color(), lw=1.0))
+        ax.set_title(f"Impact points and CEP50, {launch}")
+        ax.set_xlabel("east [km]")
+        ax.set_ylabel("north [km]")
+        ax.axis("equal")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    _save(fig, out / "impacts_cep.png")
+    return out / "impacts_cep.png"
+
+
+def plot_learning_curve(progress_csv: Path, png: Path) -> None:
+    """Episode return against episode (the analogue of the paper's Fig. 8), evaluations marked."""
+    rows = pd.read_csv(progress_csv)
+    fig, (ax_ret, ax_range) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    for kind, style in (("train", dict(lw=0.8, alpha=0.7)), ("eval", dict(marker="o", lw=1.5))):
+        part = rows[rows.kind == kind]
+        ax_ret.plot(part.episode, part["return"], label=kind, **style)
+        ax_range.plot(part.episode, part.range_km, label=kind, **style)
+    ax_ret.set_ylabel("episode return")
+    ax_range.set_ylabel("range [km]")
+    ax_range.set_xlabel("episode")
+    ax_ret.legend()
+    ax_ret.set_title("Learning curve (cf. Fig. 8)")
+    _save(fig, png)
+
+
+def all_figures(trajectories: Trajectories, summary: pd.DataFrame, stats: pd.DataFrame, out: Path,
+                label: str, learning_curve_from: Sequence[Path] = ()) -> list[Path]:
+    """Every figure of the comparison; Fig. 8 when a training run's progress.csv is given."""
+    written = [*time_histories(trajectories, out, label), glide_path(trajectories, out, label),
+               ground_tracks(trajectories, out, label), impact_scatter(summary, stats, out)]
+    for progress in learning_curve_from:
+        plot_learning_curve(progress, out / "fig8_learning_curve.png")
+        written.append(out / "fig8_learning_curve.png")
+    return written

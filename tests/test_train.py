@@ -1,0 +1,82 @@
+"""The training loop: files, resume, determinism, calibration and Ctrl-C."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from glider_rl.ddpg import DDPGConfig, DDPGPolicy, load_checkpoint
+from glider_rl.train import TrainConfig, Trainer
+
+TINY = TrainConfig(launch="LC2", reward="range", episodes=2, exploration_steps=40, chunk_size=16,
+                   eval_interval=1, checkpoint_interval=1, agent=DDPGConfig(buffer_size=5000))
+
+
+def train(out: Path, config: TrainConfig = TINY) -> Trainer:
+    trainer = Trainer(config, out)
+    trainer.run(progress=False)
+    return trainer
+
+
+def test_run_writes_every_file_and_resumes(tmp_path: Path) -> None:
+    trainer = train(tmp_path)
+    for name in ("last.pt", "best.pt", "progress.csv", "learning_curve.png"):
+        assert (tmp_path / name).stat().st_size > 0, name
+    progress = pd.read_csv(tmp_path / "progress.csv")
+    assert list(progress.columns) == ["kind", "episode", "env_steps", "return", "range_km", "crosstrack_km",
+                                      "flight_time_s", "termination", "wall_s"]
+    assert (progress.kind == "train").sum() == 2 and (progress.kind == "eval").sum() >= 2
+    assert isinstance(DDPGPolicy.load(tmp_path / "best.pt"), DDPGPolicy)
+    resumed = Trainer(replace(TINY, episodes=4), tmp_path)
+    resumed.resume()
+    assert (resumed.episode, resumed.env_steps, resumed.agent.updates) == (2, trainer.env_steps, trainer.agent.updates)
+    resumed.run(progress=False)
+    progress = pd.read_csv(tmp_path / "progress.csv")
+    assert progress[progress.kind == "train"].episode.tolist() == [1, 2, 3, 4]
+    assert load_checkpoint(tmp_path / "last.pt")["episode"] == 4
+
+
+def test_same_seed_same_first_episodes(tmp_path: Path) -> None:
+    config = replace(TINY, episodes=4, exploration_steps=20)
+    runs = [pd.read_csv(train(tmp_path / name, config).out / "progress.csv").drop(columns="wall_s") for name in "ab"]
+    pd.testing.assert_frame_equal(runs[0], runs[1])
+    other = pd.read_csv(train(tmp_path / "c", replace(config, seed=1)).out / "progress.csv")
+    assert not other["return"].equals(runs[0]["return"])
+
+
+def test_paper_reward_is_calibrated_from_exploration(tmp_path: Path) -> None:
+    trainer = train(tmp_path, replace(TINY, reward="paper", calibration_share=0.02))
+    weights = trainer.reward_weights
+    assert weights is not None and len(weights) == 10 and weights != [1.0] * 10
+    assert trainer.env.reward_fn.config.weights == tuple(weights)
+
+
+@pytest.mark.parametrize("bad", [dict(episodes=-1), dict(episodes=None), dict(chunk_size=0)])
+def test_bad_budgets_raise(tmp_path: Path, bad: dict) -> None:
+    with pytest.raises(ValueError):
+        Trainer(replace(TINY, **bad), tmp_path)
+
+
+def test_sigint_saves_a_loadable_checkpoint(tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    cmd = [str(Path(sys.executable).with_name("glider-train")), "--launch", "LC2", "--reward", "range",
+           "--steps", "1000000", "--out", str(out), "--quiet"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 60
+    while not (out / "config.json").exists() and time.time() < deadline:
+        time.sleep(0.2)
+    time.sleep(1.0)
+    os.kill(proc.pid, signal.SIGINT)
+    stdout, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == 0, stderr
+    assert "interrupted" in stdout and str(out / "last.pt") in stdout
+    state = load_checkpoint(out / "last.pt")
+    assert state["env_steps"] > 0
