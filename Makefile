@@ -15,11 +15,10 @@ $(STAMP): pyproject.toml
 
 demo: $(STAMP)
 	mkdir -p results/demo
-	$(BIN)/glider-trim --launch LC1
-	$(BIN)/glider-trim --launch LC2
-	$(BIN)/glider-trim --launch LC2 --json > results/demo/trim_lc2.json
-	$(BIN)/jsbsim --root . scripts/vtail_glider_lc2.xml --outputpath results/demo > results/demo/jsbsim_lc2.log
+	$(BIN)/jsbsim --root . scripts/vtail_glider_lc2.xml --outputpath results/demo > /dev/null
 	$(BIN)/python -m glider_rl.script_summary results/demo/vtail_glider_lc2.csv
+	$(BIN)/glider-compare --policy results/policies/ddpg_lc1.pt --controllers ddpg lqr lqr-decoupled \
+		--launch LC1 LC2 --condition calm turbulence --runs 3 --seed 0 --out results/demo --quiet
 
 test: $(STAMP)
 	$(BIN)/python -m pytest

@@ -55,6 +55,7 @@ class DDPGConfig:
     policy_delay: int = 2  # TD3 only
     n_step: int = 1  # option: n-step returns
     action_scale: float = 1.0  # option: env action = action_scale * actor output (1: the full fin travel)
+    bc_weight: float = 0.0  # option: TD3+BC's behaviour-cloning term in the actor loss (Fujimoto & Gu 2021)
 
 
 def features(obs: np.ndarray, course_rad: float) -> np.ndarray:
@@ -179,8 +180,21 @@ class DDPG:
                 net.norm.update(batch)
 
     # ----------------------------------------------------------------- learning
-    def update(self, batch: Batch) -> dict[str, float]:
-        """One gradient step of the critic(s), and of the actor every ``policy_delay`` steps (TD3)."""
+    def pretrain_actor(self, batch: Batch) -> float:
+        """One behaviour-cloning step: the actor regresses the buffer's actions (demonstrations)."""
+        self.actor.train()
+        loss = nn.functional.mse_loss(self.actor(batch.obs), batch.action)
+        self.actor_opt.zero_grad(set_to_none=True)
+        loss.backward()
+        self.actor_opt.step()
+        polyak_update(self.actor, self.actor_target, 1.0)
+        return float(loss.detach())
+
+    def update(self, batch: Batch, train_actor: bool = True) -> dict[str, float]:
+        """One gradient step of the critic(s), and of the actor every ``policy_delay`` steps (TD3).
+
+        ``train_actor=False`` evaluates the current actor only (critic warm-up after pretraining).
+        """
         cfg = self.config
         with torch.no_grad():
             next_action = self.actor_target(batch.next_obs)
@@ -197,11 +211,17 @@ class DDPG:
         self.critic_opt.step()
         self.updates += 1
         losses = {"critic_loss": float(critic_loss.detach())}
-        if not cfg.td3 or self.updates % cfg.policy_delay == 0:
+        if train_actor and (not cfg.td3 or self.updates % cfg.policy_delay == 0):
             self.actor.train()
             self.critics.eval()  # the actor's loss reads Q without moving the critic's statistics
             self.critics.requires_grad_(False)  # dQ/da only: no critic weight gradients to compute
-            actor_loss = -self.critics[0](batch.obs, self.actor(batch.obs)).mean()
+            action = self.actor(batch.obs)
+            q = self.critics[0](batch.obs, action)
+            if cfg.bc_weight > 0.0:  # TD3+BC: Q normalised by its scale, plus the cloning term
+                actor_loss = -q.mean() / q.abs().mean().detach() + cfg.bc_weight * nn.functional.mse_loss(
+                    action, batch.action)
+            else:
+                actor_loss = -q.mean()
             self.actor_opt.zero_grad(set_to_none=True)
             actor_loss.backward()
             self.critics.requires_grad_(True)

@@ -31,7 +31,7 @@ from glider_rl import properties as prop
 from glider_rl.launch import LaunchCondition, get_launch
 from glider_rl.linearise import LinearModel, linearise
 from glider_rl.sim import GliderSim, launch_ic
-from glider_rl.trim import TrimResult
+from glider_rl.trim import TrimResult, trim_glide
 
 FULL_STATES = ("U", "V", "W", "phi", "theta", "psi", "P", "Q", "R", "y")
 DECOUPLED_STATES = ("U", "V", "W", "phi", "theta", "P", "Q", "R")
@@ -78,6 +78,7 @@ class LQRConfig:
     scheduled: bool = True  # False: one design at the launch, held to the ground
     schedule_points: int = 6
     lowest_design_altitude_ft: float = 2000.0  # JSBSim cannot trim on the ground; held below
+    alpha_deg: float | None = None  # None: the launch's trim; else the launch Mach is moved to trim at it
 
     @property
     def states(self) -> tuple[str, ...]:
@@ -149,12 +150,26 @@ def design(launch: str | LaunchCondition, config: LQRConfig | None = None,
            sim: GliderSim | None = None) -> list[DesignPoint]:
     """The design points of the schedule, highest first, at the launch's dynamic pressure."""
     lc, cfg, sim = get_launch(launch), config or LQRConfig(), sim or GliderSim()
+    if cfg.alpha_deg is not None:
+        lc = replace(lc, mach=mach_for_alpha(sim, lc, cfg.alpha_deg))
     p0 = static_pressure_psf(sim, lc, lc.altitude_ft)
     points = []
     for h in schedule_altitudes(lc, cfg):
         mach = lc.mach * math.sqrt(p0 / static_pressure_psf(sim, lc, h))  # qbar = 0.7 p M^2 held
         points.append(design_point(sim, replace(lc, altitude_ft=h, mach=mach), cfg))
     return points
+
+
+def mach_for_alpha(sim: GliderSim, launch: LaunchCondition, alpha_deg: float) -> float:
+    """The Mach at which the launch altitude trims at ``alpha_deg`` (bisection; trim alpha falls with Mach)."""
+    low, high = 0.3, 0.94
+    for _ in range(30):
+        mid = 0.5 * (low + high)
+        if trim_glide(sim, launch, mach=mid).alpha_deg > alpha_deg:
+            low = mid
+        else:
+            high = mid
+    return 0.5 * (low + high)
 
 
 class LQRController:
@@ -207,7 +222,10 @@ class LQRController:
 
 def make_lqr(name: str, launch: str | LaunchCondition, config: LQRConfig | None = None,
              sim: GliderSim | None = None, course_deg: float | None = None) -> LQRController:
-    """``lqr`` (course hold) or ``lqr-decoupled`` (the paper's), designed for ``launch``."""
+    """``lqr`` (course hold) or ``lqr-decoupled`` (the paper's), designed for ``launch``.
+
+    ``config.alpha_deg`` designs it to hold another angle of attack than the launch's trim.
+    """
     if name not in VARIANTS:
         raise UnknownControllerError(f"unknown controller {name!r}; valid: {', '.join(VARIANTS)}")
     lc = get_launch(launch)

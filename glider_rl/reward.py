@@ -36,7 +36,6 @@ from typing import NamedTuple, Protocol
 import numpy as np
 
 RAD_TO_DEG = 180.0 / math.pi
-G_FT_S2 = 32.174
 FT_TO_M = 0.3048
 PAPER_PENALTY_TERMS = ("w1_P", "w2_Q", "w3_R", "w4_dP", "w5_dQ", "w6_dR", "w7_deltaP", "w8_deltaQ",
                        "w9_deltaR", "w10_ydis")
@@ -59,11 +58,8 @@ class Flight(NamedTuple):
     vt_fps: float
     alpha_rad: float
     beta_rad: float
-
-    @property
-    def energy_height_ft(self) -> float:
-        """Specific energy h + V^2 / 2g: what the glider can still turn into distance."""
-        return self.h_ft + self.vt_fps * self.vt_fps / (2.0 * G_FT_S2)
+    mach: float
+    lift_over_drag: float  # aerodynamic L/D in wind axes
 
 
 class Reward(Protocol):
@@ -132,31 +128,33 @@ def calibrate_paper_weights(raw_terms: np.ndarray, r_values: np.ndarray, shares:
 class RangeRewardConfig:
     """Weights of the range reward; the paper has no counterpart (our design)."""
 
-    glide_ratio_reference: float = 6.0  # below any usable glide (trimmed L/D 8.5-12, glider-trim)
-    distance_scale_ft: float = 100.0  # makes one 10 Hz step of progress O(0.1)
-    crossrange_weight: float = 0.02  # per km of |cross-range|, per step: 1 km held all glide ~ 4 km of range
-    course_error_weight: float = 0.2  # per rad of |course error|, per step
+    glide_ratio_scale: float = 10.0  # L/D of 10 (the trimmed glides: 8.5-12, glider-trim) pays 1 per step
+    crossrange_weight: float = 0.05  # per km of |cross-range|, per step
+    course_error_weight: float = 0.5  # per rad of |course error|, per step
     rate_weight: float = 0.1  # per (rad/s)^2 of P^2 + R^2, per step
     sideslip_weight: float = 0.5  # per rad of |beta|, per step
-    envelope_penalty: float = 20.0  # leaving the envelope (not reaching the ground)
+    margin_weight: float = 1.0  # per step, at the envelope edge; grows linearly over the margins below
+    mach_margin: tuple[float, float] = (0.25, 0.90)  # inside env.Envelope's Mach 0.2..0.95
+    alpha_margin_deg: tuple[float, float] = (-6.0, 15.0)  # inside env.Envelope's alpha -10..20 deg
+    envelope_penalty: float = 50.0  # leaving the envelope (not reaching the ground)
 
 
 @dataclass(frozen=True)
 class RangeReward:
-    """Distance made good along the course per unit of energy spent, minus course penalties.
+    """Aerodynamic efficiency along the course, minus course, rate and envelope penalties.
 
-        progress = [dx + k (E_now - E_prev)] / scale     (E = h + V^2/2g, k = reference L/D)
+        efficiency = clip(L/D, -20, 20) / glide_ratio_scale
 
-    Summed over a glide to the ground this telescopes to ``(range + k (E_impact -
-    E_launch)) / scale``: the return is the range plus a constant. Yet each step already
-    tells the agent whether it spent its energy at a better glide ratio than ``k``
-    (potential-based shaping), so diving for speed earns nothing; and since every usable
-    glide beats ``k``, a step flown is always worth more than a crash, which forfeits the
-    rest of the glide. The penalties hold the course (cross-range and track error), damp
-    roll and yaw, keep sideslip small, and make leaving the envelope cost a little more.
-    Charging the crash with the energy left unspent (``k E / scale``) makes the return
-    exactly the range, but its thousands-sized penalty stopped TD3 learning (the
-    issue-5 note has the run).
+    A glider's range is its energy times its glide ratio, so the step reward pays the
+    lift-to-drag ratio it is flying at (JSBSim's wind-axis aero forces). Its best is the
+    best-L/D angle of attack at the Mach of the moment, the classical maximum-range rule,
+    and a greedy agent (gamma 0.95 looks 2 s ahead in a 700 s glide) finds it step by step.
+    Two earlier forms paid for trading height for speed, and their agents dived to the Mach
+    limit (the issue-5 note has the runs): progress along the course per unit of total
+    energy ``(dx + k dE) / ds``, and that progress per unit time. The penalties hold the
+    course (cross-range and track error), damp roll and yaw, and keep sideslip small.
+    ``margin`` grows from 0 at the margins to ``margin_weight`` at the envelope's edge, and
+    leaving the envelope costs ``envelope_penalty``.
     """
 
     config: RangeRewardConfig = field(default_factory=RangeRewardConfig)
@@ -164,18 +162,27 @@ class RangeReward:
     def __call__(self, prev: Flight, now: Flight, action: Sequence[float],
                  termination: str | None) -> tuple[float, dict[str, float]]:
         cfg = self.config
-        gained = now.downrange_ft - prev.downrange_ft
-        spent = now.energy_height_ft - prev.energy_height_ft
         terms = {
-            "progress": (gained + cfg.glide_ratio_reference * spent) / cfg.distance_scale_ft,
+            "efficiency": min(max(now.lift_over_drag, -20.0), 20.0) / cfg.glide_ratio_scale,
             "crossrange": cfg.crossrange_weight * abs(now.crossrange_ft) * FT_TO_M / 1000.0,
             "course_error": cfg.course_error_weight * abs(now.course_error_rad),
             "rates": cfg.rate_weight * (now.p * now.p + now.r * now.r),
             "sideslip": cfg.sideslip_weight * abs(now.beta_rad),
+            "margin": cfg.margin_weight * _margin(now, cfg),
             "termination": cfg.envelope_penalty if termination not in (None, "ground") else 0.0,
         }
-        value = terms["progress"] - sum(v for k, v in terms.items() if k != "progress")
+        value = terms["efficiency"] - sum(v for k, v in terms.items() if k != "efficiency")
         return value, terms
+
+
+def _margin(now: Flight, cfg: RangeRewardConfig) -> float:
+    """0 inside the margins, 1 at the envelope edge (env.Envelope defaults), linear between."""
+    mach_low, mach_high = cfg.mach_margin
+    alpha_low, alpha_high = cfg.alpha_margin_deg
+    alpha = now.alpha_rad * RAD_TO_DEG
+    over = max((now.mach - mach_high) / (0.95 - mach_high), (mach_low - now.mach) / (mach_low - 0.2),
+               (alpha - alpha_high) / (20.0 - alpha_high), (alpha_low - alpha) / (alpha_low + 10.0), 0.0)
+    return min(over, 1.0)
 
 
 REWARDS: dict[str, Callable[[], Reward]] = {"paper": PaperReward, "range": RangeReward}

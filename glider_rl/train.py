@@ -35,6 +35,7 @@ from glider_rl.rollout import fly
 
 PROGRESS_COLUMNS = ("kind", "episode", "env_steps", "return", "range_km", "crosstrack_km", "flight_time_s",
                     "termination", "wall_s")
+EXPLORATIONS = ("random", "lqr")
 EVAL_SEED = 1_000_000  # evaluation episodes use seeds EVAL_SEED + i, never drawn in training
 
 
@@ -49,11 +50,16 @@ class TrainConfig:
     steps: int | None = None
     seed: int = 0
     exploration_steps: int = 10_000  # Sec. 3: random actions before learning; paper gives no count
+    exploration: str = "random"  # Sec. 3: "random"; option "lqr": the LQR's glides (plus demo_noise) as demonstrations
+    demo_noise: float = 0.02  # Gaussian noise on the LQR's fin commands (env units) during "lqr" exploration
+    demo_alpha_deg: tuple[float, ...] = ()  # "lqr" exploration: one LQR per alpha, in turn (empty: launch trim)
+    pretrain_steps: int = 0  # option: behaviour-cloning steps of the actor, then as many critic-only steps
     chunk_size: int = 1_000  # Sec. 2.3: "data ... fed to the neural nets in chunks"; size not given
     updates_per_step: float = 1.0
     calibration_share: float = 0.01  # each eq. (7) term's share of the mean reward after calibration
     eval_interval: int = 10  # episodes between evaluations (Sec. 2.3: "the best model was saved")
     eval_episodes: int = 1
+    best_metric: str = "return"  # what makes best.pt: evaluation "return" or "range_km"
     checkpoint_interval: int = 10  # episodes between last.pt writes
     max_flight_time_s: float = 1500.0
     dispersion: bool = False  # launch dispersions (env.Dispersion) in training episodes
@@ -66,6 +72,10 @@ class TrainConfig:
         budget = self.episodes if self.episodes is not None else self.steps
         if budget <= 0:
             raise ValueError(f"the budget must be positive, got {budget}")
+        if self.best_metric not in ("return", "range_km"):
+            raise ValueError(f"unknown best_metric {self.best_metric!r}; valid: return, range_km")
+        if self.exploration not in EXPLORATIONS:
+            raise ValueError(f"unknown exploration {self.exploration!r}; valid: {', '.join(EXPLORATIONS)}")
         for name in ("exploration_steps", "chunk_size", "eval_interval", "checkpoint_interval", "torch_threads"):
             if getattr(self, name) < (0 if name == "exploration_steps" else 1):
                 raise ValueError(f"{name} must be positive, got {getattr(self, name)}")
@@ -82,7 +92,8 @@ class TrainConfig:
             valid = ", ".join(sorted(agent_known))
             raise ValueError(f"unknown agent keys {sorted(set(agent) - agent_known)}; valid: {valid}")
         agent_cfg = DDPGConfig(**{k: tuple(v) if isinstance(v, list) else v for k, v in agent.items()})
-        return cls(**{**{k: v for k, v in data.items() if k != "agent"}, "agent": agent_cfg})
+        fields = {k: tuple(v) if isinstance(v, list) else v for k, v in data.items() if k != "agent"}
+        return cls(**{**fields, "agent": agent_cfg})
 
 
 def episode_seed(seed: int, episode: int) -> int:
@@ -116,6 +127,7 @@ class Trainer:
         self._update_debt = 0.0
         self._stop = False
         self._action_scale = np.float32(config.agent.action_scale)
+        self._demonstrators: dict[float | None, Any] = {}
 
     def _make_env(self, dispersion: bool | None = None) -> GliderEnv:
         cfg = self.config
@@ -174,7 +186,7 @@ class Trainer:
         total, info = 0.0, {}
         while True:
             if self.env_steps < self.config.exploration_steps:
-                action = self.explore_rng.uniform(-1.0, 1.0, size=2).astype(np.float32)
+                action = self._explore(obs)
             else:
                 action = self.agent.act(x, explore=True)
             obs, reward, terminated, truncated, info = self.env.step(action * self._action_scale)
@@ -191,6 +203,20 @@ class Trainer:
         return {"kind": "train", "episode": self.episode, "env_steps": self.env_steps, "return": total,
                 "range_km": info["downrange_m"] / 1000.0, "crosstrack_km": info["crossrange_m"] / 1000.0,
                 "flight_time_s": info["time_s"], "termination": info["termination"] or "truncated"}
+
+    def _explore(self, obs: np.ndarray) -> np.ndarray:
+        """An exploration-phase action in the actor's units: uniform random, or the LQR's plus noise."""
+        if self.config.exploration == "random":
+            return self.explore_rng.uniform(-1.0, 1.0, size=2).astype(np.float32)
+        from glider_rl.lqr import LQRConfig, make_lqr
+
+        alphas = self.config.demo_alpha_deg or (None,)
+        alpha = alphas[self.episode % len(alphas)]
+        if alpha not in self._demonstrators:
+            self._demonstrators[alpha] = make_lqr("lqr", self.env.launch, LQRConfig(alpha_deg=alpha),
+                                                  course_deg=math.degrees(self.course_rad))
+        fins = self._demonstrators[alpha](obs) + self.explore_rng.normal(0.0, self.config.demo_noise, size=2)
+        return np.clip(fins / self._action_scale, -1.0, 1.0).astype(np.float32)
 
     # ----------------------------------------------------------------- data and learning
     def _store(self, x, action, reward, x_next, terminated, truncated, info) -> None:
@@ -216,7 +242,18 @@ class Trainer:
         else:
             self.reward_weights = []
         for t in pending:
-            self._feed(*t[:6])
+            self._feed(*t[:6], learn=False)
+        self._pretrain()
+
+    def _pretrain(self) -> None:
+        """Clone the exploration data into the actor, then let the critic learn that actor's values."""
+        if self.config.pretrain_steps <= 0 or self.buffer.size == 0:
+            return
+        batch_size, rng = self.config.agent.batch_size, self.agent.rng
+        for _ in range(self.config.pretrain_steps):
+            self.agent.pretrain_actor(self.buffer.sample(batch_size, rng))
+        for _ in range(self.config.pretrain_steps):
+            self.agent.update(self.buffer.sample(batch_size, rng), train_actor=False)
 
     def _set_reward_weights(self, weights: list[float]) -> None:
         self.reward_weights = weights
@@ -224,13 +261,13 @@ class Trainer:
             for env in (self.env, self.eval_env):
                 env.reward_fn = PaperReward(replace(env.reward_fn.config, weights=tuple(weights)))
 
-    def _feed(self, x, action, reward, x_next, terminated, truncated) -> None:
+    def _feed(self, x, action, reward, x_next, terminated, truncated, learn: bool = True) -> None:
         self._chunk.extend(self.nstep.push(x, action, reward, x_next, terminated, truncated))
         if len(self._chunk) >= self.config.chunk_size:
             chunk, self._chunk = self._chunk, []
             self.agent.observe(np.array([t.obs for t in chunk]))
             self.buffer.add_many(chunk)
-            if self.env_steps >= self.config.exploration_steps:
+            if learn and self.env_steps >= self.config.exploration_steps:
                 self._learn(len(chunk))
 
     def _learn(self, transitions: int) -> None:
@@ -253,8 +290,10 @@ class Trainer:
                "flight_time_s": float(np.mean([x.flight_time_s for x in s])),
                "termination": "/".join(sorted({x.termination for x in s})), "wall_s": self.wall_s}
         self.rows.append(row)
-        if row["return"] > self.best_score:
-            self.best_score = row["return"]
+        score = row[self.config.best_metric] if row["termination"] == "ground" or self.config.best_metric == "return" \
+            else -math.inf  # a range only counts when the glide reached the ground
+        if score > self.best_score:
+            self.best_score = score
             self._save_checkpoint(self.out / "best.pt", with_optimisers=False)
 
     def save(self) -> None:

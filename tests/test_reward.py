@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import itertools
 import math
 
 import numpy as np
@@ -10,7 +9,6 @@ import pytest
 
 from glider_rl.reward import (
     FT_TO_M,
-    G_FT_S2,
     PAPER_PENALTY_TERMS,
     Flight,
     PaperReward,
@@ -26,7 +24,7 @@ D = math.radians
 
 def flight(**kw: float) -> Flight:
     base = dict(p=0.0, q=0.0, r=0.0, h_ft=30_000.0, downrange_ft=0.0, crossrange_ft=0.0,
-                course_error_rad=0.0, vt_fps=700.0, alpha_rad=0.05, beta_rad=0.0)
+                course_error_rad=0.0, vt_fps=700.0, alpha_rad=0.05, beta_rad=0.0, mach=0.7, lift_over_drag=10.0)
     return Flight(**{**base, **kw})
 
 
@@ -64,14 +62,11 @@ def test_calibration_rejects_wrong_shape() -> None:
         calibrate_paper_weights(np.zeros((5, 9)), np.ones(5))
 
 
-def test_range_reward_telescopes_to_range_plus_energy() -> None:
+def test_range_efficiency_pays_the_glide_ratio() -> None:
     reward = RangeReward()
-    k, scale = reward.config.glide_ratio_reference, reward.config.distance_scale_ft
-    path = [flight(downrange_ft=1000.0 * i, h_ft=30_000.0 - 90.0 * i, vt_fps=700.0 - i) for i in range(50)]
-    progress = sum(reward(a, b, (0.0, 0.0), None)[1]["progress"] for a, b in itertools.pairwise(path))
-    energy = path[-1].energy_height_ft - path[0].energy_height_ft
-    assert energy == pytest.approx(-90.0 * 49 + (651.0**2 - 700.0**2) / (2 * G_FT_S2))
-    assert progress == pytest.approx((49_000.0 + k * energy) / scale, rel=1e-12)
+    for ld, expected in ((12.0, 1.2), (-3.0, -0.3), (50.0, 2.0)):
+        value, terms = reward(flight(), flight(lift_over_drag=ld), (0.0, 0.0), None)
+        assert terms["efficiency"] == pytest.approx(expected) and value == pytest.approx(expected)
 
 
 def test_range_reward_penalties_by_hand() -> None:
@@ -82,9 +77,16 @@ def test_range_reward_penalties_by_hand() -> None:
     assert terms["crossrange"] == pytest.approx(cfg.crossrange_weight * 3280.84 * FT_TO_M / 1000.0)
     assert terms["rates"] == pytest.approx(cfg.rate_weight * 0.05)
     assert terms["termination"] == cfg.envelope_penalty
-    assert value == pytest.approx(-(terms["crossrange"] + 0.1 * cfg.course_error_weight + terms["rates"]
-                                    + 0.02 * cfg.sideslip_weight + cfg.envelope_penalty))
+    assert value == pytest.approx(1.0 - (terms["crossrange"] + 0.1 * cfg.course_error_weight + terms["rates"]
+                                          + 0.02 * cfg.sideslip_weight + cfg.envelope_penalty))
     assert reward(now, now, (0.0, 0.0), "ground")[1]["termination"] == 0.0
+
+
+def test_range_margin_penalty_grows_toward_the_envelope() -> None:
+    reward = RangeReward()
+    margin = [reward(flight(), flight(mach=m), (0, 0), None)[1]["margin"] for m in (0.85, 0.90, 0.925, 0.95, 0.99)]
+    assert margin == pytest.approx([0.0, 0.0, 0.5, 1.0, 1.0])
+    assert reward(flight(), flight(alpha_rad=math.radians(-8.0)), (0, 0), None)[1]["margin"] == pytest.approx(0.5)
 
 
 def test_rewards_by_name_and_unknown() -> None:

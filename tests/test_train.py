@@ -10,8 +10,10 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
+import torch
 
 from glider_rl.ddpg import DDPGConfig, DDPGPolicy, load_checkpoint
 from glider_rl.train import TrainConfig, Trainer
@@ -80,3 +82,17 @@ def test_sigint_saves_a_loadable_checkpoint(tmp_path: Path) -> None:
     assert "interrupted" in stdout and str(out / "last.pt") in stdout
     state = load_checkpoint(out / "last.pt")
     assert state["env_steps"] > 0
+
+
+def test_lqr_demonstrations_pretrain_the_actor(tmp_path: Path) -> None:
+    config = replace(TINY, episodes=1, exploration="lqr", exploration_steps=300, pretrain_steps=300,
+                     max_flight_time_s=30.0, agent=DDPGConfig(buffer_size=5000, action_scale=0.4))
+    trainer = train(tmp_path, config)
+    batch = trainer.buffer.sample(256, np.random.default_rng(0))
+    trainer.agent.actor.eval()
+    with torch.no_grad():
+        error = torch.mean((trainer.agent.actor(batch.obs) - batch.action) ** 2).item()
+    assert error < 0.2 * torch.var(batch.action).item() + 1e-3  # it learned the demonstrator's fins
+    assert trainer.agent.updates == 300  # the critic warm-up, and no RL step before the first chunk
+    with pytest.raises(ValueError, match="unknown exploration 'expert'"):
+        Trainer(replace(TINY, exploration="expert"), tmp_path / "x")

@@ -1,0 +1,64 @@
+"""Training throughput: our DDPG against Stable-Baselines3's DDPG, same hyperparameters, same env.
+
+Run by hand: ``.venv/bin/python benchmarks/bench_train.py``; writes results/benchmarks/bench_train.json.
+Both learn with one update of batch 64 per env step (the paper's 400-300 nets, Adam 1e-3,
+gamma 0.95, tau 0.005, Gaussian noise 0.25) on LC2 with the range reward; each is timed over
+the same number of steps after the same warm-up, so only the learning loop differs.
+"""
+
+from __future__ import annotations
+
+import tempfile
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import torch
+from common import save
+
+from glider_rl.env import GliderEnv
+from glider_rl.train import TrainConfig, Trainer
+
+WARMUP = 1000  # random steps before learning
+TIMED = 3000  # learning steps timed
+THREADS = 1
+
+
+def ours() -> float:
+    config = TrainConfig(launch="LC2", reward="range", steps=WARMUP, exploration_steps=WARMUP, chunk_size=1,
+                         eval_interval=10**9, checkpoint_interval=10**9, torch_threads=THREADS)
+    with tempfile.TemporaryDirectory() as out:
+        trainer = Trainer(config, Path(out))
+        trainer.run(progress=False)
+        trainer.config = replace(config, steps=WARMUP + TIMED)
+        start = time.perf_counter()
+        while trainer.env_steps < WARMUP + TIMED:
+            trainer._train_episode()
+        return (trainer.env_steps - WARMUP) / (time.perf_counter() - start)
+
+
+def sb3() -> float:
+    from stable_baselines3 import DDPG
+    from stable_baselines3.common.noise import NormalActionNoise
+
+    torch.set_num_threads(THREADS)
+    model = DDPG("MlpPolicy", GliderEnv(launch="LC2", reward="range"), learning_rate=1e-3, buffer_size=1_000_000,
+                 learning_starts=WARMUP, batch_size=64, tau=0.005, gamma=0.95, train_freq=1, gradient_steps=1,
+                 action_noise=NormalActionNoise(np.zeros(2), np.full(2, 0.25)),
+                 policy_kwargs={"net_arch": [400, 300]}, seed=0, device="cpu")
+    model.learn(WARMUP)
+    start = time.perf_counter()
+    model.learn(TIMED, reset_num_timesteps=False)
+    return TIMED / (time.perf_counter() - start)
+
+
+def main() -> None:
+    ours_sps, sb3_sps = ours(), sb3()
+    save("bench_train", {"ours_steps_per_s": ours_sps, "sb3_steps_per_s": sb3_sps,
+                         "ratio_ours_over_sb3": ours_sps / sb3_sps, "timed_steps": TIMED, "torch_threads": THREADS,
+                         "updates_per_step": 1, "batch_size": 64})
+
+
+if __name__ == "__main__":
+    main()
