@@ -115,7 +115,7 @@ class GliderEnv(gym.Env):
     | name | reward |
     |------|--------|
     | `paper` | eqs. (7)-(8): ``1e-3 xcurr^2 + (36000 - zcurr) - pen`` (default) |
-    | `range` | the L/D flown, minus course, rate and envelope penalties |
+    | `range` | distance along the course per unit energy, minus course, rate and envelope penalties |
 
     Every term of the step is in ``info["reward_terms"]``.
 
@@ -190,8 +190,6 @@ class GliderEnv(gym.Env):
         self._vt = self.sim.node(prop.VTRUE_FPS)
         self._v_north = self.sim.node(prop.V_NORTH_FPS)
         self._v_east = self.sim.node(prop.V_EAST_FPS)
-        self._lift = self.sim.node(prop.LIFT_LBS)
-        self._drag = self.sim.node(prop.DRAG_LBS)
         self._rcf_pos = self.sim.node(prop.RCF_POS_RAD)
         self._lcf_pos = self.sim.node(prop.LCF_POS_RAD)
         self._course = 0.0
@@ -264,7 +262,6 @@ class GliderEnv(gym.Env):
             (track - self._course + math.pi) % (2.0 * math.pi) - math.pi,  # course_error_rad
             self._vt.get_double_value(), self._alpha.get_double_value(), self._beta.get_double_value(),
             self._mach.get_double_value(),
-            self._lift.get_double_value() / max(self._drag.get_double_value(), 1e-6),
         )
 
     def _observe(self, x: list[float], flight: Flight) -> np.ndarray:

@@ -36,6 +36,7 @@ from typing import NamedTuple, Protocol
 import numpy as np
 
 RAD_TO_DEG = 180.0 / math.pi
+G_FT_S2 = 32.174
 FT_TO_M = 0.3048
 PAPER_PENALTY_TERMS = ("w1_P", "w2_Q", "w3_R", "w4_dP", "w5_dQ", "w6_dR", "w7_deltaP", "w8_deltaQ",
                        "w9_deltaR", "w10_ydis")
@@ -59,7 +60,11 @@ class Flight(NamedTuple):
     alpha_rad: float
     beta_rad: float
     mach: float
-    lift_over_drag: float  # aerodynamic L/D in wind axes
+
+    @property
+    def energy_height_ft(self) -> float:
+        """Specific energy h + V^2 / 2g: what the glider can still turn into distance."""
+        return self.h_ft + self.vt_fps * self.vt_fps / (2.0 * G_FT_S2)
 
 
 class Reward(Protocol):
@@ -128,33 +133,39 @@ def calibrate_paper_weights(raw_terms: np.ndarray, r_values: np.ndarray, shares:
 class RangeRewardConfig:
     """Weights of the range reward; the paper has no counterpart (our design)."""
 
-    glide_ratio_scale: float = 10.0  # L/D of 10 (the trimmed glides: 8.5-12, glider-trim) pays 1 per step
-    crossrange_weight: float = 0.05  # per km of |cross-range|, per step
-    course_error_weight: float = 0.5  # per rad of |course error|, per step
+    glide_ratio_reference: float = 6.0  # below any usable glide (trimmed L/D 8.5-12, glider-trim)
+    crossrange_weight: float = 0.02  # per km of |cross-range|, per step
+    course_error_weight: float = 0.2  # per rad of |course error|, per step
     rate_weight: float = 0.1  # per (rad/s)^2 of P^2 + R^2, per step
     sideslip_weight: float = 0.5  # per rad of |beta|, per step
+    envelope_penalty: float = 50.0  # leaving the envelope (not reaching the ground): about 100 steps of glide
+    acceleration_weight: float = 0.3  # per ft/s of |change of airspeed| in the step
     margin_weight: float = 1.0  # per step, at the envelope edge; grows linearly over the margins below
     mach_margin: tuple[float, float] = (0.25, 0.90)  # inside env.Envelope's Mach 0.2..0.95
     alpha_margin_deg: tuple[float, float] = (-6.0, 15.0)  # inside env.Envelope's alpha -10..20 deg
-    envelope_penalty: float = 50.0  # leaving the envelope (not reaching the ground)
 
 
 @dataclass(frozen=True)
 class RangeReward:
-    """Aerodynamic efficiency along the course, minus course, rate and envelope penalties.
+    """Distance made good along the course per unit of energy spent, minus course penalties.
 
-        efficiency = clip(L/D, -20, 20) / glide_ratio_scale
+        progress = [dx + k (E_now - E_prev)] / ds        (E = h + V^2/2g, k = reference L/D)
 
-    A glider's range is its energy times its glide ratio, so the step reward pays the
-    lift-to-drag ratio it is flying at (JSBSim's wind-axis aero forces). Its best is the
-    best-L/D angle of attack at the Mach of the moment, the classical maximum-range rule,
-    and a greedy agent (gamma 0.95 looks 2 s ahead in a 700 s glide) finds it step by step.
-    Two earlier forms paid for trading height for speed, and their agents dived to the Mach
-    limit (the issue-5 note has the runs): progress along the course per unit of total
-    energy ``(dx + k dE) / ds``, and that progress per unit time. The penalties hold the
-    course (cross-range and track error), damp roll and yaw, and keep sideslip small.
-    ``margin`` grows from 0 at the margins to ``margin_weight`` at the envelope's edge, and
-    leaving the envelope costs ``envelope_penalty``.
+    with ``dx`` the step's progress along the course and ``ds`` the ground distance flown
+    in it. In a straight steady glide that is ``1 - k / (L/D)``: largest at the best glide
+    ratio, whatever the speed, so the agent is paid for range per unit of energy, not for
+    speed. Every usable glide beats ``k``, so a step flown is worth more than a crash,
+    which also costs ``envelope_penalty``. The penalties hold the course (cross-range and
+    track error), damp roll and yaw, and keep sideslip small.
+
+    Trading height for speed at low lift reads as efficient flight for a while, so two more
+    terms keep the agent out of dives. ``acceleration`` charges the change of airspeed
+    (nearly zero in a steady glide). ``margin`` grows from 0 at the margins to
+    ``margin_weight`` at the envelope's edge, so the agent hears about the Mach limit while
+    it can still pull out. The forms that were tried and dropped are in the issue-5 note:
+    a per-time progress (dived to the Mach limit), the unspent energy charged at a crash
+    (a penalty thousands large that stopped learning), and the L/D flown (the fine-tuning
+    collapsed).
     """
 
     config: RangeRewardConfig = field(default_factory=RangeRewardConfig)
@@ -162,16 +173,20 @@ class RangeReward:
     def __call__(self, prev: Flight, now: Flight, action: Sequence[float],
                  termination: str | None) -> tuple[float, dict[str, float]]:
         cfg = self.config
+        gained = now.downrange_ft - prev.downrange_ft
+        flown = math.hypot(gained, now.crossrange_ft - prev.crossrange_ft)
+        spent = now.energy_height_ft - prev.energy_height_ft
         terms = {
-            "efficiency": min(max(now.lift_over_drag, -20.0), 20.0) / cfg.glide_ratio_scale,
+            "progress": (gained + cfg.glide_ratio_reference * spent) / max(flown, 1.0),
             "crossrange": cfg.crossrange_weight * abs(now.crossrange_ft) * FT_TO_M / 1000.0,
             "course_error": cfg.course_error_weight * abs(now.course_error_rad),
             "rates": cfg.rate_weight * (now.p * now.p + now.r * now.r),
             "sideslip": cfg.sideslip_weight * abs(now.beta_rad),
+            "acceleration": cfg.acceleration_weight * abs(now.vt_fps - prev.vt_fps),
             "margin": cfg.margin_weight * _margin(now, cfg),
             "termination": cfg.envelope_penalty if termination not in (None, "ground") else 0.0,
         }
-        value = terms["efficiency"] - sum(v for k, v in terms.items() if k != "efficiency")
+        value = terms["progress"] - sum(v for k, v in terms.items() if k != "progress")
         return value, terms
 
 

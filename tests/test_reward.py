@@ -24,7 +24,7 @@ D = math.radians
 
 def flight(**kw: float) -> Flight:
     base = dict(p=0.0, q=0.0, r=0.0, h_ft=30_000.0, downrange_ft=0.0, crossrange_ft=0.0,
-                course_error_rad=0.0, vt_fps=700.0, alpha_rad=0.05, beta_rad=0.0, mach=0.7, lift_over_drag=10.0)
+                course_error_rad=0.0, vt_fps=700.0, alpha_rad=0.05, beta_rad=0.0, mach=0.7)
     return Flight(**{**base, **kw})
 
 
@@ -62,11 +62,21 @@ def test_calibration_rejects_wrong_shape() -> None:
         calibrate_paper_weights(np.zeros((5, 9)), np.ones(5))
 
 
-def test_range_efficiency_pays_the_glide_ratio() -> None:
+def test_range_progress_is_one_minus_k_over_glide_ratio() -> None:
     reward = RangeReward()
-    for ld, expected in ((12.0, 1.2), (-3.0, -0.3), (50.0, 2.0)):
-        value, terms = reward(flight(), flight(lift_over_drag=ld), (0.0, 0.0), None)
-        assert terms["efficiency"] == pytest.approx(expected) and value == pytest.approx(expected)
+    k = reward.config.glide_ratio_reference
+    prev = flight(downrange_ft=0.0, h_ft=30_000.0, vt_fps=700.0)
+    for glide_ratio in (6.0, 10.0, 12.0):
+        # 800 ft along the course, 600 ft across: 1000 ft flown; energy spent 1000 / (L/D)
+        now = flight(downrange_ft=800.0, crossrange_ft=600.0, h_ft=30_000.0 - 1000.0 / glide_ratio, vt_fps=700.0)
+        progress = reward(prev, now, (0.0, 0.0), None)[1]["progress"]
+        assert progress == pytest.approx((800.0 - k * 1000.0 / glide_ratio) / 1000.0, rel=1e-12)
+    fast = flight(downrange_ft=1000.0, h_ft=30_000.0 - 100.0, vt_fps=700.0)
+    slow = flight(downrange_ft=500.0, h_ft=30_000.0 - 50.0, vt_fps=700.0)
+    fast_progress = reward(prev, fast, (0, 0), None)[1]["progress"]
+    assert fast_progress == pytest.approx(reward(prev, slow, (0, 0), None)[1]["progress"])  # speed alone earns nothing
+    diving = flight(downrange_ft=1000.0, h_ft=30_000.0 - 100.0, vt_fps=702.0)
+    assert reward(prev, diving, (0, 0), None)[1]["acceleration"] == pytest.approx(0.3 * 2.0)
 
 
 def test_range_reward_penalties_by_hand() -> None:
@@ -77,8 +87,8 @@ def test_range_reward_penalties_by_hand() -> None:
     assert terms["crossrange"] == pytest.approx(cfg.crossrange_weight * 3280.84 * FT_TO_M / 1000.0)
     assert terms["rates"] == pytest.approx(cfg.rate_weight * 0.05)
     assert terms["termination"] == cfg.envelope_penalty
-    assert value == pytest.approx(1.0 - (terms["crossrange"] + 0.1 * cfg.course_error_weight + terms["rates"]
-                                          + 0.02 * cfg.sideslip_weight + cfg.envelope_penalty))
+    assert value == pytest.approx(-(terms["crossrange"] + 0.1 * cfg.course_error_weight + terms["rates"]
+                                    + 0.02 * cfg.sideslip_weight + cfg.envelope_penalty))
     assert reward(now, now, (0.0, 0.0), "ground")[1]["termination"] == 0.0
 
 
