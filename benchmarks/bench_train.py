@@ -3,7 +3,10 @@
 Run by hand: ``.venv/bin/python benchmarks/bench_train.py``; writes results/benchmarks/bench_train.json.
 Both learn with one update of batch 64 per env step (the paper's 400-300 nets, Adam 1e-3,
 gamma 0.95, tau 0.005, Gaussian noise 0.25) on LC2 with the range reward; each is timed over
-the same number of steps after the same warm-up, so only the learning loop differs.
+the same number of steps after the same warm-up, so only the learning loop differs. Ours
+feeds the data in chunks (Sec. 2.3; the default 1000 transitions, then 1000 updates), which
+keeps the networks in cache between updates; ``chunk_size=1`` is also timed to show how much
+of the gain that is.
 """
 
 from __future__ import annotations
@@ -25,8 +28,8 @@ TIMED = 3000  # learning steps timed
 THREADS = 1
 
 
-def ours() -> float:
-    config = TrainConfig(launch="LC2", reward="range", steps=WARMUP, exploration_steps=WARMUP, chunk_size=1,
+def ours(chunk_size: int) -> float:
+    config = TrainConfig(launch="LC2", reward="range", steps=WARMUP, exploration_steps=WARMUP, chunk_size=chunk_size,
                          eval_interval=10**9, checkpoint_interval=10**9, torch_threads=THREADS)
     with tempfile.TemporaryDirectory() as out:
         trainer = Trainer(config, Path(out))
@@ -54,10 +57,11 @@ def sb3() -> float:
 
 
 def main() -> None:
-    ours_sps, sb3_sps = ours(), sb3()
-    save("bench_train", {"ours_steps_per_s": ours_sps, "sb3_steps_per_s": sb3_sps,
-                         "ratio_ours_over_sb3": ours_sps / sb3_sps, "timed_steps": TIMED, "torch_threads": THREADS,
-                         "updates_per_step": 1, "batch_size": 64})
+    ours_sps, unchunked_sps, sb3_sps = ours(1000), ours(1), sb3()
+    save("bench_train", {"ours_steps_per_s": ours_sps, "ours_chunk_size_1_steps_per_s": unchunked_sps,
+                         "sb3_steps_per_s": sb3_sps, "ratio_ours_over_sb3": ours_sps / sb3_sps,
+                         "ratio_ours_chunk_size_1_over_sb3": unchunked_sps / sb3_sps, "timed_steps": TIMED,
+                         "torch_threads": THREADS, "updates_per_step": 1, "batch_size": 64})
 
 
 if __name__ == "__main__":

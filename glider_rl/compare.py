@@ -11,6 +11,7 @@ from __future__ import annotations
 import importlib
 import math
 import multiprocessing as mp
+import os
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -168,6 +169,10 @@ def fly_scenario(args: tuple[Scenario, str | None, str | None, bool, dict[str, A
     return {**row, **{c: summary[c] for c in SUMMARY_COLUMNS[5:]}}
 
 
+def _one_thread_per_worker() -> None:
+    os.environ["OMP_NUM_THREADS"] = "1"  # before torch is imported here: the workers are the parallelism
+
+
 def run_all(todo: Sequence[Scenario], policy_spec: str | None, trajectory_dir: Path | None, jobs: int,
             disperse: bool = True, progress: Callable[[Iterable], Iterable] = lambda it: it,
             env_kwargs: dict[str, Any] | None = None) -> pd.DataFrame:
@@ -177,7 +182,8 @@ def run_all(todo: Sequence[Scenario], policy_spec: str | None, trajectory_dir: P
     if jobs == 1:
         rows = [fly_scenario(w) for w in progress(work)]
     else:
-        with mp.get_context("fork").Pool(jobs) as pool:
+        # forkserver: a fork of a process that has run torch can deadlock in its thread pool
+        with mp.get_context("forkserver").Pool(jobs, initializer=_one_thread_per_worker) as pool:
             rows = list(progress(pool.imap_unordered(fly_scenario, work)))
     table = pd.DataFrame(rows, columns=SUMMARY_COLUMNS)
     return table.sort_values(["controller", "launch", "condition", "run"], ignore_index=True)

@@ -131,12 +131,26 @@ class Critic(nn.Module):
 
 
 @torch.no_grad()
-def polyak_update(source: nn.Module, target: nn.Module, tau: float) -> None:
-    """theta' <- tau theta + (1 - tau) theta'; batch-norm statistics are copied (as SB3 does)."""
-    for p, p_target in zip(source.parameters(), target.parameters(), strict=True):
-        p_target.mul_(1.0 - tau).add_(p, alpha=tau)
-    for b, b_target in zip(source.buffers(), target.buffers(), strict=True):
+def polyak_update(source: nn.Module | list[torch.Tensor], target: nn.Module | list[torch.Tensor], tau: float,
+                  source_buffers: list[torch.Tensor] | None = None,
+                  target_buffers: list[torch.Tensor] | None = None) -> None:
+    """theta' <- tau theta + (1 - tau) theta'; batch-norm statistics are copied (as SB3 does).
+
+    Takes modules, or their parameter lists (and buffer lists) gathered once, which saves
+    walking the module tree on every update.
+    """
+    if isinstance(source, nn.Module):
+        source_buffers, target_buffers = list(source.buffers()), list(target.buffers())
+        source, target = list(source.parameters()), list(target.parameters())
+    torch._foreach_lerp_(target, source, tau)  # target + tau (source - target)
+    for b, b_target in zip(source_buffers or [], target_buffers or [], strict=True):
         b_target.copy_(b)
+
+
+def _set_training(norms: list[nn.Module], training: bool) -> None:
+    """Train/eval mode for the layers where it matters (batch norm), without walking the tree."""
+    for m in norms:
+        m.training = training
 
 
 class DDPG:
@@ -152,20 +166,26 @@ class DDPG:
         self.actor_target, self.critics_target = copy.deepcopy(self.actor), copy.deepcopy(self.critics)
         for net in (self.actor_target, self.critics_target):
             net.eval()  # targets only ever evaluate: their statistics come from the online nets
-        # foreach: one fused kernel per step over all parameters instead of a Python loop over them
-        self.actor_opt = torch.optim.Adam(self.actor.parameters(), lr=cfg.actor_lr, betas=cfg.betas, foreach=True)
-        self.critic_opt = torch.optim.Adam(self.critics.parameters(), lr=cfg.critic_lr, betas=cfg.betas, foreach=True)
+        # fused: one kernel per step over all parameters (Adam was 30 % of an update, unfused)
+        self.actor_opt = torch.optim.Adam(self.actor.parameters(), lr=cfg.actor_lr, betas=cfg.betas, fused=True)
+        self.critic_opt = torch.optim.Adam(self.critics.parameters(), lr=cfg.critic_lr, betas=cfg.betas, fused=True)
         self.updates = 0
         self._obs_t = torch.zeros(1, obs_dim)  # reused by act()
+        # gathered once: walking the module tree on every update costs more than the Adam step
+        self._pairs = [(list(a.parameters()), list(b.parameters()), list(a.buffers()), list(b.buffers()))
+                       for a, b in ((self.actor, self.actor_target), (self.critics, self.critics_target))]
+        self._critic_params = list(self.critics.parameters())
+        self._actor_norms = [m for m in self.actor.modules() if isinstance(m, nn.BatchNorm1d)]
+        self._critic_norms = [m for m in self.critics.modules() if isinstance(m, nn.BatchNorm1d)]
 
     # ----------------------------------------------------------------- acting
-    @torch.no_grad()
+    @torch.inference_mode()
     def act(self, obs: np.ndarray, explore: bool) -> np.ndarray:
         """mu(s) for one feature vector, plus Gaussian noise when exploring; in [-1, 1].
 
         This is the actor's own action; the env gets ``action_scale`` times it.
         """
-        self.actor.eval()  # acting must not move batch-norm statistics
+        _set_training(self._actor_norms, False)  # acting must not move batch-norm statistics
         self._obs_t[0] = torch.from_numpy(obs)
         action = self.actor(self._obs_t)[0].numpy()
         if explore:
@@ -204,7 +224,7 @@ class DDPG:
                 next_action = (next_action + noise).clamp(-1.0, 1.0)
             next_q = torch.min(torch.stack([q(batch.next_obs, next_action) for q in self.critics_target]), dim=0)[0]
             y = batch.reward + batch.discount * next_q
-        self.critics.train()
+        _set_training(self._critic_norms, True)
         critic_loss = sum(nn.functional.mse_loss(q(batch.obs, batch.action), y) for q in self.critics)
         self.critic_opt.zero_grad(set_to_none=True)
         critic_loss.backward()
@@ -212,9 +232,10 @@ class DDPG:
         self.updates += 1
         losses = {"critic_loss": float(critic_loss.detach())}
         if train_actor and (not cfg.td3 or self.updates % cfg.policy_delay == 0):
-            self.actor.train()
-            self.critics.eval()  # the actor's loss reads Q without moving the critic's statistics
-            self.critics.requires_grad_(False)  # dQ/da only: no critic weight gradients to compute
+            _set_training(self._actor_norms, True)
+            _set_training(self._critic_norms, False)  # the actor's loss reads Q without moving its statistics
+            for p in self._critic_params:  # dQ/da only: no critic weight gradients to compute
+                p.requires_grad_(False)
             action = self.actor(batch.obs)
             q = self.critics[0](batch.obs, action)
             if cfg.bc_weight > 0.0:  # TD3+BC: Q normalised by its scale, plus the cloning term
@@ -224,10 +245,11 @@ class DDPG:
                 actor_loss = -q.mean()
             self.actor_opt.zero_grad(set_to_none=True)
             actor_loss.backward()
-            self.critics.requires_grad_(True)
+            for p in self._critic_params:
+                p.requires_grad_(True)
             self.actor_opt.step()
-            polyak_update(self.actor, self.actor_target, cfg.tau)
-            polyak_update(self.critics, self.critics_target, cfg.tau)
+            for pair in self._pairs:
+                polyak_update(*pair[:2], cfg.tau, *pair[2:])
             losses["actor_loss"] = float(actor_loss.detach())
         return losses
 

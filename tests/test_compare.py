@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -10,6 +12,7 @@ from glider_rl.cli import compare_main
 from glider_rl.compare import SUMMARY_COLUMNS, cep50, scenario_seed
 from glider_rl.rollout import TRAJECTORY_COLUMNS
 
+SHIPPED = Path(__file__).resolve().parents[1] / "results" / "policies" / "ddpg_lc1.pt"
 SHORT = ["--launch", "LC2", "--condition", "turbulence", "--runs", "2", "--max-flight-time-s", "20", "--quiet"]
 
 
@@ -34,10 +37,12 @@ def test_csv_schemas_and_files(tmp_path, capsys):
 
 
 def test_same_summary_for_one_and_two_jobs(tmp_path):
+    """With the shipped torch policy too: workers forked from a process that ran torch can hang."""
     tables = []
     for jobs in ("1", "2"):
         out = tmp_path / jobs
-        assert compare_main(["--controllers", "lqr", *SHORT, "--out", str(out), "--jobs", jobs]) == 0
+        argv = ["--controllers", "lqr", "ddpg", "--policy", str(SHIPPED), *SHORT, "--out", str(out), "--jobs", jobs]
+        assert compare_main(argv) == 0
         tables.append((out / "summary.csv").read_text())
     assert tables[0] == tables[1]
 
