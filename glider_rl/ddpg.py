@@ -142,7 +142,8 @@ def polyak_update(source: nn.Module | list[torch.Tensor], target: nn.Module | li
     if isinstance(source, nn.Module):
         source_buffers, target_buffers = list(source.buffers()), list(target.buffers())
         source, target = list(source.parameters()), list(target.parameters())
-    torch._foreach_lerp_(target, source, tau)  # target + tau (source - target)
+    torch._foreach_mul_(target, 1.0 - tau)
+    torch._foreach_add_(target, source, alpha=tau)
     for b, b_target in zip(source_buffers or [], target_buffers or [], strict=True):
         b_target.copy_(b)
 
@@ -166,9 +167,11 @@ class DDPG:
         self.actor_target, self.critics_target = copy.deepcopy(self.actor), copy.deepcopy(self.critics)
         for net in (self.actor_target, self.critics_target):
             net.eval()  # targets only ever evaluate: their statistics come from the online nets
-        # fused: one kernel per step over all parameters (Adam was 30 % of an update, unfused)
-        self.actor_opt = torch.optim.Adam(self.actor.parameters(), lr=cfg.actor_lr, betas=cfg.betas, fused=True)
-        self.critic_opt = torch.optim.Adam(self.critics.parameters(), lr=cfg.critic_lr, betas=cfg.betas, fused=True)
+        # foreach: one kernel per step over all parameters. (fused=True is 10 % faster per update
+        # but rounds differently, and the shipped policy was trained with foreach.)
+        self.actor_opt = torch.optim.Adam(self.actor.parameters(), lr=cfg.actor_lr, betas=cfg.betas, foreach=True)
+        self.critic_opt = torch.optim.Adam(self.critics.parameters(), lr=cfg.critic_lr, betas=cfg.betas,
+                                           foreach=True)
         self.updates = 0
         self._obs_t = torch.zeros(1, obs_dim)  # reused by act()
         # gathered once: walking the module tree on every update costs more than the Adam step

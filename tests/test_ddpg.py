@@ -94,3 +94,16 @@ def test_bad_checkpoints_raise_checkpoint_error(tmp_path) -> None:
     torch.save({"weights": torch.zeros(3)}, other)
     with pytest.raises(CheckpointError, match="no 'agent' entry"):
         DDPGPolicy.load(other)
+
+
+def test_shipped_policy_is_small_and_flies_its_first_step() -> None:
+    from pathlib import Path
+
+    from glider_rl.env import GliderEnv
+
+    shipped = Path(__file__).resolve().parents[1] / "results" / "policies" / "ddpg_lc1.pt"
+    assert shipped.stat().st_size < 5 * 2**20
+    policy = DDPGPolicy.load(shipped)
+    obs, _ = GliderEnv(launch="LC1").reset(seed=0)
+    action = policy(obs)
+    assert action.shape == (2,) and np.all(np.abs(action) <= policy.action_scale)
