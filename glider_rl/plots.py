@@ -42,6 +42,15 @@ def _save(fig: plt.Figure, path: Path) -> None:
     atomic_write(path, lambda f: f.write(buffer.getvalue()))
 
 
+def _decorate(ax: plt.Axes, xlabel: str, ylabel: str, title: str, legend: bool = True) -> None:
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    if legend:
+        ax.legend(fontsize=8)
+
+
 def time_histories(trajectories: Trajectories, out: Path, label: str) -> list[Path]:
     """Figs. 2, 3, 5, 6, 7: each quantity against time, the controllers overlaid."""
     written = []
@@ -72,11 +81,7 @@ def glide_path(trajectories: Trajectories, out: Path, label: str) -> Path:
     ax3.set_ylabel("downrange [km]")
     ax3.set_zlabel("altitude [km]")
     ax3.set_title(f"Glide path (cf. Fig. 4): {label}")
-    ax2.set_xlabel("cross-range [km]")
-    ax2.set_ylabel("downrange [km]")
-    ax2.set_title("Ground track")
-    ax2.grid(alpha=0.3)
-    ax2.legend(fontsize=8)
+    _decorate(ax2, "cross-range [km]", "downrange [km]", "Ground track")
     _save(fig, out / "fig4_glide_path.png")
     return out / "fig4_glide_path.png"
 
@@ -90,9 +95,7 @@ def ground_tracks(trajectories: Trajectories, out: Path, label: str) -> Path:
         ax.plot(t.crossrange_m / 1000, t.downrange_m / 1000)
         ax.axvline(0.0, color="grey", lw=0.8, ls="--")
         ax.set_xlim(-xmax, xmax)
-        ax.set_title(f"{controller} (cf. Figs. 9-10)")
-        ax.set_xlabel("cross-range [km]")
-        ax.grid(alpha=0.3)
+        _decorate(ax, "cross-range [km]", "", f"{controller} (cf. Figs. 9-10)", legend=False)
     axes[0, 0].set_ylabel(f"downrange [km] ({label})")
     _save(fig, out / "fig9_10_ground_tracks.png")
     return out / "fig9_10_ground_tracks.png"
@@ -111,12 +114,8 @@ def impact_scatter(summary: pd.DataFrame, stats: pd.DataFrame, out: Path) -> Pat
             center = pts.mean(axis=0)
             r = float(np.nanmean(radius)) if len(radius) else 0.0
             ax.add_patch(plt.Circle(center, r, fill=False, color=dots.get_color(), lw=1.0))
-        ax.set_title(f"Impact points and CEP50, {launch}")
-        ax.set_xlabel("east [km]")
-        ax.set_ylabel("north [km]")
         ax.axis("equal")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
+        _decorate(ax, "east [km]", "north [km]", f"Impact points and CEP50, {launch}")
     _save(fig, out / "impacts_cep.png")
     return out / "impacts_cep.png"
 
