@@ -63,7 +63,7 @@ class TrainConfig:
     checkpoint_interval: int = 10  # episodes between last.pt writes
     max_flight_time_s: float = 1500.0
     dispersion: bool = False  # launch dispersions (env.Dispersion) in training episodes
-    torch_threads: int = 1  # measured fastest for 400-300 nets at batch 64 on 2 cores
+    torch_threads: int = 1  # 2 make an update ~18 % faster on 2 cores but leave none for a second run
     agent: DDPGConfig = field(default_factory=DDPGConfig)
 
     def validate(self) -> None:
