@@ -74,3 +74,10 @@ def test_decoupled_drifts_from_an_initial_heading_error() -> None:
 def test_unknown_controller_lists_variants() -> None:
     with pytest.raises(UnknownControllerError, match="unknown controller 'pid'; valid: lqr, lqr-decoupled"):
         make_lqr("pid", "LC1")
+
+
+def test_design_at_a_chosen_alpha(sim: GliderSim) -> None:
+    points = design("LC1", LQRConfig(alpha_deg=1.0), sim)
+    assert points[0].trim.alpha_deg == pytest.approx(1.0, abs=0.01)
+    assert points[0].trim.mach > 0.85  # a lower alpha trims faster than LC1's 2.5 deg at Mach 0.85
+    assert all(abs(p.trim.alpha_deg - 1.0) < 0.5 for p in points)
