@@ -223,7 +223,7 @@ def statistics(summary: pd.DataFrame) -> pd.DataFrame:
 
 def markdown(stats: pd.DataFrame) -> str:
     """stats.csv as the table summary.md and the README show."""
-    header = ("| controller | launch | condition | runs | success | range km (mean ± std) | |cross-track| km "
+    header = ("| controller | launch | condition | runs | success | range km (mean ± std) | \\|cross-track\\| km "
               "| CEP50 about mean km | CEP50 about nominal km | flight s |")
     lines = [header, "|" + "---|" * 10]
     for r in stats.itertuples():
