@@ -11,7 +11,7 @@ from pathlib import Path
 from glider_rl.assets import AircraftNotFoundError
 from glider_rl.launch import LAUNCH_CONDITIONS, UnknownLaunchConditionError
 from glider_rl.linearise import linearise, modes
-from glider_rl.lqr import VARIANTS, DesignPoint, LQRConfig, design, loop_margins
+from glider_rl.lqr import VARIANTS, DesignPoint, design, loop_margins, variant_config
 from glider_rl.sim import GliderSim, SimulationError
 from glider_rl.trim import TrimError
 
@@ -38,7 +38,7 @@ def trim_main(argv: list[str] | None = None) -> int:
         sim = GliderSim()
         trim, model = linearise(sim, args.launch, **overrides)
         table = modes(model)
-        points = design(args.launch, LQRConfig(course_hold=args.lqr == "lqr"), sim) if args.lqr else []
+        points = design(args.launch, variant_config(args.lqr), sim) if args.lqr else []
     except (UnknownLaunchConditionError, TrimError, SimulationError, AircraftNotFoundError) as error:
         return _fail("glider-trim", error)
     if args.json:
@@ -67,7 +67,7 @@ def _lqr_report(variant: str, points: list[DesignPoint]) -> dict:
     top = points[0]
     return {
         "variant": variant,
-        "states": list(LQRConfig(course_hold=variant == "lqr").states),
+        "states": list(variant_config(variant).states),
         "K": top.K.tolist(),
         "open_loop_eigenvalues": _eigs(top.open_loop_eigenvalues),
         "closed_loop_eigenvalues": _eigs(top.closed_loop_eigenvalues),

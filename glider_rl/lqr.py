@@ -14,7 +14,9 @@ minimises
 with Q and R from Bryson's rule (``Q_ii = 1 / dz_max_i^2``, ``R_jj = 1 / du_max_j^2``). K, the
 trim state z0 and the trim fins u0 are interpolated linearly in altitude between design
 points. ``lqr-decoupled`` is the paper's architecture (Sec. 4): the same design without the
-psi and y states, so nothing steers the glide back to the course.
+psi and y states, so nothing steers the glide back to the course. ``lqr-integral`` adds the
+integral of y, which cancels the cross-range offset that a steady crosswind leaves
+(1.1-1.2 km at impact for ``lqr`` in the 20 kt ``wind`` condition, 5 m with the integral).
 """
 
 from __future__ import annotations
@@ -37,7 +39,7 @@ FULL_STATES = ("U", "V", "W", "phi", "theta", "psi", "P", "Q", "R", "y")
 DECOUPLED_STATES = ("U", "V", "W", "phi", "theta", "P", "Q", "R")
 INPUTS = ("RCF", "LCF")
 _STATE_INDEX = {"U": 0, "V": 1, "W": 2, "phi": 3, "theta": 4, "psi": 5, "P": 6, "Q": 7, "R": 8}
-VARIANTS = ("lqr", "lqr-decoupled")
+VARIANTS = ("lqr", "lqr-decoupled", "lqr-integral")
 
 
 class UnknownControllerError(ValueError):
@@ -58,6 +60,7 @@ class BrysonLimits:
     Q_dps: float = 5.0
     R_dps: float = 5.0
     y_ft: float = 1000.0
+    y_int_ft_s: float = 20_000.0  # the cross-range integral: 1000 ft held for 20 s
     fin_norm: float = 0.25  # 5 deg of fin
 
     def state_limits(self, states: Sequence[str]) -> np.ndarray:
@@ -65,7 +68,7 @@ class BrysonLimits:
         values = {"U": self.U_fps, "V": self.V_fps, "W": self.W_fps, "phi": math.radians(self.phi_deg),
                   "theta": math.radians(self.theta_deg), "psi": math.radians(self.psi_deg),
                   "P": math.radians(self.P_dps), "Q": math.radians(self.Q_dps), "R": math.radians(self.R_dps),
-                  "y": self.y_ft}
+                  "y": self.y_ft, "y_int": self.y_int_ft_s}
         return np.array([values[s] for s in states])
 
 
@@ -79,10 +82,13 @@ class LQRConfig:
     schedule_points: int = 6
     lowest_design_altitude_ft: float = 2000.0  # JSBSim cannot trim on the ground; held below
     alpha_deg: float | None = None  # None: the launch's trim; else the launch Mach is moved to trim at it
+    crossrange_integral: bool = False  # course hold only: integral action on y, to cancel a steady crosswind
 
     @property
     def states(self) -> tuple[str, ...]:
-        return FULL_STATES if self.course_hold else DECOUPLED_STATES
+        if not self.course_hold:
+            return DECOUPLED_STATES
+        return (*FULL_STATES, "y_int") if self.crossrange_integral else FULL_STATES
 
 
 @dataclass(frozen=True)
@@ -126,11 +132,14 @@ def design_point(sim: GliderSim, launch: LaunchCondition, config: LQRConfig) -> 
     """Trim and linearise at ``launch``, then ``control.lqr`` with Bryson weights."""
     trim, model = linearise(sim, launch)
     states = config.states
-    A, B = reduce_model(model, states, math.radians(launch.heading_deg))
+    A, B = reduce_model(model, [s for s in states if s != "y_int"], math.radians(launch.heading_deg))
+    if "y_int" in states:  # d(y_int)/dt = y
+        A = np.block([[A, np.zeros((len(A), 1))], [np.eye(1, len(A), FULL_STATES.index("y")), np.zeros((1, 1))]])
+        B = np.vstack([B, np.zeros((1, B.shape[1]))])
     Q = np.diag(1.0 / config.limits.state_limits(states) ** 2)
     R = np.diag(np.full(len(INPUTS), 1.0 / config.limits.fin_norm**2))
     K, _, _ = control.lqr(A, B, Q, R)
-    z0 = np.array([0.0 if s in ("psi", "y") else model.x0[_STATE_INDEX[s]] for s in states])
+    z0 = np.array([0.0 if s in ("psi", "y", "y_int") else model.x0[_STATE_INDEX[s]] for s in states])
     return DesignPoint(trim, A, B, Q, R, np.asarray(K), z0, model.u0.copy())
 
 
@@ -176,10 +185,13 @@ class LQRController:
     """The scheduled LQR as a :class:`~glider_rl.policy.Policy` over ``GliderEnv``'s observation.
 
     Reads the 12-state observation (eq. 2), forms ``z`` for the designed states and returns
-    ``clip(u0(h) - K(h) (z - z0(h)), -1, 1)`` with K, z0, u0 interpolated in altitude.
+    ``clip(u0(h) - K(h) (z - z0(h)), -1, 1)`` with K, z0, u0 interpolated in altitude. With
+    ``y_int`` among the states it integrates the cross-range over ``control_dt_s`` steps (the
+    env's 10 Hz by default), and ``reset()`` clears that integral.
     """
 
-    def __init__(self, points: Sequence[DesignPoint], states: Sequence[str], course_deg: float = 0.0) -> None:
+    def __init__(self, points: Sequence[DesignPoint], states: Sequence[str], course_deg: float = 0.0,
+                 control_dt_s: float = 0.1) -> None:
         by_altitude = sorted(points, key=lambda p: p.trim.altitude_ft)
         self.points = tuple(by_altitude)
         self.states = tuple(states)
@@ -191,11 +203,13 @@ class LQRController:
         self._u0, self._du0 = u0, np.diff(u0, axis=0, append=u0[-1:])
         course = math.radians(course_deg)
         self._course, self._sin, self._cos = course, math.sin(course), math.cos(course)
-        self._pick = [_STATE_INDEX[s] for s in self.states if s not in ("psi", "y")]
+        self._pick = [_STATE_INDEX[s] for s in self.states if s in _STATE_INDEX and s != "psi"]
         self._course_hold = "y" in self.states
+        self._integrate, self._dt, self._y_int = "y_int" in self.states, control_dt_s, 0.0
 
     def reset(self) -> None:
-        """Stateless: nothing to clear."""
+        """Clear the cross-range integral (the only state the controller keeps)."""
+        self._y_int = 0.0
 
     def _segment(self, altitude_ft: float) -> tuple[int, float]:
         h = self._h
@@ -214,7 +228,11 @@ class LQRController:
         z = [x[j] for j in self._pick]
         if self._course_hold:
             z.insert(5, (x[5] - self._course + math.pi) % (2.0 * math.pi) - math.pi)
-            z.append(-x[10] * self._sin + x[11] * self._cos)
+            y = -x[10] * self._sin + x[11] * self._cos
+            z.append(y)
+            if self._integrate:
+                z.append(self._y_int)
+                self._y_int += y * self._dt
         K, z0, u0 = self.gains(x[9])
         rcf, lcf = (u0 - K @ (np.array(z) - z0)).tolist()
         return np.array([min(max(rcf, -1.0), 1.0), min(max(lcf, -1.0), 1.0)], dtype=np.float32)
@@ -226,12 +244,18 @@ def make_lqr(name: str, launch: str | LaunchCondition, config: LQRConfig | None 
 
     ``config.alpha_deg`` designs it to hold another angle of attack than the launch's trim.
     """
-    if name not in VARIANTS:
-        raise UnknownControllerError(f"unknown controller {name!r}; valid: {', '.join(VARIANTS)}")
-    lc = get_launch(launch)
-    cfg = replace(config or LQRConfig(), course_hold=name == "lqr")
+    lc, cfg = get_launch(launch), variant_config(name, config)
     points = design(lc, cfg, sim)
     return LQRController(points, cfg.states, lc.heading_deg if course_deg is None else course_deg)
+
+
+def variant_config(name: str, config: LQRConfig | None = None) -> LQRConfig:
+    """The design of a named variant: ``lqr``, ``lqr-decoupled`` (no psi, y) or ``lqr-integral`` (plus its integral)."""
+    if name not in VARIANTS:
+        raise UnknownControllerError(f"unknown controller {name!r}; valid: {', '.join(VARIANTS)}")
+    cfg = config or LQRConfig()
+    return replace(cfg, course_hold=name != "lqr-decoupled",
+                   crossrange_integral=name == "lqr-integral" or (cfg.crossrange_integral and name == "lqr"))
 
 
 @dataclass(frozen=True)

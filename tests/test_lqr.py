@@ -72,7 +72,8 @@ def test_decoupled_drifts_from_an_initial_heading_error() -> None:
 
 
 def test_unknown_controller_lists_variants() -> None:
-    with pytest.raises(UnknownControllerError, match="unknown controller 'pid'; valid: lqr, lqr-decoupled"):
+    valid = "valid: lqr, lqr-decoupled, lqr-integral"
+    with pytest.raises(UnknownControllerError, match=f"unknown controller 'pid'; {valid}"):
         make_lqr("pid", "LC1")
 
 
@@ -81,3 +82,12 @@ def test_design_at_a_chosen_alpha(sim: GliderSim) -> None:
     assert points[0].trim.alpha_deg == pytest.approx(1.0, abs=0.01)
     assert points[0].trim.mach > 0.85  # a lower alpha trims faster than LC1's 2.5 deg at Mach 0.85
     assert all(abs(p.trim.alpha_deg - 1.0) < 0.5 for p in points)
+
+
+def test_integral_variant_cancels_the_crosswind_offset() -> None:
+    full, _ = glide("lqr", "LC2", "wind")
+    integral, controller = glide("lqr-integral", "LC2", "wind")
+    assert controller.states[-1] == "y_int"
+    assert abs(full.summary.crosstrack_km) > 0.8  # no integral action: a steady offset
+    assert abs(integral.summary.crosstrack_km) < 0.1
+    assert integral.summary.termination == "ground"
