@@ -151,20 +151,17 @@ def _train_config(args: argparse.Namespace):
     from glider_rl.train import TrainConfig
 
     if args.resume:
-        saved = json.loads((args.out / "config.json").read_text()) if (args.out / "config.json").is_file() else None
-        if saved is None:
-            raise FileNotFoundError(f"cannot resume: {args.out / 'config.json'} does not exist")
-        base = TrainConfig.from_dict(saved["train"])
+        saved = args.out / "config.json"
+        if not saved.is_file():
+            raise FileNotFoundError(f"cannot resume: {saved} does not exist")
+        base = TrainConfig.from_dict(json.loads(saved.read_text())["train"])
     elif args.config is not None:
         base = TrainConfig.from_dict(json.loads(args.config.read_text()))
     else:
         base = TrainConfig(episodes=None, steps=None)
-    overrides = {k: getattr(args, k) for k in ("launch", "condition", "reward", "seed", "episodes", "steps")
-                 if getattr(args, k) is not None}
-    if "episodes" in overrides:
-        overrides.setdefault("steps", None)
-    if "steps" in overrides and "episodes" not in overrides:
-        overrides["episodes"] = None
+    overrides = {k: getattr(args, k) for k in ("launch", "condition", "reward", "seed") if getattr(args, k) is not None}
+    if args.episodes is not None or args.steps is not None:  # a budget given replaces the other kind
+        overrides.update(episodes=args.episodes, steps=args.steps)
     config = dataclasses.replace(base, **overrides)
     get_launch(config.launch), get_conditions(config.condition), make_reward(config.reward)  # name errors first
     config.validate()
@@ -230,11 +227,13 @@ def compare_main(argv: list[str] | None = None) -> int:
 def _compare_figures(args: argparse.Namespace, summary, stats, launches: list[str], plots) -> None:
     import pandas as pd
 
+    from glider_rl import compare
+
     launch, condition = launches[0], args.condition[0]
-    name = f"{launch}_{condition.replace('+', '-')}_{args.figure_run}"
     trajectories = {}
     for controller in args.controllers:
-        path = args.out / "trajectories" / f"{controller}_{name}.csv"
+        name = compare.Scenario(controller, launch, condition, args.figure_run, seed=0).name
+        path = args.out / "trajectories" / f"{name}.csv"
         if path.is_file():
             trajectories[controller] = pd.read_csv(path)
     progress = [Path(args.policy).parent / "progress.csv"] if args.policy and args.policy.endswith(".pt") else []

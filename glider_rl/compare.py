@@ -50,7 +50,9 @@ class Scenario:
 
     @property
     def name(self) -> str:
-        return f"{self.controller}_{self.launch}_{self.condition.replace('+', '-')}_{self.run}"
+        """The trajectory file's stem: ``<controller>_<launch>_<condition>_<run>`` (run ``nominal``)."""
+        run = "nominal" if self.run == NOMINAL_RUN else self.run
+        return f"{self.controller}_{self.launch}_{self.condition.replace('+', '-')}_{run}"
 
 
 def scenario_seed(seed: int, launch: str, condition: str, run: int) -> int:
@@ -65,7 +67,8 @@ def scenarios(controllers: Sequence[str], launches: Sequence[str], conditions: S
     out = []
     for launch in launches:
         for controller in controllers:
-            out.append(Scenario(controller, launch, "calm", NOMINAL_RUN, scenario_seed(seed, launch, "calm", -1)))
+            nominal_seed = scenario_seed(seed, launch, "calm", NOMINAL_RUN)
+            out.append(Scenario(controller, launch, "calm", NOMINAL_RUN, nominal_seed))
             for condition in conditions:
                 out += [Scenario(controller, launch, condition, run, scenario_seed(seed, launch, condition, run))
                         for run in range(runs)]
@@ -163,7 +166,7 @@ def fly_scenario(args: tuple[Scenario, str | None, str | None, bool, dict[str, A
     except Exception as error:  # a broken run is a result, not the end of the comparison
         return {**row, **{c: math.nan for c in SUMMARY_COLUMNS[5:-1]}, "termination": f"error: {error}"}
     if trajectory_dir is not None:
-        path = Path(trajectory_dir) / f"{scenario.name.replace('_-1', '_nominal')}.csv"
+        path = Path(trajectory_dir) / f"{scenario.name}.csv"
         write_text(path, episode.trajectory.to_csv(index=False, float_format="%.6g"))
     summary = episode.summary.as_dict()
     return {**row, **{c: summary[c] for c in SUMMARY_COLUMNS[5:]}}

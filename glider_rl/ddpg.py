@@ -273,9 +273,16 @@ class DDPG:
         torch.set_rng_state(state["torch_rng"])
         self.updates = int(state["updates"])
 
-    @staticmethod
-    def config_from_state(state: dict[str, Any]) -> DDPGConfig:
-        return DDPGConfig(**{k: tuple(v) if isinstance(v, list) else v for k, v in state["config"].items()})
+
+
+def config_from_dict(data: dict[str, Any]) -> DDPGConfig:
+    """A DDPGConfig from JSON or a checkpoint, where its tuples came back as lists."""
+    return DDPGConfig(**{k: tuple(v) if isinstance(v, list) else v for k, v in data.items()})
+
+
+def _first_line(error: Exception) -> str:
+    """The first line of an error's message (torch's can run to a page)."""
+    return (str(error).strip().splitlines() or [type(error).__name__])[0]
 
 
 def load_checkpoint(path: str | Path) -> dict[str, Any]:
@@ -286,8 +293,8 @@ def load_checkpoint(path: str | Path) -> dict[str, Any]:
     try:
         state = torch.load(path, map_location="cpu", weights_only=True)
     except Exception as error:  # torch raises several types for a damaged zip or pickle
-        reason = (str(error).strip().splitlines() or [type(error).__name__])[0]
-        raise CheckpointError(f"checkpoint {path} is corrupt or not a glider-train checkpoint: {reason}") from None
+        raise CheckpointError(f"checkpoint {path} is corrupt or not a glider-train checkpoint: "
+                              f"{_first_line(error)}") from None
     if not isinstance(state, dict) or "agent" not in state:
         raise CheckpointError(f"checkpoint {path} is not a glider-train checkpoint (no 'agent' entry)")
     return state
@@ -307,15 +314,15 @@ class DDPGPolicy:
         """The actor of ``path`` (``best.pt`` / ``last.pt`` / a shipped policy)."""
         agent = load_checkpoint(path)["agent"]
         try:
-            actor = Actor(int(agent["obs_dim"]), int(agent["act_dim"]), DDPG.config_from_state(agent))
+            config = config_from_dict(agent["config"])
+            actor = Actor(int(agent["obs_dim"]), int(agent["act_dim"]), config)
             actor.load_state_dict(agent["actor"])
         except (KeyError, RuntimeError, TypeError, ValueError) as error:
-            reason = (str(error).strip().splitlines() or [type(error).__name__])[0]
-            raise CheckpointError(f"checkpoint {path} does not match this DDPG: {reason}") from None
+            raise CheckpointError(f"checkpoint {path} does not match this DDPG: {_first_line(error)}") from None
         if actor.net[0].in_features != len(FEATURE_NAMES):
             raise CheckpointError(f"checkpoint {path} expects {actor.net[0].in_features} inputs, "
                                   f"not the {len(FEATURE_NAMES)} features {FEATURE_NAMES}")
-        return cls(actor, course_deg, DDPG.config_from_state(agent).action_scale)
+        return cls(actor, course_deg, config.action_scale)
 
     def reset(self) -> None:
         """Stateless: nothing to clear."""

@@ -334,6 +334,6 @@ def _checked_action(action: Any) -> tuple[float, float]:
         raise ValueError(f"action must have shape (2,) = [RCF, LCF], got shape {a.shape}")
     rcf, lcf = a.tolist()
     if not (math.isfinite(rcf) and math.isfinite(lcf)):
-        name, v = ("RCF", rcf) if not math.isfinite(rcf) else ("LCF", lcf)
+        name, v = (ACTION_NAMES[0], rcf) if not math.isfinite(rcf) else (ACTION_NAMES[1], lcf)
         raise ValueError(f"action component {name} is {v}; fin commands must be finite")
     return min(max(rcf, -1.0), 1.0), min(max(lcf, -1.0), 1.0)

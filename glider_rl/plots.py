@@ -6,7 +6,6 @@ Each function takes ``{controller: trajectory DataFrame}`` (the CSV columns of
 
 from __future__ import annotations
 
-import io
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
@@ -35,11 +34,9 @@ TIME_FIGURES: dict[str, tuple[str, list[tuple[str, str]]]] = {
 
 
 def _save(fig: plt.Figure, path: Path) -> None:
-    buffer = io.BytesIO()
     fig.tight_layout()
-    fig.savefig(buffer, format="png", dpi=90)
+    atomic_write(path, lambda f: fig.savefig(f, format="png", dpi=90))
     plt.close(fig)
-    atomic_write(path, lambda f: f.write(buffer.getvalue()))
 
 
 def _decorate(ax: plt.Axes, xlabel: str, ylabel: str, title: str, legend: bool = True) -> None:

@@ -29,7 +29,7 @@ The paper's reward (Sec. 2.4) and the reading chosen where it is ambiguous:
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from typing import NamedTuple, Protocol
 
@@ -211,9 +211,3 @@ def make_reward(name: str | Reward, **config: float) -> Reward:
         raise UnknownRewardError(f"unknown reward {name!r}; valid: {', '.join(REWARDS)}")
     reward = REWARDS[name]()
     return replace(reward, config=replace(reward.config, **config)) if config else reward
-
-
-def reward_config(reward: Reward) -> Mapping[str, object] | None:
-    """A reward's config as a dict, for run records (``None`` for a user's callable)."""
-    cfg = getattr(reward, "config", None)
-    return None if cfg is None else {k: getattr(cfg, k) for k in cfg.__dataclass_fields__}

@@ -12,7 +12,6 @@ written every ``checkpoint_interval`` episodes and on Ctrl-C, always atomically;
 from __future__ import annotations
 
 import dataclasses
-import io
 import json
 import math
 import signal
@@ -26,7 +25,7 @@ import pandas as pd
 import torch
 
 from glider_rl.buffer import NStep, ReplayBuffer, Transition
-from glider_rl.ddpg import DDPG, FEATURE_NAMES, DDPGConfig, DDPGPolicy, features, load_checkpoint
+from glider_rl.ddpg import DDPG, FEATURE_NAMES, DDPGConfig, DDPGPolicy, config_from_dict, features, load_checkpoint
 from glider_rl.env import Dispersion, GliderEnv
 from glider_rl.plots import plot_learning_curve
 from glider_rl.records import atomic_write, run_metadata, write_json, write_text
@@ -91,9 +90,8 @@ class TrainConfig:
         if set(agent) - agent_known:
             valid = ", ".join(sorted(agent_known))
             raise ValueError(f"unknown agent keys {sorted(set(agent) - agent_known)}; valid: {valid}")
-        agent_cfg = DDPGConfig(**{k: tuple(v) if isinstance(v, list) else v for k, v in agent.items()})
         fields = {k: tuple(v) if isinstance(v, list) else v for k, v in data.items() if k != "agent"}
-        return cls(**{**fields, "agent": agent_cfg})
+        return cls(**{**fields, "agent": config_from_dict(agent)})
 
 
 def episode_seed(seed: int, episode: int) -> int:
@@ -281,7 +279,6 @@ class Trainer:
     def _evaluate(self) -> None:
         policy = DDPGPolicy(self.agent.actor, math.degrees(self.course_rad), self.config.agent.action_scale)
         episodes = [fly(self.eval_env, policy, seed=EVAL_SEED + i) for i in range(self.config.eval_episodes)]
-        self.agent.actor.eval()
         s = [e.summary for e in episodes]
         row = {"kind": "eval", "episode": self.episode, "env_steps": self.env_steps,
                "return": float(np.mean([x.episode_return for x in s])),
@@ -290,8 +287,9 @@ class Trainer:
                "flight_time_s": float(np.mean([x.flight_time_s for x in s])),
                "termination": "/".join(sorted({x.termination for x in s})), "wall_s": self.wall_s}
         self.rows.append(row)
-        score = row[self.config.best_metric] if row["termination"] == "ground" or self.config.best_metric == "return" \
-            else -math.inf  # a range only counts when the glide reached the ground
+        score = row[self.config.best_metric]
+        if self.config.best_metric == "range_km" and row["termination"] != "ground":
+            score = -math.inf  # a range only counts when the glide reached the ground
         if score > self.best_score:
             self.best_score = score
             self._save_checkpoint(self.out / "best.pt", with_optimisers=False)
@@ -310,9 +308,7 @@ class Trainer:
                  "reward_weights": self.reward_weights, "wall_s": self.wall_s,
                  "explore_rng": self.explore_rng.bit_generator.state, "course_deg": math.degrees(self.course_rad),
                  "train_config": json.dumps(asdict(self.config))}
-        buffer = io.BytesIO()
-        torch.save(state, buffer)
-        atomic_write(path, lambda f: f.write(buffer.getvalue()))
+        atomic_write(path, lambda f: torch.save(state, f))
 
     def resume(self) -> None:
         """Continue from ``last.pt`` (and ``buffer.npz`` when it was saved)."""
