@@ -100,9 +100,17 @@ def derivatives(sim: GliderSim, lc_ic: dict[str, float], x: np.ndarray, u: np.nd
 def linearise(sim: GliderSim, launch: str | LaunchCondition, **overrides: float) -> tuple[TrimResult, LinearModel]:
     """Trim at a launch condition (``overrides`` as for :func:`trim_glide`) and linearise there."""
     trim = trim_glide(sim, launch, **overrides)
-    base_ic = launch_ic(get_launch(launch))
     x0 = sim.state()
     u0 = np.array([trim.rcf_cmd_norm, trim.lcf_cmd_norm])
+    return trim, linearise_at(sim, get_launch(launch), x0, u0)
+
+
+def linearise_at(sim: GliderSim, launch: LaunchCondition, x0: np.ndarray, u0: np.ndarray) -> LinearModel:
+    """A, B by central differences about any state and fin command (not only a trim: an affine term is left out).
+
+    ``launch`` supplies what the 12-state does not fix (latitude, terrain); the sim is left at ``x0, u0``.
+    """
+    base_ic = launch_ic(launch)
     n, m = len(x0), len(u0)
     A, B = np.zeros((n, n)), np.zeros((n, m))
     for j in range(n):
@@ -113,8 +121,8 @@ def linearise(sim: GliderSim, launch: str | LaunchCondition, **overrides: float)
         du = np.zeros(m)
         du[j] = _INPUT_STEP
         B[:, j] = (derivatives(sim, base_ic, x0, u0 + du) - derivatives(sim, base_ic, x0, u0 - du)) / (2 * _INPUT_STEP)
-    derivatives(sim, base_ic, x0, u0)  # leave the sim at the trim
-    return trim, LinearModel(A=A, B=B, x0=x0, u0=u0)
+    derivatives(sim, base_ic, x0, u0)  # leave the sim at the linearisation point
+    return LinearModel(A=A, B=B, x0=np.asarray(x0, dtype=float).copy(), u0=np.asarray(u0, dtype=float).copy())
 
 
 def modes(model: LinearModel) -> list[Mode]:

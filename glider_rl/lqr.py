@@ -17,6 +17,17 @@ points. ``lqr-decoupled`` is the paper's architecture (Sec. 4): the same design 
 psi and y states, so nothing steers the glide back to the course. ``lqr-integral`` adds the
 integral of y, which cancels the cross-range offset that a steady crosswind leaves
 (1.1-1.2 km at impact for ``lqr`` in the 20 kt ``wind`` condition, 5 m with the integral).
+
+Two variants hold better set-points, both with the cross-range integral:
+
+* ``lqr-glide`` is scheduled on the speed for best glide: at each design altitude the steady
+  glide of largest L/D, read from the trimmed polar (``glider_rl.polar``).
+* ``lqr-optimal`` tracks the maximum-range glide of ``glider_rl.optimal``, flare included. Its
+  design points are the optimal trajectory's nodes, linearised at the reference state
+  (airspeed, alpha, flight-path angle and its rate, fin from the polar), and it is scheduled on
+  the energy height ``E = h + V^2 / 2 g0`` (it falls monotonically, unlike the altitude in a
+  zoom); it regulates the altitude error from the reference at the current energy as well,
+  which pins the split between height and speed that the optimum chose.
 """
 
 from __future__ import annotations
@@ -31,15 +42,22 @@ import numpy as np
 
 from glider_rl import properties as prop
 from glider_rl.launch import LaunchCondition, get_launch
-from glider_rl.linearise import LinearModel, linearise
+from glider_rl.linearise import LinearModel, linearise, linearise_at
+from glider_rl.optimal import OptimalGlide, SteadyWind, limit, reference_body_states
+from glider_rl.polar import load_polar
 from glider_rl.sim import GliderSim, launch_ic
 from glider_rl.trim import TrimResult, trim_glide
+from glider_rl.units import DEG_TO_RAD, energy_height_ft, wrap_pi
 
 FULL_STATES = ("U", "V", "W", "phi", "theta", "psi", "P", "Q", "R", "y")
 DECOUPLED_STATES = ("U", "V", "W", "phi", "theta", "P", "Q", "R")
 INPUTS = ("RCF", "LCF")
-_STATE_INDEX = {"U": 0, "V": 1, "W": 2, "phi": 3, "theta": 4, "psi": 5, "P": 6, "Q": 7, "R": 8}
-VARIANTS = ("lqr", "lqr-decoupled", "lqr-integral")
+_STATE_INDEX = {"U": 0, "V": 1, "W": 2, "phi": 3, "theta": 4, "psi": 5, "P": 6, "Q": 7, "R": 8, "h": 9}
+# Where each regulated state sits in the controller's per-step vector (the 12-state with psi as the course
+# error, then y and its integral)
+_Z_INDEX = {**_STATE_INDEX, "y": 10, "y_int": 11}
+VARIANTS = ("lqr", "lqr-decoupled", "lqr-integral", "lqr-glide", "lqr-optimal")
+SET_POINTS = ("launch", "best-glide", "optimal")
 
 
 class UnknownControllerError(ValueError):
@@ -60,6 +78,7 @@ class BrysonLimits:
     Q_dps: float = 5.0
     R_dps: float = 5.0
     y_ft: float = 1000.0
+    h_ft: float = 200.0  # lqr-optimal: altitude off the reference at the current energy
     y_int_ft_s: float = 20_000.0  # the cross-range integral: 1000 ft held for 20 s
     fin_norm: float = 0.25  # 5 deg of fin
 
@@ -68,7 +87,7 @@ class BrysonLimits:
         values = {"U": self.U_fps, "V": self.V_fps, "W": self.W_fps, "phi": math.radians(self.phi_deg),
                   "theta": math.radians(self.theta_deg), "psi": math.radians(self.psi_deg),
                   "P": math.radians(self.P_dps), "Q": math.radians(self.Q_dps), "R": math.radians(self.R_dps),
-                  "y": self.y_ft, "y_int": self.y_int_ft_s}
+                  "y": self.y_ft, "y_int": self.y_int_ft_s, "h": self.h_ft}
         return np.array([values[s] for s in states])
 
 
@@ -83,12 +102,17 @@ class LQRConfig:
     lowest_design_altitude_ft: float = 2000.0  # JSBSim cannot trim on the ground; held below
     alpha_deg: float | None = None  # None: the launch's trim; else the launch Mach is moved to trim at it
     crossrange_integral: bool = False  # course hold only: integral action on y, to cancel a steady crosswind
+    set_point: str = "launch"  # "launch": its dynamic pressure; "best-glide": best L/D; "optimal": the max-range glide
+    glide_schedule_points: int = 10  # best-glide: design altitudes (its Mach changes more along the glide)
+    flare_clearance_ft: float = 5.0  # optimal: the reference altitude's floor, so the float is flown above the ground
+    reference_alpha_margin_deg: float = 5.0  # optimal: the reference alpha stays this far inside the envelope
 
     @property
     def states(self) -> tuple[str, ...]:
         if not self.course_hold:
             return DECOUPLED_STATES
-        return (*FULL_STATES, "y_int") if self.crossrange_integral else FULL_STATES
+        states = (*FULL_STATES, "h") if self.set_point == "optimal" else FULL_STATES
+        return (*states, "y_int") if self.crossrange_integral else states
 
 
 @dataclass(frozen=True)
@@ -131,10 +155,14 @@ def reduce_model(model: LinearModel, states: Sequence[str], course_rad: float) -
 def design_point(sim: GliderSim, launch: LaunchCondition, config: LQRConfig) -> DesignPoint:
     """Trim and linearise at ``launch``, then ``control.lqr`` with Bryson weights."""
     trim, model = linearise(sim, launch)
+    return _lqr(trim, model, math.radians(launch.heading_deg), config)
+
+
+def _lqr(trim: TrimResult, model: LinearModel, course_rad: float, config: LQRConfig) -> DesignPoint:
     states = config.states
-    A, B = reduce_model(model, [s for s in states if s != "y_int"], math.radians(launch.heading_deg))
+    A, B = reduce_model(model, [s for s in states if s != "y_int"], course_rad)
     if "y_int" in states:  # d(y_int)/dt = y
-        A = np.block([[A, np.zeros((len(A), 1))], [np.eye(1, len(A), FULL_STATES.index("y")), np.zeros((1, 1))]])
+        A = np.block([[A, np.zeros((len(A), 1))], [np.eye(1, len(A), states.index("y")), np.zeros((1, 1))]])
         B = np.vstack([B, np.zeros((1, B.shape[1]))])
     Q = np.diag(1.0 / config.limits.state_limits(states) ** 2)
     R = np.diag(np.full(len(INPUTS), 1.0 / config.limits.fin_norm**2))
@@ -156,9 +184,18 @@ def static_pressure_psf(sim: GliderSim, launch: LaunchCondition, altitude_ft: fl
 
 
 def design(launch: str | LaunchCondition, config: LQRConfig | None = None,
-           sim: GliderSim | None = None) -> list[DesignPoint]:
-    """The design points of the schedule, highest first, at the launch's dynamic pressure."""
+           sim: GliderSim | None = None, wind: SteadyWind | None = None) -> list[DesignPoint]:
+    """The design points of the schedule, highest first (``optimal``: in the order flown)."""
     lc, cfg, sim = get_launch(launch), config or LQRConfig(), sim or GliderSim()
+    if cfg.set_point not in SET_POINTS:
+        raise ValueError(f"unknown LQR set_point {cfg.set_point!r}; valid: {', '.join(SET_POINTS)}")
+    if cfg.set_point == "optimal":
+        return tracking_design(lc, limit(lc, wind, load_polar(sim)), cfg, sim)
+    if cfg.set_point == "best-glide":
+        polar = load_polar(sim)
+        altitudes = np.linspace(lc.altitude_ft, cfg.lowest_design_altitude_ft, cfg.glide_schedule_points)
+        return [design_point(sim, replace(lc, altitude_ft=float(h), mach=polar.best_glide(float(h)).mach), cfg)
+                for h in altitudes]
     if cfg.alpha_deg is not None:
         lc = replace(lc, mach=mach_for_alpha(sim, lc, cfg.alpha_deg))
     p0 = static_pressure_psf(sim, lc, lc.altitude_ft)
@@ -166,6 +203,38 @@ def design(launch: str | LaunchCondition, config: LQRConfig | None = None,
     for h in schedule_altitudes(lc, cfg):
         mach = lc.mach * math.sqrt(p0 / static_pressure_psf(sim, lc, h))  # qbar = 0.7 p M^2 held
         points.append(design_point(sim, replace(lc, altitude_ft=h, mach=mach), cfg))
+    return points
+
+
+def tracking_design(launch: LaunchCondition, glide: OptimalGlide, config: LQRConfig,
+                    sim: GliderSim) -> list[DesignPoint]:
+    """One design point per node of the optimal glide, linearised at its reference state.
+
+    The reference is the point-mass optimum as a 6-DoF state in still air: U, W from the airspeed
+    and alpha, theta = gamma + alpha, Q = d(gamma)/dt, wings level on the course, the fin that trims
+    the pitching moment at that alpha and Mach (from the polar). Its altitude is floored at
+    ``flare_clearance_ft`` and its alpha kept ``reference_alpha_margin_deg`` inside the envelope.
+    """
+    polar = load_polar(sim)
+    schedule = glide.schedule.copy()
+    high = polar.alpha_deg[-1] - config.reference_alpha_margin_deg
+    schedule["alpha_deg"] = schedule.alpha_deg.clip(polar.alpha_deg[0], high)
+    schedule["h_ft"] = schedule.h_ft.clip(lower=config.flare_clearance_ft)
+    body = reference_body_states(schedule)
+    course = launch.heading_deg * DEG_TO_RAD
+    points = []
+    for row, ref in zip(schedule.itertuples(), body.itertuples(), strict=True):
+        mach = float(np.clip(row.mach, polar.mach[0], polar.mach[-1]))
+        fin = polar.fin(row.alpha_deg, mach)
+        x0 = np.array([ref.U_fps, 0.0, ref.W_fps, 0.0, ref.theta_rad, course, 0.0, ref.Q_rad_s, 0.0,
+                       row.h_ft, 0.0, 0.0])
+        linear_at = x0.copy()
+        linear_at[9] = max(row.h_ft, config.lowest_design_altitude_ft / 10.0)  # no ground contact in the Jacobian
+        model = linearise_at(sim, launch, linear_at, np.array([fin, fin]))
+        model = LinearModel(model.A, model.B, x0, model.u0)
+        trim = TrimResult(launch.name, row.h_ft, mach, row.alpha_deg, math.degrees(ref.theta_rad), row.gamma_deg,
+                          math.nan, fin, fin, fin, math.nan, math.nan, math.nan, math.nan, 0)
+        points.append(_lqr(trim, model, course, config))
     return points
 
 
@@ -185,77 +254,95 @@ class LQRController:
     """The scheduled LQR as a :class:`~glider_rl.policy.Policy` over ``GliderEnv``'s observation.
 
     Reads the 12-state observation (eq. 2), forms ``z`` for the designed states and returns
-    ``clip(u0(h) - K(h) (z - z0(h)), -1, 1)`` with K, z0, u0 interpolated in altitude. With
-    ``y_int`` among the states it integrates the cross-range over ``control_dt_s`` steps (the
-    env's 10 Hz by default), and ``reset()`` clears that integral.
+    ``clip(u0(s) - K(s) (z - z0(s)), -1, 1)`` with K, z0, u0 interpolated linearly in the
+    schedule variable ``s``: the altitude (``schedule_on="altitude"``) or the energy height
+    (``"energy"``, for a schedule along a trajectory). With ``y_int`` among the states it
+    integrates the cross-range over ``control_dt_s`` steps (the env's 10 Hz by default), and
+    ``reset()`` clears that integral.
     """
 
     def __init__(self, points: Sequence[DesignPoint], states: Sequence[str], course_deg: float = 0.0,
-                 control_dt_s: float = 0.1) -> None:
-        by_altitude = sorted(points, key=lambda p: p.trim.altitude_ft)
-        self.points = tuple(by_altitude)
+                 control_dt_s: float = 0.1, schedule_on: str = "altitude") -> None:
+        if schedule_on not in ("altitude", "energy"):
+            raise ValueError(f"schedule_on must be 'altitude' or 'energy', got {schedule_on!r}")
+        self._energy = schedule_on == "energy"
+        keyed = [(self._schedule_value(p), p) for p in points]
+        keyed.sort(key=lambda kp: kp[0])
+        self.points = tuple(p for _, p in keyed)
         self.states = tuple(states)
-        self._h = [p.trim.altitude_ft for p in by_altitude]
-        K, z0, u0 = (np.stack([getattr(p, k) for p in by_altitude]) for k in ("K", "z0", "u0"))
+        self._h = [k for k, _ in keyed]
+        K, z0, u0 = (np.stack([getattr(p, k) for p in self.points]) for k in ("K", "z0", "u0"))
         # Per segment: value at its lower end and its change across it (one point: no change).
         self._K, self._dK = K, np.diff(K, axis=0, append=K[-1:])
         self._z0, self._dz0 = z0, np.diff(z0, axis=0, append=z0[-1:])
         self._u0, self._du0 = u0, np.diff(u0, axis=0, append=u0[-1:])
         course = math.radians(course_deg)
         self._course, self._sin, self._cos = course, math.sin(course), math.cos(course)
-        self._pick = [_STATE_INDEX[s] for s in self.states if s in _STATE_INDEX and s != "psi"]
-        self._course_hold = "y" in self.states
+        self._order = [_Z_INDEX[s] for s in self.states]
         self._integrate, self._dt, self._y_int = "y_int" in self.states, control_dt_s, 0.0
+
+    def _schedule_value(self, point: DesignPoint) -> float:
+        if not self._energy:
+            return point.trim.altitude_ft
+        z = dict(zip(FULL_STATES, point.z0, strict=False))
+        return energy_height_ft(point.trim.altitude_ft, math.hypot(z["U"], z["W"]))
 
     def reset(self) -> None:
         """Clear the cross-range integral (the only state the controller keeps)."""
         self._y_int = 0.0
 
-    def _segment(self, altitude_ft: float) -> tuple[int, float]:
+    def _segment(self, value: float) -> tuple[int, float]:
         h = self._h
-        if len(h) == 1 or altitude_ft <= h[0]:
+        if len(h) == 1 or value <= h[0]:
             return 0, 0.0
-        i = min(bisect.bisect_right(h, altitude_ft) - 1, len(h) - 2)
-        return i, min((altitude_ft - h[i]) / (h[i + 1] - h[i]), 1.0)
+        i = min(bisect.bisect_right(h, value) - 1, len(h) - 2)
+        return i, min((value - h[i]) / (h[i + 1] - h[i]), 1.0)
 
-    def gains(self, altitude_ft: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """K, z0, u0 interpolated linearly at ``altitude_ft`` (held beyond the end points)."""
-        i, f = self._segment(altitude_ft)
+    def gains(self, value: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """K, z0, u0 interpolated linearly at the schedule variable (held beyond the end points)."""
+        i, f = self._segment(value)
         return self._K[i] + f * self._dK[i], self._z0[i] + f * self._dz0[i], self._u0[i] + f * self._du0[i]
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         x = obs.tolist() if isinstance(obs, np.ndarray) else list(obs)
-        z = [x[j] for j in self._pick]
-        if self._course_hold:
-            z.insert(5, (x[5] - self._course + math.pi) % (2.0 * math.pi) - math.pi)
-            y = -x[10] * self._sin + x[11] * self._cos
-            z.append(y)
-            if self._integrate:
-                z.append(self._y_int)
-                self._y_int += y * self._dt
-        K, z0, u0 = self.gains(x[9])
+        y = -x[10] * self._sin + x[11] * self._cos
+        full = [*x[:5], wrap_pi(x[5] - self._course), *x[6:10], y, self._y_int]
+        z = [full[i] for i in self._order]
+        if self._integrate:
+            self._y_int += y * self._dt
+        value = energy_height_ft(x[9], math.sqrt(x[0] ** 2 + x[1] ** 2 + x[2] ** 2)) if self._energy else x[9]
+        K, z0, u0 = self.gains(value)
         rcf, lcf = (u0 - K @ (np.array(z) - z0)).tolist()
         return np.array([min(max(rcf, -1.0), 1.0), min(max(lcf, -1.0), 1.0)], dtype=np.float32)
 
 
 def make_lqr(name: str, launch: str | LaunchCondition, config: LQRConfig | None = None,
-             sim: GliderSim | None = None, course_deg: float | None = None) -> LQRController:
-    """``lqr`` (course hold) or ``lqr-decoupled`` (the paper's), designed for ``launch``.
+             sim: GliderSim | None = None, course_deg: float | None = None,
+             wind: SteadyWind | None = None) -> LQRController:
+    """A named variant (VARIANTS) designed for ``launch``.
 
-    ``config.alpha_deg`` designs it to hold another angle of attack than the launch's trim.
+    ``config.alpha_deg`` designs ``lqr`` to hold another angle of attack than the launch's trim;
+    ``wind`` is the steady wind ``lqr-optimal``'s reference glide is optimised for (default calm).
     """
     lc, cfg = get_launch(launch), variant_config(name, config)
-    points = design(lc, cfg, sim)
-    return LQRController(points, cfg.states, lc.heading_deg if course_deg is None else course_deg)
+    points = design(lc, cfg, sim, wind)
+    return LQRController(points, cfg.states, lc.heading_deg if course_deg is None else course_deg,
+                         schedule_on="energy" if cfg.set_point == "optimal" else "altitude")
 
 
 def variant_config(name: str, config: LQRConfig | None = None) -> LQRConfig:
-    """The design of a named variant: ``lqr``, ``lqr-decoupled`` (no psi, y) or ``lqr-integral`` (plus its integral)."""
+    """The design of a named variant.
+
+    ``lqr`` (course hold at the launch's dynamic pressure), ``lqr-decoupled`` (no psi, y: the
+    paper's), ``lqr-integral`` (plus the cross-range integral), ``lqr-glide`` (the integral design
+    at the speed for best glide) and ``lqr-optimal`` (the integral design tracking the optimal glide).
+    """
     if name not in VARIANTS:
         raise UnknownControllerError(f"unknown controller {name!r}; valid: {', '.join(VARIANTS)}")
     cfg = config or LQRConfig()
-    return replace(cfg, course_hold=name != "lqr-decoupled",
-                   crossrange_integral=name == "lqr-integral" or (cfg.crossrange_integral and name == "lqr"))
+    set_point = {"lqr-glide": "best-glide", "lqr-optimal": "optimal"}.get(name, cfg.set_point)
+    integral = name in ("lqr-integral", "lqr-glide", "lqr-optimal") or (cfg.crossrange_integral and name == "lqr")
+    return replace(cfg, course_hold=name != "lqr-decoupled", crossrange_integral=integral, set_point=set_point)
 
 
 @dataclass(frozen=True)

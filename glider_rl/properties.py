@@ -131,3 +131,6 @@ GUST_START = "atmosphere/cosine-gust/start"
 TOTAL_WIND_NORTH_FPS = "atmosphere/total-wind-north-fps"  # steady + turbulence + gust
 TOTAL_WIND_EAST_FPS = "atmosphere/total-wind-east-fps"
 STATIC_PRESSURE_PSF = "atmosphere/P-psf"  # JSBSim's standard atmosphere
+DENSITY_SLUGS_FT3 = "atmosphere/rho-slugs_ft3"
+SOUND_SPEED_FPS = "atmosphere/a-fps"
+GRAVITY_FT_SEC2 = "accelerations/gravity-ft_sec2"  # gravitation at the vehicle (without the Earth's rotation)

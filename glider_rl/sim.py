@@ -12,11 +12,10 @@ import numpy as np
 from glider_rl import properties as prop
 from glider_rl.assets import AIRCRAFT_NAME, aircraft_xml, jsbsim_root
 from glider_rl.launch import LaunchCondition, get_launch
+from glider_rl.units import EARTH_E2, EARTH_RADIUS_FT
 
 SIM_RATE_HZ = 120.0  # Sec. 2.1 leaves it open; JSBSim's customary rate
 NEAR_GROUND_FT = 30.0  # below this, contacts are watched every frame (wing tips are within 1 ft of the cg)
-_WGS84_A_FT = 20_925_646.3  # semi-major axis
-_WGS84_E2 = 6.69437999014e-3  # first eccentricity squared
 
 
 class SimulationError(RuntimeError):
@@ -43,6 +42,7 @@ class GliderSim:
             raise SimulationError(f"JSBSim could not load aircraft {aircraft!r} from {root_path}")
         self.fdm.set_dt(1.0 / rate_hz)
         self.rate_hz = rate_hz
+        self.root, self.aircraft = root_path, aircraft
         manager = self.fdm.get_property_manager()
         self._node = manager.get_node
         self._state_nodes = [self._node(p.name) for p in prop.STATE[:10]]
@@ -110,8 +110,8 @@ class GliderSim:
         lat = self._lat.get_double_value()
         self._origin = (lat, self._lon.get_double_value())
         sin2 = math.sin(lat) ** 2
-        n_ft = _WGS84_A_FT / math.sqrt(1.0 - _WGS84_E2 * sin2)
-        m_ft = n_ft * (1.0 - _WGS84_E2) / (1.0 - _WGS84_E2 * sin2)
+        n_ft = EARTH_RADIUS_FT / math.sqrt(1.0 - EARTH_E2 * sin2)
+        m_ft = n_ft * (1.0 - EARTH_E2) / (1.0 - EARTH_E2 * sin2)
         self._metres_per_rad = (m_ft, n_ft * math.cos(lat))
 
     # ----------------------------------------------------------------- stepping

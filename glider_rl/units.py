@@ -1,0 +1,31 @@
+"""Unit conversions, Earth constants and the course frame: defined once, used everywhere."""
+
+from __future__ import annotations
+
+import math
+
+FT_TO_M = 0.3048
+M_TO_FT = 1.0 / FT_TO_M
+RAD_TO_DEG = 180.0 / math.pi
+DEG_TO_RAD = math.pi / 180.0
+KT_TO_FPS = 1.687810
+G0_FT_S2 = 32.174  # standard gravity, for scaling and energy height
+EARTH_RADIUS_FT = 20_925_646.3  # WGS84 semi-major axis (JSBSim's equatorial radius)
+EARTH_E2 = 6.69437999014e-3  # WGS84 first eccentricity squared
+EARTH_ROTATION_RAD_S = 7.292115e-5  # WGS84 (JSBSim's FGInertial rotates the Earth at this rate)
+
+
+def wrap_pi(angle_rad: float) -> float:
+    """An angle wrapped into [-pi, pi)."""
+    return (angle_rad + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def to_course_frame(north: float, east: float, course_rad: float) -> tuple[float, float]:
+    """North/east components as (along the course, across it, positive right)."""
+    cos_c, sin_c = math.cos(course_rad), math.sin(course_rad)
+    return north * cos_c + east * sin_c, -north * sin_c + east * cos_c
+
+
+def energy_height_ft(h_ft: float, speed_fps: float) -> float:
+    """Specific energy as a height: h + V^2 / (2 g0)."""
+    return h_ft + speed_fps * speed_fps / (2.0 * G0_FT_S2)
