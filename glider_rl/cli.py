@@ -1,4 +1,4 @@
-"""Command-line entry points: ``glider-trim`` (trim, modes, LQR analysis) and ``glider-train``."""
+"""Command-line entry points: ``glider-trim``, ``glider-optimal``, ``glider-train`` and ``glider-compare``."""
 
 from __future__ import annotations
 
@@ -195,10 +195,13 @@ def compare_main(argv: list[str] | None = None) -> int:
     parser.add_argument("--no-dispersion", action="store_true", help="fly every run from the nominal launch")
     parser.add_argument("--figure-run", type=int, default=0, help="the run whose trajectories the figures show")
     parser.add_argument("--max-flight-time-s", type=float, default=None, help="truncate glides (default: the env's)")
+    parser.add_argument("--limit", default="run", choices=compare.LIMITS,
+                        help="range limit per run: from its own launch state (run, about 5 s of IPOPT per new "
+                             "launch state, cached), from the nominal launch (nominal), or not at all (none)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     args = parser.parse_args(argv)
     try:
-        compare.check_inputs(args.controllers, args.launch, args.condition, args.runs, args.policy)
+        compare.check_inputs(args.controllers, args.launch, args.condition, args.runs, args.policy, args.limit)
         if args.jobs < 1:
             raise compare.CompareError(f"--jobs must be at least 1, got {args.jobs}")
     except (compare.CompareError, CheckpointError, UnknownLaunchConditionError, UnknownConditionError) as error:
@@ -211,7 +214,8 @@ def compare_main(argv: list[str] | None = None) -> int:
 
     env_kwargs = {} if args.max_flight_time_s is None else {"max_flight_time_s": args.max_flight_time_s}
     summary = compare.run_all(todo, args.policy, args.out / "trajectories", args.jobs,
-                              disperse=not args.no_dispersion, progress=bar, env_kwargs=env_kwargs)
+                              disperse=not args.no_dispersion, progress=bar, env_kwargs=env_kwargs,
+                              limit_mode=args.limit)
     stats = compare.statistics(summary)
     write_text(args.out / "summary.csv", summary.to_csv(index=False))
     write_text(args.out / "stats.csv", stats.to_csv(index=False))
@@ -239,4 +243,82 @@ def _compare_figures(args: argparse.Namespace, summary, stats, launches: list[st
     progress = [Path(args.policy).parent / "progress.csv"] if args.policy and args.policy.endswith(".pt") else []
     if trajectories:
         plots.all_figures(trajectories, summary, stats, args.out, f"{launch} {condition} run {args.figure_run}",
-                          [p for p in progress if p.is_file()])
+                          [p for p in progress if p.is_file()], _reference(args, summary, launch, condition))
+
+
+def _reference(args: argparse.Namespace, summary, launch: str, condition: str):
+    """The optimal schedule for the figure run's launch state (cached by the comparison), or None."""
+    from glider_rl import compare
+    from glider_rl.launch import get_launch
+
+    if args.limit == "none":
+        return None
+    rows = summary[(summary.launch == launch) & (summary.condition == condition) & (summary.run == args.figure_run)
+                   ].dropna(subset=["launch_h_ft"])
+    lc = get_launch(launch)
+    if args.limit == "run" and len(rows):
+        lc = dataclasses.replace(lc, altitude_ft=float(rows.launch_h_ft.iloc[0]), mach=float(rows.launch_mach.iloc[0]))
+    optimum = compare.range_limit(lc, condition)
+    return optimum.schedule if optimum is not None else None
+
+
+def optimal_main(argv: list[str] | None = None) -> int:
+    """``glider-optimal``: the maximum-range glide (the range limit) from a launch, by direct collocation."""
+    from glider_rl import optimal
+    from glider_rl.conditions import UnknownConditionError, get_conditions
+    from glider_rl.launch import get_launch
+    from glider_rl.records import run_metadata, write_json, write_text
+
+    parser = argparse.ArgumentParser(prog="glider-optimal", description=optimal_main.__doc__)
+    parser.add_argument("--launch", default="LC1", help=f"launch condition: {', '.join(LAUNCH_CONDITIONS)} (LC1)")
+    parser.add_argument("--condition", default="calm", help="its steady wind is used: calm, wind, ... (calm)")
+    parser.add_argument("--wind-kt", type=float, default=None, help="steady wind speed, kt (default: the condition's)")
+    parser.add_argument("--wind-from-deg", type=float, default=None,
+                        help="where the wind blows from, deg off the course: 0 headwind, 90 from the right, "
+                             "180 tailwind (default: the condition's)")
+    parser.add_argument("--nodes", type=int, default=optimal.OptimalConfig.nodes, help="collocation intervals (80)")
+    parser.add_argument("--max-iterations", type=int, default=optimal.OptimalConfig.max_iterations,
+                        help="IPOPT's iteration limit (3000)")
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument("--out", type=Path, default=None, help="write schedule.csv, report.json and optimal_glide.png")
+    args = parser.parse_args(argv)
+    try:
+        launch = get_launch(args.launch)
+        get_conditions(args.condition)
+        if args.nodes < 10:
+            raise ValueError(f"--nodes must be at least 10, got {args.nodes}")
+        if args.max_iterations < 1:
+            raise ValueError(f"--max-iterations must be at least 1, got {args.max_iterations}")
+        if args.wind_kt is not None and not 0.0 <= args.wind_kt < 200.0:
+            raise ValueError(f"--wind-kt must be in [0, 200), got {args.wind_kt}")
+        wind = optimal.wind_for(args.condition, args.wind_kt, args.wind_from_deg)
+    except (UnknownLaunchConditionError, UnknownConditionError, ValueError) as error:
+        return _fail("glider-optimal", error)
+    try:
+        config = optimal.OptimalConfig(nodes=args.nodes, max_iterations=args.max_iterations)
+        glide = optimal.limit(launch, wind, config=config)
+    except optimal.OptimalControlError as error:
+        print(f"glider-optimal: error: {error}", file=sys.stderr)
+        return 1
+    report = glide.report()
+    if args.out is not None:
+        from glider_rl import plots
+
+        write_text(args.out / "schedule.csv", glide.schedule.to_csv(index=False, float_format="%.6g"))
+        write_json(args.out / "report.json", {**report, "argv": argv if argv is not None else sys.argv[1:],
+                                              **run_metadata(None)})
+        plots.optimal_glide(glide.schedule, args.out / "optimal_glide.png", f"{launch.name}, {args.condition}")
+    if args.json:
+        print(json.dumps(report, indent=2))
+        return 0
+    print(f"Maximum-range glide from {launch.name} ({launch.altitude_ft:.0f} ft, Mach {launch.mach:.2f}), wind "
+          f"{wind.along_fps:+.1f} ft/s along, {wind.cross_fps:+.1f} ft/s across the course:")
+    print(f"  range_km        {glide.range_km:10.3f}")
+    print(f"  flight_time_s   {glide.flight_time_s:10.1f}")
+    print(f"  flare_share     {glide.flare_share:10.3f}   (range flown after the final pull-up starts, "
+          f"at {glide.flare_start_km:.1f} km)")
+    print(f"  solver          {glide.status} ({glide.iterations} iterations, {glide.solve_time_s:.1f} s, "
+          f"{glide.nodes} intervals)")
+    if args.out is not None:
+        print(f"  wrote {args.out}/schedule.csv, report.json, optimal_glide.png")
+    return 0

@@ -4,6 +4,12 @@ Every controller flies the same scenarios: one seed per (launch, condition, run)
 all controllers (common random numbers). The seed fixes the launch dispersions and
 JSBSim's turbulence, so differences between rows are differences between controllers.
 Runs are independent and go to a process pool; the results do not depend on its size.
+
+Each run is also measured against the range limit: ``limit_km`` is the maximum-range glide
+(``glider_rl.optimal``) from that run's launch altitude and Mach in the condition's steady
+wind (``limit="run"``, the default), or from the nominal launch (``"nominal"``), and
+``range_pct_of_limit`` is the run's range as a percentage of it. Solutions are cached on disk,
+so every controller of a scenario, and every later comparison, reuses them.
 """
 
 from __future__ import annotations
@@ -22,8 +28,9 @@ import pandas as pd
 
 from glider_rl.conditions import get_conditions
 from glider_rl.env import Dispersion, GliderEnv
-from glider_rl.launch import get_launch
+from glider_rl.launch import LaunchCondition, get_launch
 from glider_rl.lqr import VARIANTS, make_lqr
+from glider_rl.optimal import OptimalControlError, OptimalGlide, SteadyWind, limit
 from glider_rl.policy import Policy
 from glider_rl.records import write_text
 from glider_rl.rollout import fly
@@ -32,7 +39,10 @@ LEARNED = "ddpg"
 CONTROLLERS = (LEARNED, *VARIANTS)
 SUMMARY_COLUMNS = ("controller", "launch", "condition", "run", "seed", "range_km", "crosstrack_km", "flight_time_s",
                    "impact_north_km", "impact_east_km", "mean_alpha_deg", "max_abs_beta_deg", "rms_p_dps",
-                   "rms_r_dps", "fin_effort", "termination")
+                   "rms_r_dps", "fin_effort", "launch_h_ft", "launch_mach", "limit_km", "range_pct_of_limit",
+                   "termination")
+_FLIGHT_COLUMNS = SUMMARY_COLUMNS[5:15]  # from rollout.Summary
+LIMITS = ("run", "nominal", "none")
 NOMINAL_RUN = -1  # the undispersed calm glide each CEP is also measured about
 
 
@@ -76,8 +86,10 @@ def scenarios(controllers: Sequence[str], launches: Sequence[str], conditions: S
 
 
 def check_inputs(controllers: Sequence[str], launches: Sequence[str], conditions: Sequence[str], runs: int,
-                 policy: str | None) -> None:
+                 policy: str | None, limit_mode: str = "run") -> None:
     """Raise CompareError (or the name's own error) before any glide is flown."""
+    if limit_mode not in LIMITS:
+        raise CompareError(f"unknown --limit {limit_mode!r}; valid: {', '.join(LIMITS)}")
     unknown = [c for c in controllers if c not in CONTROLLERS]
     if unknown:
         raise CompareError(f"unknown controller {unknown[0]!r}; valid: {', '.join(CONTROLLERS)}")
@@ -141,35 +153,53 @@ def load_learned(spec: str, course_deg: float) -> Policy:
 
 
 # ----------------------------------------------------------------------------- flying
-_CACHE: dict[tuple[str, str, str | None], Policy] = {}  # per worker process
+_CACHE: dict[tuple[str, str, str | None, str], Policy] = {}  # per worker process
 
 
-def _policy(controller: str, launch: str, policy_spec: str | None) -> Policy:
-    key = (controller, launch, policy_spec)
+def _policy(controller: str, launch: str, condition: str, policy_spec: str | None) -> Policy:
+    # lqr-optimal tracks the optimal glide in the condition's steady wind; the others ignore the condition
+    key = (controller, launch, policy_spec, condition if controller == "lqr-optimal" else "")
     if key not in _CACHE:
         course = get_launch(launch).heading_deg
         _CACHE[key] = (load_learned(policy_spec, course) if controller == LEARNED
-                       else make_lqr(controller, launch))
+                       else make_lqr(controller, launch, wind=SteadyWind.of(condition)))
     return _CACHE[key]
 
 
-def fly_scenario(args: tuple[Scenario, str | None, str | None, bool, dict[str, Any]]) -> dict[str, Any]:
+def range_limit(launch: LaunchCondition, condition: str) -> OptimalGlide | None:
+    """The cached maximum-range glide from a launch state in a condition's steady wind; None if IPOPT fails."""
+    try:
+        return limit(launch, SteadyWind.of(condition))
+    except OptimalControlError:
+        return None
+
+
+def fly_scenario(args: tuple[Scenario, str | None, str | None, bool, dict[str, Any], str]) -> dict[str, Any]:
     """One glide; writes its trajectory CSV and returns its summary row (never raises)."""
-    scenario, policy_spec, trajectory_dir, disperse, env_kwargs = args
+    scenario, policy_spec, trajectory_dir, disperse, env_kwargs, limit_mode = args
     nominal = scenario.run == NOMINAL_RUN
     row: dict[str, Any] = {"controller": scenario.controller, "launch": scenario.launch,
                            "condition": scenario.condition, "run": scenario.run, "seed": scenario.seed}
     try:
         env = GliderEnv(launch=scenario.launch, condition=scenario.condition,
                         dispersion=Dispersion() if disperse and not nominal else None, **env_kwargs)
-        episode = fly(env, _policy(scenario.controller, scenario.launch, policy_spec), seed=scenario.seed)
+        policy = _policy(scenario.controller, scenario.launch, scenario.condition, policy_spec)
+        episode = fly(env, policy, seed=scenario.seed)
     except Exception as error:  # a broken run is a result, not the end of the comparison
         return {**row, **{c: math.nan for c in SUMMARY_COLUMNS[5:-1]}, "termination": f"error: {error}"}
     if trajectory_dir is not None:
         path = Path(trajectory_dir) / f"{scenario.name}.csv"
         write_text(path, episode.trajectory.to_csv(index=False, float_format="%.6g"))
     summary = episode.summary.as_dict()
-    return {**row, **{c: summary[c] for c in SUMMARY_COLUMNS[5:]}}
+    launched = env.active_launch
+    row.update({c: summary[c] for c in _FLIGHT_COLUMNS})
+    row.update(launch_h_ft=launched.altitude_ft, launch_mach=launched.mach, limit_km=math.nan,
+               range_pct_of_limit=math.nan, termination=summary["termination"])
+    if limit_mode != "none":
+        optimum = range_limit(launched if limit_mode == "run" else get_launch(scenario.launch), scenario.condition)
+        if optimum is not None:
+            row.update(limit_km=optimum.range_km, range_pct_of_limit=100.0 * summary["range_km"] / optimum.range_km)
+    return row
 
 
 def _one_thread_per_worker() -> None:
@@ -178,10 +208,10 @@ def _one_thread_per_worker() -> None:
 
 def run_all(todo: Sequence[Scenario], policy_spec: str | None, trajectory_dir: Path | None, jobs: int,
             disperse: bool = True, progress: Callable[[Iterable], Iterable] = lambda it: it,
-            env_kwargs: dict[str, Any] | None = None) -> pd.DataFrame:
+            env_kwargs: dict[str, Any] | None = None, limit_mode: str = "run") -> pd.DataFrame:
     """Fly every scenario on ``jobs`` processes; rows sorted, so the table is independent of ``jobs``."""
     where = str(trajectory_dir) if trajectory_dir else None
-    work = [(s, policy_spec, where, disperse, env_kwargs or {}) for s in todo]
+    work = [(s, policy_spec, where, disperse, env_kwargs or {}, limit_mode) for s in todo]
     if jobs == 1:
         rows = [fly_scenario(w) for w in progress(work)]
     else:
@@ -220,17 +250,20 @@ def statistics(summary: pd.DataFrame) -> pd.DataFrame:
             "cep50_about_mean_km": cep50(impacts),
             "cep50_about_nominal_km": cep50(impacts, center) if center is not None else math.nan,
             "flight_time_mean_s": group.flight_time_s.mean(),
+            "limit_mean_km": group.limit_km.mean(),
+            "range_pct_of_limit_mean": group.range_pct_of_limit.mean(),
         })
     return pd.DataFrame(rows)
 
 
 def markdown(stats: pd.DataFrame) -> str:
     """stats.csv as the table summary.md and the README show."""
-    header = ("| controller | launch | condition | runs | success | range km (mean ± std) | \\|cross-track\\| km "
-              "| CEP50 about mean km | CEP50 about nominal km | flight s |")
-    lines = [header, "|" + "---|" * 10]
+    header = ("| controller | launch | condition | runs | success | range km (mean ± std) | % of limit "
+              "| \\|cross-track\\| km | CEP50 about mean km | CEP50 about nominal km | flight s |")
+    lines = [header, "|" + "---|" * 11]
     for r in stats.itertuples():
+        pct = f"{r.range_pct_of_limit_mean:.1f}" if math.isfinite(r.range_pct_of_limit_mean) else "n/a"
         lines.append(f"| {r.controller} | {r.launch} | {r.condition} | {r.runs} | {r.success_rate:.0%} | "
-                     f"{r.range_mean_km:.1f} ± {r.range_std_km:.1f} | {r.abs_crosstrack_mean_km:.2f} | "
+                     f"{r.range_mean_km:.1f} ± {r.range_std_km:.1f} | {pct} | {r.abs_crosstrack_mean_km:.2f} | "
                      f"{r.cep50_about_mean_km:.2f} | {r.cep50_about_nominal_km:.2f} | {r.flight_time_mean_s:.0f} |")
     return "\n".join(lines) + "\n"

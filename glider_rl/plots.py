@@ -1,7 +1,9 @@
 """The paper's figures from comparison trajectories: Figs. 2-7 overlays, 9/10 ground tracks, impacts.
 
 Each function takes ``{controller: trajectory DataFrame}`` (the CSV columns of
-``rollout.TRAJECTORY_COLUMNS``) and writes one PNG atomically.
+``rollout.TRAJECTORY_COLUMNS``) and writes one PNG atomically. ``reference``, where given, is
+the maximum-range glide's schedule (``optimal.SCHEDULE_COLUMNS``), drawn as a dashed black
+line in the glide-path, altitude, velocity and alpha figures.
 """
 
 from __future__ import annotations
@@ -17,8 +19,11 @@ import numpy as np
 import pandas as pd
 
 from glider_rl.records import atomic_write
+from glider_rl.units import FT_TO_M
 
 Trajectories = Mapping[str, pd.DataFrame]
+REFERENCE_LABEL = "optimal (limit)"
+_REFERENCE_STYLE = {"color": "black", "ls": "--", "lw": 1.0, "label": REFERENCE_LABEL}
 # figure file -> (title, [(column, axis label)])
 TIME_FIGURES: dict[str, tuple[str, list[tuple[str, str]]]] = {
     "fig2_rates.png": ("Body rates (cf. Fig. 2)", [("P_dps", "P [deg/s]"), ("Q_dps", "Q [deg/s]"),
@@ -48,12 +53,23 @@ def _decorate(ax: plt.Axes, xlabel: str, ylabel: str, title: str, legend: bool =
         ax.legend(fontsize=8)
 
 
-def time_histories(trajectories: Trajectories, out: Path, label: str) -> list[Path]:
+def reference_columns(schedule: pd.DataFrame) -> pd.DataFrame:
+    """The optimal schedule with the trajectory columns it has an answer for (U, V, W in still air, ft/s)."""
+    alpha = np.radians(schedule.alpha_deg.to_numpy())
+    return schedule.assign(U_fps=schedule.tas_fps * np.cos(alpha), V_fps=0.0, W_fps=schedule.tas_fps * np.sin(alpha),
+                           crossrange_m=0.0)
+
+
+def time_histories(trajectories: Trajectories, out: Path, label: str,
+                   reference: pd.DataFrame | None = None) -> list[Path]:
     """Figs. 2, 3, 5, 6, 7: each quantity against time, the controllers overlaid."""
     written = []
+    ref = reference_columns(reference) if reference is not None else None
     for name, (title, panels) in TIME_FIGURES.items():
         fig, axes = plt.subplots(len(panels), 1, figsize=(7, 2.2 * len(panels) + 0.6), sharex=True, squeeze=False)
         for ax, (column, ylabel) in zip(axes[:, 0], panels, strict=True):
+            if ref is not None and column in ref:
+                ax.plot(ref.t_s, ref[column], **_REFERENCE_STYLE)
             for controller, t in trajectories.items():
                 ax.plot(t.t_s, t[column], lw=1.0, label=controller)
             ax.set_ylabel(ylabel)
@@ -66,13 +82,16 @@ def time_histories(trajectories: Trajectories, out: Path, label: str) -> list[Pa
     return written
 
 
-def glide_path(trajectories: Trajectories, out: Path, label: str) -> Path:
+def glide_path(trajectories: Trajectories, out: Path, label: str, reference: pd.DataFrame | None = None) -> Path:
     """Fig. 4: the glide path in 3-D beside its ground track."""
     fig = plt.figure(figsize=(11, 4.5))
     ax3 = fig.add_subplot(1, 2, 1, projection="3d")
     ax2 = fig.add_subplot(1, 2, 2)
+    if reference is not None:
+        ax3.plot(np.zeros(len(reference)), reference.downrange_m / 1000, reference.h_ft * FT_TO_M / 1000,
+                 **_REFERENCE_STYLE)
     for controller, t in trajectories.items():
-        ax3.plot(t.crossrange_m / 1000, t.downrange_m / 1000, t.h_ft * 0.3048 / 1000, label=controller)
+        ax3.plot(t.crossrange_m / 1000, t.downrange_m / 1000, t.h_ft * FT_TO_M / 1000, label=controller)
         ax2.plot(t.crossrange_m / 1000, t.downrange_m / 1000, label=controller)
     ax3.set_xlabel("cross-range [km]")
     ax3.set_ylabel("downrange [km]")
@@ -117,6 +136,19 @@ def impact_scatter(summary: pd.DataFrame, stats: pd.DataFrame, out: Path) -> Pat
     return out / "impacts_cep.png"
 
 
+def optimal_glide(schedule: pd.DataFrame, png: Path, label: str) -> Path:
+    """The maximum-range glide: altitude over downrange, then alpha and Mach against time."""
+    fig, (ax_h, ax_a, ax_m) = plt.subplots(3, 1, figsize=(7, 7.5))
+    ax_h.plot(schedule.downrange_m / 1000, schedule.h_ft * FT_TO_M / 1000, color="black")
+    _decorate(ax_h, "downrange [km]", "altitude [km]", f"Maximum-range glide: {label}", legend=False)
+    ax_a.plot(schedule.t_s, schedule.alpha_deg, color="black", drawstyle="steps-post")
+    _decorate(ax_a, "time [s]", "alpha [deg]", "", legend=False)
+    ax_m.plot(schedule.t_s, schedule.mach, color="black")
+    _decorate(ax_m, "time [s]", "Mach", "", legend=False)
+    _save(fig, png)
+    return png
+
+
 def plot_learning_curve(progress_csv: Path, png: Path) -> None:
     """Episode return against episode (the analogue of the paper's Fig. 8), evaluations marked."""
     rows = pd.read_csv(progress_csv)
@@ -134,9 +166,10 @@ def plot_learning_curve(progress_csv: Path, png: Path) -> None:
 
 
 def all_figures(trajectories: Trajectories, summary: pd.DataFrame, stats: pd.DataFrame, out: Path,
-                label: str, learning_curve_from: Sequence[Path] = ()) -> list[Path]:
+                label: str, learning_curve_from: Sequence[Path] = (),
+                reference: pd.DataFrame | None = None) -> list[Path]:
     """Every figure of the comparison; Fig. 8 when a training run's progress.csv is given."""
-    written = [*time_histories(trajectories, out, label), glide_path(trajectories, out, label),
+    written = [*time_histories(trajectories, out, label, reference), glide_path(trajectories, out, label, reference),
                ground_tracks(trajectories, out, label), impact_scatter(summary, stats, out)]
     for progress in learning_curve_from:
         plot_learning_curve(progress, out / "fig8_learning_curve.png")
