@@ -206,6 +206,10 @@ def compare_main(argv: list[str] | None = None) -> int:
             raise compare.CompareError(f"--jobs must be at least 1, got {args.jobs}")
     except (compare.CompareError, CheckpointError, UnknownLaunchConditionError, UnknownConditionError) as error:
         return _fail("glider-compare", error)
+    if compare.LEARNED in args.controllers:
+        import torch
+
+        torch.set_num_threads(1)  # as in every pool worker: --jobs 1 and --jobs N fly the same numbers
     launches = [a.upper() for a in args.launch]
     todo = compare.scenarios(args.controllers, launches, args.condition, args.runs, args.seed)
 

@@ -108,3 +108,32 @@ def test_stable_baselines3_zip_as_policy(tmp_path):
     argv = ["--controllers", "ddpg", "--policy", str(tmp_path / "td3.zip"), *SHORT, "--out", str(out), "--jobs", "1"]
     assert compare_main(argv) == 0
     assert len(pd.read_csv(out / "summary.csv")) == 3
+
+
+def test_every_run_is_measured_against_its_own_range_limit(tmp_path):
+    from dataclasses import replace
+
+    from glider_rl.launch import get_launch
+    from glider_rl.optimal import limit
+
+    out = tmp_path / "limit"
+    assert compare_main(["--controllers", "lqr", *SHORT, "--out", str(out), "--jobs", "1"]) == 0
+    summary = pd.read_csv(out / "summary.csv")
+    for row in summary.itertuples():
+        launched = replace(get_launch("LC2"), altitude_ft=row.launch_h_ft, mach=row.launch_mach)
+        assert row.limit_km == pytest.approx(limit(launched).range_km, rel=1e-9)
+        assert row.range_pct_of_limit == pytest.approx(100.0 * row.range_km / row.limit_km)
+    dispersed = summary[summary.run >= 0]
+    assert dispersed.limit_km.nunique() == len(dispersed)  # each dispersed launch has its own limit
+    stats = pd.read_csv(out / "stats.csv")
+    assert stats.range_pct_of_limit_mean.iloc[0] == pytest.approx(dispersed.range_pct_of_limit.mean())
+    assert "| % of limit |" in (out / "summary.md").read_text()
+
+    nominal = tmp_path / "nominal"
+    argv = ["--controllers", "lqr", *SHORT, "--out", str(nominal), "--jobs", "1", "--limit", "nominal"]
+    assert compare_main(argv) == 0
+    assert pd.read_csv(nominal / "summary.csv").limit_km.tolist() == pytest.approx([limit("LC2").range_km] * 3)
+    none = tmp_path / "none"
+    assert compare_main(["--controllers", "lqr", *SHORT, "--out", str(none), "--jobs", "1", "--limit", "none"]) == 0
+    assert pd.read_csv(none / "summary.csv").limit_km.isna().all()
+    assert "| n/a |" in (none / "summary.md").read_text()

@@ -11,6 +11,8 @@ import scipy.linalg
 from glider_rl.env import GliderEnv
 from glider_rl.launch import get_launch
 from glider_rl.lqr import DECOUPLED_STATES, FULL_STATES, LQRConfig, UnknownControllerError, design, make_lqr
+from glider_rl.optimal import limit
+from glider_rl.polar import load_polar
 from glider_rl.policy import Policy
 from glider_rl.rollout import Episode, fly
 from glider_rl.sim import GliderSim
@@ -72,7 +74,7 @@ def test_decoupled_drifts_from_an_initial_heading_error() -> None:
 
 
 def test_unknown_controller_lists_variants() -> None:
-    valid = "valid: lqr, lqr-decoupled, lqr-integral"
+    valid = "valid: lqr, lqr-decoupled, lqr-integral, lqr-glide, lqr-optimal"
     with pytest.raises(UnknownControllerError, match=f"unknown controller 'pid'; {valid}"):
         make_lqr("pid", "LC1")
 
@@ -91,3 +93,34 @@ def test_integral_variant_cancels_the_crosswind_offset() -> None:
     assert abs(full.summary.crosstrack_km) > 0.8  # no integral action: a steady offset
     assert abs(integral.summary.crosstrack_km) < 0.1
     assert integral.summary.termination == "ground"
+
+
+def test_glide_schedule_holds_the_best_glide_of_the_polar(sim: GliderSim) -> None:
+    polar = load_polar(sim)
+    points = design("LC2", LQRConfig(set_point="best-glide"), sim)
+    for p in points:
+        best = polar.best_glide(p.trim.altitude_ft)
+        assert p.trim.alpha_deg == pytest.approx(best.alpha_deg, abs=0.01)
+        assert p.trim.l_over_d == pytest.approx(best.l_over_d, rel=1e-3)
+        assert p.trim.l_over_d >= polar.steady_glide(p.trim.altitude_ft, p.trim.mach + 0.02).l_over_d
+
+
+def test_lqr_glide_out_glides_lqr_at_lc2() -> None:
+    lqr, _ = glide("lqr", "LC2")
+    best, controller = glide("lqr-glide", "LC2")
+    assert controller.states[-1] == "y_int"
+    assert best.summary.termination == "ground" and abs(best.summary.crosstrack_km) < 0.1
+    assert best.summary.range_km > 1.3 * lqr.summary.range_km  # 129 km against 90 km on this model
+
+
+@pytest.mark.parametrize("launch", ["LC1", "LC2"])
+def test_lqr_optimal_reaches_97_percent_of_the_limit(launch: str) -> None:
+    episode, controller = glide("lqr-optimal", launch)
+    optimum = limit(launch)
+    assert episode.summary.termination == "ground" and abs(episode.summary.crosstrack_km) < 0.1
+    assert episode.summary.range_km >= 0.97 * optimum.range_km
+    assert episode.summary.range_km <= 1.005 * optimum.range_km  # a 6-DoF glide cannot beat its point-mass limit
+    assert len(controller.points) == len(optimum.schedule)
+    # the flare is flown: at least 70 % of the distance the optimum makes after its flare starts
+    flare_km = optimum.flare_start_km
+    assert episode.trajectory.downrange_m.iloc[-1] / 1000.0 > flare_km + 0.7 * (optimum.range_km - flare_km)
