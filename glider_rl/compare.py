@@ -19,7 +19,7 @@ import math
 import multiprocessing as mp
 import os
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -153,17 +153,28 @@ def load_learned(spec: str, course_deg: float) -> Policy:
 
 
 # ----------------------------------------------------------------------------- flying
-_CACHE: dict[tuple[str, str, str | None, str], Policy] = {}  # per worker process
+_CACHE: dict[tuple[str, str, str | None], Policy] = {}  # per worker process
 
 
-def _policy(controller: str, launch: str, condition: str, policy_spec: str | None) -> Policy:
-    # lqr-optimal tracks the optimal glide in the condition's steady wind; the others ignore the condition
-    key = (controller, launch, policy_spec, condition if controller == "lqr-optimal" else "")
+def _policy(controller: str, launch: str, policy_spec: str | None) -> Policy:
+    key = (controller, launch, policy_spec)
     if key not in _CACHE:
         course = get_launch(launch).heading_deg
-        _CACHE[key] = (load_learned(policy_spec, course) if controller == LEARNED
-                       else make_lqr(controller, launch, wind=SteadyWind.of(condition)))
+        _CACHE[key] = load_learned(policy_spec, course) if controller == LEARNED else make_lqr(controller, launch)
     return _CACHE[key]
+
+
+def _planned_from_launch(env: GliderEnv, scenario: Scenario) -> Policy:
+    """``lqr-optimal`` tracks the optimal glide from the launch state it finds itself in, as a guidance system would.
+
+    The env is reset with the scenario's seed to learn the dispersed launch (``fly`` resets it again
+    with the same seed, so the glide is the same); the plan is the cached limit of that launch.
+    """
+    env.reset(seed=scenario.seed)
+    nominal = get_launch(scenario.launch)
+    launched = replace(env.active_launch, heading_deg=nominal.heading_deg, alpha_deg=nominal.alpha_deg)
+    return make_lqr("lqr-optimal", launched, sim=env.sim, course_deg=nominal.heading_deg,
+                    wind=SteadyWind.of(scenario.condition))
 
 
 def range_limit(launch: LaunchCondition, condition: str) -> OptimalGlide | None:
@@ -183,7 +194,10 @@ def fly_scenario(args: tuple[Scenario, str | None, str | None, bool, dict[str, A
     try:
         env = GliderEnv(launch=scenario.launch, condition=scenario.condition,
                         dispersion=Dispersion() if disperse and not nominal else None, **env_kwargs)
-        policy = _policy(scenario.controller, scenario.launch, scenario.condition, policy_spec)
+        if scenario.controller == "lqr-optimal":
+            policy = _planned_from_launch(env, scenario)
+        else:
+            policy = _policy(scenario.controller, scenario.launch, policy_spec)
         episode = fly(env, policy, seed=scenario.seed)
     except Exception as error:  # a broken run is a result, not the end of the comparison
         return {**row, **{c: math.nan for c in SUMMARY_COLUMNS[5:-1]}, "termination": f"error: {error}"}

@@ -78,7 +78,7 @@ class BrysonLimits:
     Q_dps: float = 5.0
     R_dps: float = 5.0
     y_ft: float = 1000.0
-    h_ft: float = 200.0  # lqr-optimal: altitude off the reference at the current energy
+    h_ft: float = 500.0  # lqr-optimal: altitude off the reference at the current energy
     y_int_ft_s: float = 20_000.0  # the cross-range integral: 1000 ft held for 20 s
     fin_norm: float = 0.25  # 5 deg of fin
 
@@ -105,6 +105,7 @@ class LQRConfig:
     set_point: str = "launch"  # "launch": its dynamic pressure; "best-glide": best L/D; "optimal": the max-range glide
     glide_schedule_points: int = 10  # best-glide: design altitudes (its Mach changes more along the glide)
     flare_clearance_ft: float = 5.0  # optimal: the reference altitude's floor, so the float is flown above the ground
+    reference_mach_floor: float = 0.3  # optimal: the float is tracked down to this Mach, then held to touchdown
     reference_alpha_margin_deg: float = 5.0  # optimal: the reference alpha stays this far inside the envelope
 
     @property
@@ -213,10 +214,13 @@ def tracking_design(launch: LaunchCondition, glide: OptimalGlide, config: LQRCon
     The reference is the point-mass optimum as a 6-DoF state in still air: U, W from the airspeed
     and alpha, theta = gamma + alpha, Q = d(gamma)/dt, wings level on the course, the fin that trims
     the pitching moment at that alpha and Mach (from the polar). Its altitude is floored at
-    ``flare_clearance_ft`` and its alpha kept ``reference_alpha_margin_deg`` inside the envelope.
+    ``flare_clearance_ft``, its alpha kept ``reference_alpha_margin_deg`` inside the envelope, and
+    it ends where the airspeed falls below ``reference_mach_floor``.
     """
     polar = load_polar(sim)
-    schedule = glide.schedule.copy()
+    # Below the floor the float's last seconds trade sideslip margin (beta grows as 1/V in turbulence) for
+    # little range: the reference ends there and its last point is held to touchdown.
+    schedule = glide.schedule[glide.schedule.mach >= config.reference_mach_floor].copy()
     high = polar.alpha_deg[-1] - config.reference_alpha_margin_deg
     schedule["alpha_deg"] = schedule.alpha_deg.clip(polar.alpha_deg[0], high)
     schedule["h_ft"] = schedule.h_ft.clip(lower=config.flare_clearance_ft)

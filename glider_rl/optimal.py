@@ -40,7 +40,7 @@ from glider_rl.polar import Polar, cache_dir, load_polar
 from glider_rl.records import write_text
 from glider_rl.units import DEG_TO_RAD, EARTH_RADIUS_FT, FT_TO_M, KT_TO_FPS, RAD_TO_DEG
 
-OPTIMAL_FORMAT = 1  # bump when the problem or the stored result changes: old cache files are then never read
+OPTIMAL_FORMAT = 2  # bump when the problem or the stored result changes: old cache files are then never read
 SCHEDULE_COLUMNS = ("t_s", "downrange_m", "h_ft", "tas_fps", "mach", "alpha_deg", "gamma_deg")
 _SCALE = np.array([1.0e5, 1.0e4, 1.0e3, 1.0])  # x ft, h ft, V ft/s, gamma rad: decision variables are O(1)
 _DEGREE = 3
@@ -253,7 +253,9 @@ def limit(launch: str | LaunchCondition, wind: SteadyWind | None = None, polar: 
     """:func:`solve`, through the on-disk cache (keyed by the polar's hash, the launch, the wind and the mesh)."""
     lc, wind, cfg = get_launch(launch), wind or SteadyWind(), config or OptimalConfig()
     polar = polar or load_polar()
-    text = json.dumps([OPTIMAL_FORMAT, polar.key, asdict(lc), asdict(wind), asdict(cfg)], sort_keys=True)
+    # What the point mass sees of the launch (not its name, heading or initial alpha)
+    state = [lc.altitude_ft, lc.mach, lc.gamma_deg, lc.latitude_deg]
+    text = json.dumps([OPTIMAL_FORMAT, polar.key, state, asdict(wind), asdict(cfg)], sort_keys=True)
     key = hashlib.sha256(text.encode()).hexdigest()[:20]
     folder = cache_dir() / f"optimal-{key}"
     report, table = folder / "report.json", folder / "schedule.csv"
