@@ -16,8 +16,8 @@ from dataclasses import dataclass
 
 from glider_rl import properties as prop
 from glider_rl.sim import GliderSim
+from glider_rl.units import KT_TO_FPS
 
-KT_TO_FPS = 1.687810
 
 
 class UnknownConditionError(ValueError):

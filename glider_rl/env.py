@@ -12,9 +12,13 @@ import numpy as np
 
 from glider_rl import properties as prop
 from glider_rl.conditions import Conditions, get_conditions
+from glider_rl.envelope import Envelope
 from glider_rl.launch import LaunchCondition, get_launch
 from glider_rl.reward import Flight, Reward, make_reward
 from glider_rl.sim import SIM_RATE_HZ, GliderSim
+from glider_rl.units import FT_TO_M, RAD_TO_DEG
+
+__all__ = ["Dispersion", "EnvConfig", "Envelope", "GliderEnv"]
 
 CONTROL_HZ = 10.0  # agent rate; the paper leaves it open
 MAX_FLIGHT_TIME_S = 1500.0  # about twice the longest glide measured (LC1, 679 s)
@@ -23,17 +27,6 @@ OBSERVATIONS = ("state", "extended")
 EXTENDED_NAMES = ("alpha", "beta", "mach", "crossrange", "course_error", "prev_RCF", "prev_LCF")
 _EXTENDED_LOW = np.array([-math.pi / 2, -math.pi / 2, 0.0, -1.0e6, -math.pi, -1.0, -1.0])
 _EXTENDED_HIGH = np.array([math.pi / 2, math.pi / 2, 3.0, 1.0e6, math.pi, 1.0, 1.0])
-FT_TO_M = 0.3048
-RAD_TO_DEG = 180.0 / math.pi
-
-
-@dataclass(frozen=True)
-class Envelope:
-    """Where the aero model holds: the alpha and Mach span of its tables (aero.py)."""
-
-    alpha_deg: tuple[float, float] = (-10.0, 20.0)
-    beta_deg: float = 20.0  # |beta| limit; the tables are linear in beta
-    mach: tuple[float, float] = (0.2, 0.95)
 
 
 @dataclass(frozen=True)

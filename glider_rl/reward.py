@@ -35,9 +35,11 @@ from typing import NamedTuple, Protocol
 
 import numpy as np
 
-RAD_TO_DEG = 180.0 / math.pi
-G_FT_S2 = 32.174
-FT_TO_M = 0.3048
+from glider_rl.envelope import Envelope
+from glider_rl.units import FT_TO_M, G0_FT_S2, RAD_TO_DEG
+
+_ENVELOPE = Envelope()  # the env's default limits, which the margins lead up to
+
 PAPER_PENALTY_TERMS = ("w1_P", "w2_Q", "w3_R", "w4_dP", "w5_dQ", "w6_dR", "w7_deltaP", "w8_deltaQ",
                        "w9_deltaR", "w10_ydis")
 
@@ -64,7 +66,7 @@ class Flight(NamedTuple):
     @property
     def energy_height_ft(self) -> float:
         """Specific energy h + V^2 / 2g: what the glider can still turn into distance."""
-        return self.h_ft + self.vt_fps * self.vt_fps / (2.0 * G_FT_S2)
+        return self.h_ft + self.vt_fps * self.vt_fps / (2.0 * G0_FT_S2)
 
 
 class Reward(Protocol):
@@ -195,8 +197,10 @@ def _margin(now: Flight, cfg: RangeRewardConfig) -> float:
     mach_low, mach_high = cfg.mach_margin
     alpha_low, alpha_high = cfg.alpha_margin_deg
     alpha = now.alpha_rad * RAD_TO_DEG
-    over = max((now.mach - mach_high) / (0.95 - mach_high), (mach_low - now.mach) / (mach_low - 0.2),
-               (alpha - alpha_high) / (20.0 - alpha_high), (alpha_low - alpha) / (alpha_low + 10.0), 0.0)
+    edge = _ENVELOPE
+    over = max((now.mach - mach_high) / (edge.mach[1] - mach_high), (mach_low - now.mach) / (mach_low - edge.mach[0]),
+               (alpha - alpha_high) / (edge.alpha_deg[1] - alpha_high),
+               (alpha_low - alpha) / (alpha_low - edge.alpha_deg[0]), 0.0)
     return min(over, 1.0)
 
 

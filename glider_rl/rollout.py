@@ -12,9 +12,8 @@ import pandas as pd
 
 from glider_rl.env import GliderEnv
 from glider_rl.policy import Policy
+from glider_rl.units import FT_TO_M, RAD_TO_DEG
 
-RAD_TO_DEG = 180.0 / math.pi
-FT_TO_M = 0.3048
 STATE_COLUMNS = ("U_fps", "V_fps", "W_fps", "phi_deg", "theta_deg", "psi_deg", "P_dps", "Q_dps", "R_dps",
                  "h_ft", "north_ft", "east_ft")
 _STATE_SCALE = np.array([1.0, 1.0, 1.0, *(RAD_TO_DEG,) * 6, 1.0, 1.0, 1.0])

@@ -24,8 +24,8 @@ import numpy as np
 from glider_rl import properties as prop
 from glider_rl.launch import LaunchCondition, get_launch
 from glider_rl.sim import GliderSim, launch_ic
+from glider_rl.units import G0_FT_S2
 
-G_FT_S2 = 32.174
 UNKNOWNS = ("alpha_rad", "gamma_rad", "pitch_cmd_norm")
 _MAX_STEP = np.array([math.radians(3.0), math.radians(3.0), 0.1])
 RESIDUALS = ("udot_g", "wdot_g", "qdot_rad_s2", "vdot_g", "pdot_rad_s2", "rdot_rad_s2")
@@ -74,10 +74,10 @@ def residuals(sim: GliderSim, lc: LaunchCondition, x: np.ndarray) -> np.ndarray:
     """The six accelerations of a candidate glide ``x`` (see UNKNOWNS), scaled to be O(1)."""
     sim.initialise(_glide_ic(lc, x), mix(x[2], 0.0))
     return np.array([
-        sim.get(prop.UDOT_FT_SEC2) / G_FT_S2,
-        sim.get(prop.WDOT_FT_SEC2) / G_FT_S2,
+        sim.get(prop.UDOT_FT_SEC2) / G0_FT_S2,
+        sim.get(prop.WDOT_FT_SEC2) / G0_FT_S2,
         sim.get(prop.QDOT_RAD_SEC2),
-        sim.get(prop.VDOT_FT_SEC2) / G_FT_S2,
+        sim.get(prop.VDOT_FT_SEC2) / G0_FT_S2,
         sim.get(prop.PDOT_RAD_SEC2),
         sim.get(prop.RDOT_RAD_SEC2),
     ])

@@ -14,7 +14,7 @@ import glider_rl
 from glider_rl import properties as prop
 from glider_rl.conditions import Conditions, Gust
 from glider_rl.env import Dispersion, GliderEnv
-from glider_rl.reward import RAD_TO_DEG
+from glider_rl.units import RAD_TO_DEG
 from glider_rl.sim import GliderSim
 from glider_rl.trim import trim_glide
 

@@ -120,7 +120,7 @@ def test_lqr_optimal_reaches_97_percent_of_the_limit(launch: str) -> None:
     assert episode.summary.termination == "ground" and abs(episode.summary.crosstrack_km) < 0.1
     assert episode.summary.range_km >= 0.97 * optimum.range_km
     assert episode.summary.range_km <= 1.005 * optimum.range_km  # a 6-DoF glide cannot beat its point-mass limit
-    assert len(controller.points) == len(optimum.schedule)
+    assert len(controller.points) == (optimum.schedule.mach >= LQRConfig().reference_mach_floor).sum()
     # the flare is flown: at least 70 % of the distance the optimum makes after its flare starts
     flare_km = optimum.flare_start_km
     assert episode.trajectory.downrange_m.iloc[-1] / 1000.0 > flare_km + 0.7 * (optimum.range_km - flare_km)
