@@ -169,17 +169,20 @@ def _train_config(args: argparse.Namespace):
 
 
 def compare_main(argv: list[str] | None = None) -> int:
-    """``glider-compare``: fly controllers on identical seeded scenarios; write CSVs, stats and figures."""
-    import os
+    """``glider-compare``: fly controllers on identical seeded scenarios; write CSVs, stats and figures.
 
-    from tqdm import tqdm
-
-    from glider_rl import compare, plots
+    Exit status: 0 when every run was flown, 1 when some ended in an error (the summary is still
+    written and the errors are listed), 2 for bad input, 130 when interrupted (the runs flown so
+    far are kept in --out; ``--resume`` flies the rest).
+    """
+    from glider_rl import compare
     from glider_rl.conditions import UnknownConditionError
     from glider_rl.ddpg import CheckpointError
-    from glider_rl.records import run_metadata, write_json, write_text
+    from glider_rl.records import OutputDirectoryError, RunDirectory
+    from glider_rl.workers import available_cores
 
-    parser = argparse.ArgumentParser(prog="glider-compare", description=compare_main.__doc__)
+    parser = argparse.ArgumentParser(prog="glider-compare", description=compare_main.__doc__,
+                                     formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     parser.add_argument("--policy", default=None,
                         help="the learned controller 'ddpg': a glider-train checkpoint (.pt), a Stable-Baselines3 "
                              "model (.zip, TD3/SAC/DDPG/PPO trained on GliderEnv's observation), or module:attr "
@@ -188,10 +191,14 @@ def compare_main(argv: list[str] | None = None) -> int:
                         help=f"any of {', '.join(compare.CONTROLLERS)}")
     parser.add_argument("--launch", nargs="+", default=["LC1", "LC2"], help="launch conditions")
     parser.add_argument("--condition", nargs="+", default=["calm"], help="calm, wind, turbulence, gusts or a + mix")
-    parser.add_argument("--runs", type=int, default=5, help="dispersed runs per launch and condition")
-    parser.add_argument("--seed", type=int, default=0, help="base seed of the scenarios")
-    parser.add_argument("--out", type=Path, required=True, help="output directory")
-    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="worker processes (all cores)")
+    parser.add_argument("--runs", type=int, default=5,
+                        help=f"dispersed runs per launch and condition (at most {compare.MAX_RUNS})")
+    parser.add_argument("--seed", type=int, default=0, help="base seed of the scenarios (non-negative)")
+    parser.add_argument("--out", type=Path, required=True, help="output directory (locked while the run writes)")
+    parser.add_argument("--force", action="store_true", help="clear a non-empty --out first")
+    parser.add_argument("--resume", action="store_true",
+                        help="keep the runs an interrupted comparison flew into --out and fly the rest")
+    parser.add_argument("--jobs", type=int, default=available_cores(), help="worker processes (capped at the cores)")
     parser.add_argument("--no-dispersion", action="store_true", help="fly every run from the nominal launch")
     parser.add_argument("--figure-run", type=int, default=0, help="the run whose trajectories the figures show")
     parser.add_argument("--max-flight-time-s", type=float, default=None, help="truncate glides (default: the env's)")
@@ -200,26 +207,96 @@ def compare_main(argv: list[str] | None = None) -> int:
                              "launch state, cached), from the nominal launch (nominal), or not at all (none)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     args = parser.parse_args(argv)
+    folder = RunDirectory(args.out)
     try:
-        compare.check_inputs(args.controllers, args.launch, args.condition, args.runs, args.policy, args.limit)
-        if args.jobs < 1:
-            raise compare.CompareError(f"--jobs must be at least 1, got {args.jobs}")
-    except (compare.CompareError, CheckpointError, UnknownLaunchConditionError, UnknownConditionError) as error:
+        _check_compare_args(args)
+        folder.prepare(force=args.force, resume=args.resume)
+        return _run_comparison(args, argv, folder)
+    except (compare.CompareError, CheckpointError, UnknownLaunchConditionError, UnknownConditionError,
+            OutputDirectoryError) as error:
         return _fail("glider-compare", error)
+    except KeyboardInterrupt:
+        kept = len(list((args.out / "runs").glob("*.json"))) if args.out.is_dir() else 0
+        print(f"glider-compare: interrupted; {kept} runs kept in {args.out} (continue with --resume)",
+              file=sys.stderr)
+        return 130
+    finally:
+        folder.release()
+
+
+def _check_compare_args(args: argparse.Namespace) -> None:
+    """Every option checked before anything is flown (CompareError names the option)."""
+    import math
+
+    from glider_rl import compare
+    from glider_rl.workers import available_cores
+
+    compare.check_inputs(args.controllers, args.launch, args.condition, args.runs, args.policy, args.limit)
+    if args.seed < 0:
+        raise compare.CompareError(f"--seed must be a non-negative integer, got {args.seed}")
+    if args.jobs < 1:
+        raise compare.CompareError(f"--jobs must be at least 1, got {args.jobs}")
+    if args.max_flight_time_s is not None and not (math.isfinite(args.max_flight_time_s)
+                                                   and args.max_flight_time_s > 0):
+        raise compare.CompareError(f"--max-flight-time-s must be a positive number, got {args.max_flight_time_s}")
+    if not 0 <= args.figure_run < args.runs:
+        raise compare.CompareError(f"--figure-run must be between 0 and --runs - 1 = {args.runs - 1}, "
+                                   f"got {args.figure_run}")
+    if args.force and args.resume:
+        raise compare.CompareError("--force clears --out and --resume continues it: give one of them")
+    cores = available_cores()
+    if args.jobs > cores:
+        print(f"glider-compare: --jobs {args.jobs} capped at the {cores} cores available", file=sys.stderr)
+        args.jobs = cores
+
+
+def _run_comparison(args: argparse.Namespace, argv: list[str] | None, folder) -> int:
+    import json
+
+    from tqdm import tqdm
+
+    from glider_rl import compare, plots
+    from glider_rl.records import run_metadata, write_json, write_text
+
+    identity = {k: getattr(args, k) for k in ("controllers", "launch", "condition", "runs", "seed", "policy",
+                                               "no_dispersion", "max_flight_time_s", "limit")}
+    record = args.out / "comparison.json"
+    if args.resume:
+        if not record.is_file():
+            raise compare.CompareError(f"--resume: {args.out} holds no comparison to continue ({record.name} missing)")
+        stored = json.loads(record.read_text())
+        changed = sorted(k for k in identity if stored.get(k) != identity[k])
+        if changed:
+            raise compare.CompareError(f"--resume: {args.out} holds a different comparison (differs in "
+                                       f"{', '.join('--' + k.replace('_', '-') for k in changed)})")
+    write_json(record, identity)
     if compare.LEARNED in args.controllers:
         import torch
 
         torch.set_num_threads(1)  # as in every pool worker: --jobs 1 and --jobs N fly the same numbers
     launches = [a.upper() for a in args.launch]
     todo = compare.scenarios(args.controllers, launches, args.condition, args.runs, args.seed)
+    runs_dir = args.out / "runs"
+    done = {}
+    for scenario in todo:
+        path = runs_dir / f"{scenario.name}.json"
+        if path.is_file():
+            done[scenario.name] = json.loads(path.read_text())
+    remaining = [s for s in todo if s.name not in done]
+    if done:
+        print(f"glider-compare: resuming: {len(done)} runs kept, {len(remaining)} to fly", file=sys.stderr)
 
     def bar(it):
-        return tqdm(it, total=len(todo), unit="glide", disable=args.quiet, dynamic_ncols=True)
+        return tqdm(it, total=len(remaining), unit="glide", disable=args.quiet, dynamic_ncols=True)
+
+    def keep(row: dict) -> None:
+        name = compare.Scenario(row["controller"], row["launch"], row["condition"], row["run"], row["seed"]).name
+        write_json(runs_dir / f"{name}.json", row)
 
     env_kwargs = {} if args.max_flight_time_s is None else {"max_flight_time_s": args.max_flight_time_s}
-    summary = compare.run_all(todo, args.policy, args.out / "trajectories", args.jobs,
+    summary = compare.run_all(remaining, args.policy, args.out / "trajectories", args.jobs,
                               disperse=not args.no_dispersion, progress=bar, env_kwargs=env_kwargs,
-                              limit_mode=args.limit)
+                              limit_mode=args.limit, on_row=keep, done=list(done.values()))
     stats = compare.statistics(summary)
     write_text(args.out / "summary.csv", summary.to_csv(index=False))
     write_text(args.out / "stats.csv", stats.to_csv(index=False))
@@ -229,6 +306,12 @@ def compare_main(argv: list[str] | None = None) -> int:
                                           "scenarios": len(todo), **run_metadata(args.seed)})
     _compare_figures(args, summary, stats, launches, plots)
     print(table, end="")
+    errors = summary[summary.termination.astype(str).str.startswith("error")]
+    if len(errors):
+        print(f"glider-compare: {len(errors)} of {len(summary)} runs ended in an error:", file=sys.stderr)
+        for row in errors.head(5).itertuples():
+            print(f"  {row.controller} {row.launch} {row.condition} run {row.run}: {row.termination}", file=sys.stderr)
+        return 1
     return 0
 
 

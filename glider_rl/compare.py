@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import importlib
 import math
-import multiprocessing as mp
 import os
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, replace
@@ -28,12 +27,14 @@ import pandas as pd
 
 from glider_rl.conditions import get_conditions
 from glider_rl.env import Dispersion, GliderEnv
+from glider_rl.hooks import pause_point
 from glider_rl.launch import LaunchCondition, get_launch
 from glider_rl.lqr import VARIANTS, make_lqr
 from glider_rl.optimal import OptimalControlError, OptimalGlide, SteadyWind, limit
 from glider_rl.policy import Policy
 from glider_rl.records import write_text
 from glider_rl.rollout import fly
+from glider_rl.workers import parent_alive, run_tasks
 
 LEARNED = "ddpg"
 CONTROLLERS = (LEARNED, *VARIANTS)
@@ -43,6 +44,7 @@ SUMMARY_COLUMNS = ("controller", "launch", "condition", "run", "seed", "range_km
                    "termination")
 _FLIGHT_COLUMNS = SUMMARY_COLUMNS[5:15]  # from rollout.Summary
 LIMITS = ("run", "nominal", "none")
+MAX_RUNS = 10_000  # per launch and condition: the scenario list is built up front
 NOMINAL_RUN = -1  # the undispersed calm glide each CEP is also measured about
 
 
@@ -93,8 +95,8 @@ def check_inputs(controllers: Sequence[str], launches: Sequence[str], conditions
     unknown = [c for c in controllers if c not in CONTROLLERS]
     if unknown:
         raise CompareError(f"unknown controller {unknown[0]!r}; valid: {', '.join(CONTROLLERS)}")
-    if runs < 1:
-        raise CompareError(f"--runs must be at least 1, got {runs}")
+    if not 1 <= runs <= MAX_RUNS:
+        raise CompareError(f"--runs must be between 1 and {MAX_RUNS}, got {runs}")
     for launch in launches:
         get_launch(launch)
     for condition in conditions:
@@ -145,7 +147,8 @@ def load_learned(spec: str, course_deg: float) -> Policy:
             obj = getattr(importlib.import_module(module), attr)
         except (ImportError, AttributeError) as error:
             raise CompareError(f"cannot import policy {spec!r}: {error}") from None
-        policy = obj() if callable(obj) and not isinstance(obj, Policy) else obj
+        # a class (which passes the protocol check itself) or a factory is called; an instance is used as it is
+        policy = obj() if isinstance(obj, type) or (callable(obj) and not isinstance(obj, Policy)) else obj
         if not isinstance(policy, Policy):
             raise CompareError(f"{spec} is not a Policy (needs reset() and __call__(obs) -> action)")
         return policy
@@ -185,12 +188,25 @@ def range_limit(launch: LaunchCondition, condition: str) -> OptimalGlide | None:
         return None
 
 
-def fly_scenario(args: tuple[Scenario, str | None, str | None, bool, dict[str, Any], str]) -> dict[str, Any]:
-    """One glide; writes its trajectory CSV and returns its summary row (never raises)."""
-    scenario, policy_spec, trajectory_dir, disperse, env_kwargs, limit_mode = args
+def _row_of(scenario: Scenario) -> dict[str, Any]:
+    return {"controller": scenario.controller, "launch": scenario.launch, "condition": scenario.condition,
+            "run": scenario.run, "seed": scenario.seed}
+
+
+def error_row(scenario: Scenario, error: Exception | str) -> dict[str, Any]:
+    """The summary row of a run that could not be flown: NaN numbers, the cause in ``termination``."""
+    return {**_row_of(scenario), **{c: math.nan for c in SUMMARY_COLUMNS[5:-1]}, "termination": f"error: {error}"}
+
+
+def fly_scenario(args: tuple[Scenario, str | None, str | None, bool, dict[str, Any], str, int]) -> dict[str, Any]:
+    """One glide; writes its trajectory CSV and returns its summary row (never raises).
+
+    Nothing is written once the comparison (process ``parent_pid``) is gone.
+    """
+    scenario, policy_spec, trajectory_dir, disperse, env_kwargs, limit_mode, parent_pid = args
     nominal = scenario.run == NOMINAL_RUN
-    row: dict[str, Any] = {"controller": scenario.controller, "launch": scenario.launch,
-                           "condition": scenario.condition, "run": scenario.run, "seed": scenario.seed}
+    row = _row_of(scenario)
+    pause_point("compare.fly")
     try:
         env = GliderEnv(launch=scenario.launch, condition=scenario.condition,
                         dispersion=Dispersion() if disperse and not nominal else None, **env_kwargs)
@@ -200,7 +216,10 @@ def fly_scenario(args: tuple[Scenario, str | None, str | None, bool, dict[str, A
             policy = _policy(scenario.controller, scenario.launch, policy_spec)
         episode = fly(env, policy, seed=scenario.seed)
     except Exception as error:  # a broken run is a result, not the end of the comparison
-        return {**row, **{c: math.nan for c in SUMMARY_COLUMNS[5:-1]}, "termination": f"error: {error}"}
+        return error_row(scenario, error)
+    pause_point("compare.write")
+    if not parent_alive(parent_pid):
+        return row
     if trajectory_dir is not None:
         path = Path(trajectory_dir) / f"{scenario.name}.csv"
         write_text(path, episode.trajectory.to_csv(index=False, float_format="%.6g"))
@@ -216,22 +235,28 @@ def fly_scenario(args: tuple[Scenario, str | None, str | None, bool, dict[str, A
     return row
 
 
-def _one_thread_per_worker() -> None:
-    os.environ["OMP_NUM_THREADS"] = "1"  # before torch is imported here: the workers are the parallelism
-
-
 def run_all(todo: Sequence[Scenario], policy_spec: str | None, trajectory_dir: Path | None, jobs: int,
             disperse: bool = True, progress: Callable[[Iterable], Iterable] = lambda it: it,
-            env_kwargs: dict[str, Any] | None = None, limit_mode: str = "run") -> pd.DataFrame:
-    """Fly every scenario on ``jobs`` processes; rows sorted, so the table is independent of ``jobs``."""
+            env_kwargs: dict[str, Any] | None = None, limit_mode: str = "run",
+            on_row: Callable[[dict[str, Any]], None] = lambda row: None,
+            done: Sequence[dict[str, Any]] = ()) -> pd.DataFrame:
+    """Fly every scenario on ``jobs`` processes; rows sorted, so the table is independent of ``jobs``.
+
+    ``on_row`` sees each row as its glide lands (to stream it to disk); ``done`` are rows of an
+    interrupted comparison, kept as they are. A run whose worker dies is flown again alone; if it
+    kills that worker too, it is recorded as an error and the comparison goes on.
+    """
     where = str(trajectory_dir) if trajectory_dir else None
-    work = [(s, policy_spec, where, disperse, env_kwargs or {}, limit_mode) for s in todo]
-    if jobs == 1:
-        rows = [fly_scenario(w) for w in progress(work)]
-    else:
-        # forkserver: a fork of a process that has run torch can deadlock in its thread pool
-        with mp.get_context("forkserver").Pool(jobs, initializer=_one_thread_per_worker) as pool:
-            rows = list(progress(pool.imap_unordered(fly_scenario, work)))
+    parent = os.getpid()
+    work = [(s, policy_spec, where, disperse, env_kwargs or {}, limit_mode, parent) for s in todo]
+    rows = list(done)
+    results = run_tasks(fly_scenario, work, jobs, on_lost=lambda task, error: error_row(task[0], error))
+    try:
+        for row in progress(results):
+            on_row(row)
+            rows.append(row)
+    finally:
+        results.close()  # on Ctrl-C too: the workers are stopped now, not at garbage collection
     table = pd.DataFrame(rows, columns=SUMMARY_COLUMNS)
     return table.sort_values(["controller", "launch", "condition", "run"], ignore_index=True)
 

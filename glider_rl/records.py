@@ -1,10 +1,11 @@
-"""Run records: atomic file writes and the metadata (versions, git revision) every run keeps."""
+"""Run records: atomic file writes, the metadata (versions, git revision) every run keeps, locked output folders."""
 
 from __future__ import annotations
 
 import json
 import os
 import platform
+import shutil
 import subprocess
 import tempfile
 from collections.abc import Callable
@@ -69,3 +70,65 @@ def run_metadata(seed: int | None) -> dict[str, Any]:
     """What every run writes beside its results: seed, versions, revision, machine."""
     return {"seed": seed, "versions": package_versions(), "git_revision": git_revision(),
             "machine": platform.machine(), "cpu_count": os.cpu_count()}
+
+
+class OutputDirectoryError(ValueError):
+    """An output directory that cannot be used: a file, unwritable, busy, or holding other results."""
+
+
+class RunDirectory:
+    """An output directory, checked before any work and locked while a run writes into it.
+
+    ``prepare`` makes sure it is a writable directory, takes an exclusive lock
+    (``.lock``, holding the owner's pid; released when the process exits, however it exits), and
+    refuses one with results in it unless ``force`` (clear it) or ``resume`` (keep them).
+    """
+
+    LOCK = ".lock"
+
+    def __init__(self, path: str | Path) -> None:
+        self.path = Path(path)
+        self._lock: IO[str] | None = None
+
+    def prepare(self, force: bool = False, resume: bool = False, option: str = "--out") -> None:
+        where = self.path
+        if where.exists() and not where.is_dir():
+            raise OutputDirectoryError(f"{option} {where} is a file, not a directory")
+        try:
+            where.mkdir(parents=True, exist_ok=True)
+            probe = tempfile.NamedTemporaryFile(dir=where, prefix=".probe-", delete=True)
+            probe.close()
+        except OSError as error:
+            raise OutputDirectoryError(f"{option} {where} is not a writable directory: {error.strerror}") from None
+        self._acquire(option)
+        for stale in where.rglob(".*.tmp"):  # left by a writer killed mid-write (atomic_write's temp files)
+            stale.unlink(missing_ok=True)
+        contents = [p for p in where.iterdir() if p.name != self.LOCK]
+        if contents and force:
+            for p in contents:
+                shutil.rmtree(p) if p.is_dir() and not p.is_symlink() else p.unlink()
+        elif contents and not resume:
+            raise OutputDirectoryError(f"{option} {where} is not empty; use --force to clear it or --resume to "
+                                       "continue the run in it")
+
+    def _acquire(self, option: str) -> None:
+        import fcntl
+
+        handle = open(self.path / self.LOCK, "a+")  # held open for the life of the run
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            handle.seek(0)
+            holder = handle.read().strip() or "unknown"
+            handle.close()
+            raise OutputDirectoryError(f"{option} {self.path} is in use by another run (pid {holder})") from None
+        handle.seek(0)
+        handle.truncate()
+        handle.write(f"{os.getpid()}\n")
+        handle.flush()
+        self._lock = handle
+
+    def release(self) -> None:
+        if self._lock is not None:
+            self._lock.close()
+            self._lock = None

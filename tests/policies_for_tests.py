@@ -27,3 +27,17 @@ class NotAFinite:
 
 def full_deflection() -> FullDeflection:
     return FullDeflection()
+
+
+class KillsItsProcess:
+    """SIGKILLs the process that flies it: a worker dying mid-glide, every time."""
+
+    def reset(self) -> None:
+        pass
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        import os
+        import signal
+
+        os.kill(os.getpid(), signal.SIGKILL)
+        return np.zeros(2, dtype=np.float32)

@@ -72,7 +72,14 @@ def test_bad_inputs_are_one_line_exit_2(tmp_path, capsys):
         (["--controllers", "ddpg", "--out", out], "needs --policy"),
         (["--controllers", "ddpg", "--policy", str(tmp_path / "none.pt"), "--out", out], "does not exist"),
         (["--controllers", "pid", "--out", out], "unknown controller 'pid'"),
-        (["--controllers", "lqr", "--runs", "0", "--out", out], "--runs must be at least 1"),
+        (["--controllers", "lqr", "--runs", "0", "--out", out], "--runs must be between 1 and 10000, got 0"),
+        (["--controllers", "lqr", "--runs", "1000000000", "--out", out], "--runs must be between 1 and 10000"),
+        (["--controllers", "lqr", "--seed", "-1", "--out", out], "--seed must be a non-negative integer, got -1"),
+        (["--controllers", "lqr", "--max-flight-time-s", "0", "--out", out], "--max-flight-time-s must be a positive"),
+        (["--controllers", "lqr", "--max-flight-time-s", "nan", "--out", out], "--max-flight-time-s must be a posit"),
+        (["--controllers", "lqr", "--max-flight-time-s", "-5", "--out", out], "--max-flight-time-s must be a posit"),
+        (["--controllers", "lqr", "--runs", "2", "--figure-run", "99", "--out", out], "--figure-run must be between 0"),
+        (["--controllers", "lqr", "--force", "--resume", "--out", out], "give one of them"),
         (["--controllers", "lqr", "--launch", "LC5", "--out", out], "unknown launch condition 'LC5'"),
         (["--controllers", "lqr", "--condition", "snow", "--out", out], "unknown condition 'snow'"),
         (["--controllers", "ddpg", "--policy", "os:path", "--out", out], "is not a Policy"),
@@ -88,7 +95,7 @@ def test_bad_inputs_are_one_line_exit_2(tmp_path, capsys):
 def test_failed_runs_are_recorded_not_fatal(tmp_path, policy, termination):
     out = tmp_path / "fail"
     argv = ["--controllers", "ddpg", "lqr", "--policy", policy, *SHORT, "--out", str(out), "--jobs", "1"]
-    assert compare_main(argv) == 0
+    assert compare_main(argv) == (1 if termination == ("error",) else 0)  # an error is in the exit status
     summary = pd.read_csv(out / "summary.csv")
     learned = summary[summary.controller == "ddpg"]
     assert len(learned) == 3 and all(t.split(":")[0] in termination for t in learned.termination)
