@@ -9,7 +9,13 @@ import sys
 from pathlib import Path
 
 from glider_rl.assets import AircraftNotFoundError
-from glider_rl.launch import LAUNCH_CONDITIONS, UnknownLaunchConditionError
+from glider_rl.launch import (
+    LAUNCH_CONDITIONS,
+    LaunchOutsideEnvelopeError,
+    UnknownLaunchConditionError,
+    check_launch,
+    get_launch,
+)
 from glider_rl.linearise import linearise, modes
 from glider_rl.lqr import VARIANTS, DesignPoint, design, loop_margins, variant_config
 from glider_rl.sim import GliderSim, SimulationError
@@ -35,11 +41,14 @@ def trim_main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     overrides = {k: v for k, v in (("altitude_ft", args.altitude_ft), ("mach", args.mach)) if v is not None}
     try:
+        launch = get_launch(args.launch)
         sim = GliderSim()
+        check_launch(dataclasses.replace(launch, **overrides))
         trim, model = linearise(sim, args.launch, **overrides)
         table = modes(model)
         points = design(args.launch, variant_config(args.lqr), sim) if args.lqr else []
-    except (UnknownLaunchConditionError, TrimError, SimulationError, AircraftNotFoundError) as error:
+    except (UnknownLaunchConditionError, LaunchOutsideEnvelopeError, TrimError, SimulationError,
+            AircraftNotFoundError) as error:
         return _fail("glider-trim", error)
     if args.json:
         report = {**trim.as_dict(), "modes": [m.as_dict() for m in table]}

@@ -13,7 +13,7 @@ import numpy as np
 from glider_rl import properties as prop
 from glider_rl.conditions import Conditions, get_conditions
 from glider_rl.envelope import Envelope
-from glider_rl.launch import LaunchCondition, get_launch
+from glider_rl.launch import LaunchCondition, check_launch, get_launch
 from glider_rl.reward import Flight, Reward, make_reward
 from glider_rl.sim import SIM_RATE_HZ, GliderSim
 from glider_rl.units import FT_TO_M, RAD_TO_DEG
@@ -159,7 +159,11 @@ class GliderEnv(gym.Env):
         if render_mode is not None:
             raise ValueError(f"render_mode {render_mode!r} is not supported; GliderEnv does not render")
         self.config = cfg = replace(config or EnvConfig(), **overrides)
-        self.launch = _launch(cfg.launch)
+        self.launch = check_launch(_launch(cfg.launch), cfg.envelope)
+        if cfg.dispersion is not None and not isinstance(cfg.dispersion, Dispersion):
+            raise ValueError(f"dispersion must be a Dispersion or None, got {cfg.dispersion!r}")
+        if not (math.isfinite(cfg.max_flight_time_s) and cfg.max_flight_time_s > 0):
+            raise ValueError(f"max_flight_time_s must be a positive number, got {cfg.max_flight_time_s}")
         self.conditions = get_conditions(cfg.condition)
         self.reward_fn = make_reward(cfg.reward)
         if cfg.observation not in OBSERVATIONS:
@@ -196,7 +200,7 @@ class GliderEnv(gym.Env):
               ) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
         options = dict(options or {})
-        launch = _launch(options.pop("launch", self.launch))
+        launch = check_launch(_launch(options.pop("launch", self.launch)), self.config.envelope)
         conditions = get_conditions(options.pop("condition", self.conditions))
         if options:
             raise ValueError(f"unknown reset options {sorted(options)}; valid: launch, condition")

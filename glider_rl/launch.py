@@ -2,11 +2,21 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from dataclasses import astuple, dataclass
+
+from glider_rl.envelope import Envelope
 
 
 class UnknownLaunchConditionError(ValueError):
     """A launch condition name that is not one of the presets."""
+
+
+class LaunchOutsideEnvelopeError(ValueError):
+    """A launch state the model cannot start from: below the ground, outside the aero tables, not finite."""
+
+
+MAX_LAUNCH_ALTITUDE_FT = 60_000.0  # the top of the observation space (properties.STATE)
 
 
 @dataclass(frozen=True)
@@ -38,3 +48,22 @@ def get_launch(name: str | LaunchCondition) -> LaunchCondition:
         valid = ", ".join(LAUNCH_CONDITIONS)
         raise UnknownLaunchConditionError(f"unknown launch condition {name!r}; valid: {valid}")
     return LAUNCH_CONDITIONS[key]
+
+
+def check_launch(lc: LaunchCondition, envelope: Envelope | None = None) -> LaunchCondition:
+    """The launch itself if the model can start from it, else :class:`LaunchOutsideEnvelopeError` naming the value."""
+    env = envelope or Envelope()
+    for name, value in zip(("altitude_ft", "mach", "alpha_deg", "heading_deg", "gamma_deg", "latitude_deg",
+                            "longitude_deg"), astuple(lc)[1:], strict=True):
+        if not math.isfinite(value):
+            raise LaunchOutsideEnvelopeError(f"launch {lc.name}: {name} must be finite, got {value}")
+    if not 0.0 <= lc.altitude_ft <= MAX_LAUNCH_ALTITUDE_FT:
+        raise LaunchOutsideEnvelopeError(
+            f"launch {lc.name}: altitude_ft {lc.altitude_ft:g} is outside 0..{MAX_LAUNCH_ALTITUDE_FT:g} ft")
+    if not env.mach[0] <= lc.mach <= env.mach[1]:
+        raise LaunchOutsideEnvelopeError(
+            f"launch {lc.name}: mach {lc.mach:g} is outside the aero tables' {env.mach[0]:g}..{env.mach[1]:g}")
+    if not env.alpha_deg[0] <= lc.alpha_deg <= env.alpha_deg[1]:
+        raise LaunchOutsideEnvelopeError(f"launch {lc.name}: alpha_deg {lc.alpha_deg:g} is outside the aero tables' "
+                                         f"{env.alpha_deg[0]:g}..{env.alpha_deg[1]:g} deg")
+    return lc

@@ -210,6 +210,9 @@ REWARDS: dict[str, Callable[[], Reward]] = {"paper": PaperReward, "range": Range
 def make_reward(name: str | Reward, **config: float) -> Reward:
     """A registered reward by name (config fields as keywords), or the reward itself."""
     if not isinstance(name, str):
+        if not callable(name):
+            raise UnknownRewardError(f"reward must be a name ({', '.join(REWARDS)}) or a callable "
+                                     f"reward(prev, now, action, termination), got {name!r}")
         return name
     if name not in REWARDS:
         raise UnknownRewardError(f"unknown reward {name!r}; valid: {', '.join(REWARDS)}")

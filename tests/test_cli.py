@@ -82,3 +82,11 @@ def test_glider_train_bad_inputs_are_one_line_exit_2(tmp_path, capsys):
     assert train_main(["--out", str(out), "--resume", "--episodes", "3"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "corrupt" in err[0]
+
+
+def test_trim_refuses_a_launch_outside_the_envelope(capsys):
+    assert trim_main(["--launch", "LC1", "--mach", "0"]) == 2
+    assert capsys.readouterr().err.strip().splitlines() == [
+        "glider-trim: error: launch LC1: mach 0 is outside the aero tables' 0.2..0.95"]
+    assert trim_main(["--launch", "LC1", "--altitude-ft", "-5"]) == 2
+    assert "altitude_ft -5 is outside 0..60000 ft" in capsys.readouterr().err

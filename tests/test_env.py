@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 import warnings
 
 import gymnasium as gym
@@ -211,3 +212,23 @@ def test_stable_baselines3_td3_learns_on_the_env() -> None:
     assert model.num_timesteps == 300
     action, _ = model.predict(env.reset(seed=0)[0], deterministic=True)
     assert action.shape == (2,) and np.all(np.abs(action) <= 1.0)
+
+
+@pytest.mark.parametrize(("kwargs", "message"), [
+    ({"launch": {"altitude_ft": -5.0, "mach": 0.7, "alpha_deg": 0.0}}, "altitude_ft -5 is outside 0..60000 ft"),
+    ({"launch": {"altitude_ft": 30_000.0, "mach": 5.0, "alpha_deg": 0.0}}, "mach 5 is outside the aero tables"),
+    ({"launch": {"altitude_ft": 30_000.0, "mach": 0.0, "alpha_deg": 0.0}}, "mach 0 is outside the aero tables"),
+    ({"launch": {"altitude_ft": float("nan"), "mach": 0.7, "alpha_deg": 0.0}}, "altitude_ft must be finite"),
+    ({"reward": 5}, "reward must be a name (paper, range) or a callable"),
+    ({"dispersion": "yes"}, "dispersion must be a Dispersion or None, got 'yes'"),
+    ({"max_flight_time_s": 0.0}, "max_flight_time_s must be a positive number, got 0.0"),
+])
+def test_bad_arguments_are_refused_at_construction(kwargs, message) -> None:
+    with pytest.raises(ValueError, match=re.escape(message)):
+        GliderEnv(**kwargs)
+
+
+def test_a_reset_option_launch_outside_the_envelope_is_refused() -> None:
+    env = GliderEnv(launch="LC2")
+    with pytest.raises(ValueError, match=r"launch custom: mach 1\.5 is outside"):
+        env.reset(seed=0, options={"launch": {"altitude_ft": 30_000.0, "mach": 1.5, "alpha_deg": 0.0}})
