@@ -41,11 +41,28 @@ class ReplayBuffer:
         self.discount = np.zeros((capacity, 1), dtype=np.float32)
         self.position = 0  # next slot to write
         self.size = 0
+        self._mark: tuple[int, int] | None = None
+        self._undo: dict[int, tuple] = {}  # slot -> its row before it was overwritten since mark()
+
+    def mark(self) -> None:
+        """Remember this point: :meth:`rollback` returns the buffer to it exactly (overwritten rows included)."""
+        self._mark, self._undo = (self.position, self.size), {}
+
+    def rollback(self) -> None:
+        """Undo every add since :meth:`mark` (an interrupted episode's transitions)."""
+        if self._mark is None:
+            return
+        for i, row in self._undo.items():
+            self.obs[i], self.action[i], self.reward[i], self.next_obs[i], self.discount[i] = row
+        (self.position, self.size), self._undo = self._mark, {}
 
     def add_many(self, transitions: list[Transition]) -> None:
         """Append a chunk (the paper's "data fed in chunks"), wrapping around."""
         for t in transitions:
             i = self.position
+            if self._mark is not None and i < self.size and i not in self._undo:
+                self._undo[i] = (self.obs[i].copy(), self.action[i].copy(), self.reward[i].copy(),
+                                 self.next_obs[i].copy(), self.discount[i].copy())
             self.obs[i], self.action[i], self.reward[i, 0] = t.obs, t.action, t.reward
             self.next_obs[i], self.discount[i, 0] = t.next_obs, t.discount
             self.position = (i + 1) % self.capacity
@@ -86,6 +103,13 @@ class NStep:
             raise ValueError(f"n-step must be >= 1, got {n}")
         self.n, self.gamma = n, gamma
         self._window: deque[tuple[np.ndarray, np.ndarray, float]] = deque()
+
+    def state_dict(self) -> list[tuple[np.ndarray, np.ndarray, float]]:
+        """The open window (transitions waiting for their n-step return)."""
+        return [(o.copy(), a.copy(), float(r)) for o, a, r in self._window]
+
+    def load_state_dict(self, window: list[tuple[np.ndarray, np.ndarray, float]]) -> None:
+        self._window = deque((np.asarray(o), np.asarray(a), float(r)) for o, a, r in window)
 
     def push(self, obs: np.ndarray, action: np.ndarray, reward: float, next_obs: np.ndarray,
              terminated: bool, truncated: bool) -> list[Transition]:

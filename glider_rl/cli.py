@@ -109,13 +109,18 @@ def _print_lqr(variant: str, points: list[DesignPoint]) -> None:
 
 
 def train_main(argv: list[str] | None = None) -> int:
-    """``glider-train``: train the DDPG agent (Sec. 2.3) on the glider env and keep the best model."""
+    """``glider-train``: train the DDPG agent (Sec. 2.3) on the glider env and keep the best model.
+
+    Exit status: 0 finished, 2 bad input, 130 interrupted (``last.pt`` holds the run up to the last
+    whole episode; ``--resume`` continues it to the same result).
+    """
     from glider_rl.conditions import UnknownConditionError
     from glider_rl.ddpg import CheckpointError
+    from glider_rl.records import OutputDirectoryError, RunDirectory
     from glider_rl.reward import UnknownRewardError
-    from glider_rl.train import Trainer
 
-    parser = argparse.ArgumentParser(prog="glider-train", description=train_main.__doc__)
+    parser = argparse.ArgumentParser(prog="glider-train", description=train_main.__doc__,
+                                     formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     parser.add_argument("--launch", default=None, help=f"launch condition: {', '.join(LAUNCH_CONDITIONS)} (LC1)")
     parser.add_argument("--condition", default=None, help="calm, wind, turbulence, gusts or a + combination (calm)")
     parser.add_argument("--reward", default=None, help="paper (eqs. 7-8) or range (paper)")
@@ -123,33 +128,53 @@ def train_main(argv: list[str] | None = None) -> int:
     budget.add_argument("--episodes", type=int, default=None, help="training budget in episodes")
     budget.add_argument("--steps", type=int, default=None, help="training budget in env steps")
     parser.add_argument("--seed", type=int, default=None, help="seed of the env, the networks and the noise (0)")
-    parser.add_argument("--out", type=Path, required=True, help="run directory")
+    parser.add_argument("--out", type=Path, required=True, help="run directory (locked while the run writes)")
     parser.add_argument("--resume", action="store_true", help="continue the run in --out from its last.pt")
-    parser.add_argument("--force", action="store_true", help="overwrite an existing run directory")
+    parser.add_argument("--force", action="store_true", help="clear a non-empty run directory first")
     parser.add_argument("--config", type=Path, default=None, help="JSON file of TrainConfig fields (agent: DDPGConfig)")
-    parser.add_argument("--save-buffer", action="store_true", help="also save the replay buffer for --resume")
+    parser.add_argument("--no-save-buffer", action="store_true",
+                        help="leave the replay buffer out of last.pt (about 100 bytes per transition); a resume "
+                             "then starts from an empty buffer and is not a continuation")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     args = parser.parse_args(argv)
+    folder = RunDirectory(args.out)
     try:
+        if args.resume and args.config is not None:
+            raise ValueError("--resume continues the run with its own config.json; --config cannot change it")
+        if args.resume and args.force:
+            raise ValueError("--force clears --out and --resume continues it: give one of them")
         config = _train_config(args)
-        trainer = Trainer(config, args.out, save_buffer=args.save_buffer)
-        if args.resume:
-            trainer.resume()
-        elif args.out.exists() and any(args.out.iterdir()) and not args.force:
-            raise FileExistsError(f"run directory {args.out} is not empty; use --resume to continue or --force")
-        args.out.mkdir(parents=True, exist_ok=True)
-        trainer.write_config()
-        outcome = trainer.run(progress=not args.quiet)
-        trainer.write_config()  # now with the calibrated reward weights
+        folder.prepare(force=args.force, resume=args.resume)
+        return _train(args, config)
     except (UnknownLaunchConditionError, UnknownConditionError, UnknownRewardError, CheckpointError,
-            FileExistsError, ValueError, OSError) as error:
+            OutputDirectoryError, FileExistsError, ValueError, OSError) as error:
         return _fail("glider-train", error)
+    except KeyboardInterrupt:  # before the loop took over Ctrl-C (building the env, loading a checkpoint)
+        print("glider-train: interrupted before training started; nothing was changed", file=sys.stderr)
+        return 130
+    finally:
+        folder.release()
+
+
+def _train(args: argparse.Namespace, config) -> int:
+    from glider_rl.train import Trainer
+
+    trainer = Trainer(config, args.out, save_buffer=not args.no_save_buffer)
+    if args.resume:
+        trainer.resume()
+        if trainer.finished():
+            print(f"glider-train: {args.out} already finished ({trainer.episode} episodes); nothing to do")
+            return 0
+    trainer.write_config()
+    outcome = trainer.run(progress=not args.quiet)
+    trainer.write_config()  # now with the calibrated reward weights
     where = args.out / "last.pt"
     if outcome == "interrupted":
-        print(f"glider-train: interrupted after {trainer.episode} episodes; saved {where} (continue with --resume)")
-    else:
-        print(f"glider-train: {trainer.episode} episodes, {trainer.env_steps} env steps in {trainer.wall_s:.0f} s; "
-              f"best evaluation return {trainer.best_score:.6g} in {args.out / 'best.pt'}")
+        print(f"glider-train: interrupted after {trainer.episode} episodes; saved {where} (continue with --resume)",
+              file=sys.stderr)
+        return 130
+    print(f"glider-train: {trainer.episode} episodes, {trainer.env_steps} env steps in {trainer.wall_s:.0f} s; "
+          f"best evaluation return {trainer.best_score:.6g} in {args.out / 'best.pt'}")
     return 0
 
 

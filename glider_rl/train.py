@@ -4,18 +4,31 @@ The run (Secs. 2.3, 2.4 and Fig. 8): random actions fill the buffer first (the
 exploration phase), and with the paper's reward that data calibrates the penalty weights
 (eq. 7). From then on the agent acts with Gaussian noise. Transitions go into the buffer in
 chunks, and after each chunk the agent makes ``updates_per_step`` updates per transition.
-Every ``eval_interval`` episodes a noise-free evaluation decides ``best.pt``. ``last.pt`` is
-written every ``checkpoint_interval`` episodes and on Ctrl-C, always atomically;
-``learning_curve.png`` (Fig. 8's analogue) when the run ends or is interrupted.
+Every ``eval_interval`` episodes a noise-free evaluation decides ``best.pt``.
+
+``last.pt`` is one consistent unit, written atomically at episode boundaries (every
+``checkpoint_interval`` episodes, at the end and on Ctrl-C): the agent (weights, optimisers,
+targets, its RNGs), the exploration RNG, the counters, the progress rows, the replay buffer and
+the feeder's state (the partly filled chunk, the n-step window, the updates owed, the
+exploration data awaiting calibration). ``progress.csv`` is a view of its rows, rewritten after
+it. Ctrl-C is honoured at the next env step, update, pretraining step or evaluation step: the
+episode in progress is discarded (the state returns to the snapshot taken at its start,
+buffer included), so a resumed run repeats it and ends where an uninterrupted one ends, bit
+for bit on one machine. ``learning_curve.png`` (Fig. 8's analogue) when the run ends or is
+interrupted.
 """
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import json
 import math
 import signal
+import sys
 import time
+import types
+import typing
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -25,8 +38,18 @@ import pandas as pd
 import torch
 
 from glider_rl.buffer import NStep, ReplayBuffer, Transition
-from glider_rl.ddpg import DDPG, FEATURE_NAMES, DDPGConfig, DDPGPolicy, config_from_dict, features, load_checkpoint
+from glider_rl.ddpg import (
+    DDPG,
+    FEATURE_NAMES,
+    CheckpointError,
+    DDPGConfig,
+    DDPGPolicy,
+    config_from_dict,
+    features,
+    load_checkpoint,
+)
 from glider_rl.env import Dispersion, GliderEnv
+from glider_rl.hooks import pause_point
 from glider_rl.plots import plot_learning_curve
 from glider_rl.records import atomic_write, run_metadata, write_json, write_text
 from glider_rl.reward import PAPER_PENALTY_TERMS, PaperReward, calibrate_paper_weights
@@ -81,17 +104,58 @@ class TrainConfig:
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> TrainConfig:
+        """From JSON, every field type-checked (ValueError naming the field) before anything starts."""
+        if not isinstance(data, dict):
+            raise ValueError(f"a config must be a JSON object, got {type(data).__name__}")
         known = {f.name for f in dataclasses.fields(cls)}
         unknown = sorted(set(data) - known)
         if unknown:
             raise ValueError(f"unknown config keys {unknown}; valid: {', '.join(sorted(known))}")
         agent = data.get("agent", {})
+        if not isinstance(agent, dict):
+            raise ValueError(f"config field agent must be an object of DDPGConfig fields, got {agent!r}")
         agent_known = {f.name for f in dataclasses.fields(DDPGConfig)}
         if set(agent) - agent_known:
             valid = ", ".join(sorted(agent_known))
             raise ValueError(f"unknown agent keys {sorted(set(agent) - agent_known)}; valid: {valid}")
+        check_field_types(cls, {k: v for k, v in data.items() if k != "agent"})
+        check_field_types(DDPGConfig, agent, prefix="agent.")
         fields = {k: tuple(v) if isinstance(v, list) else v for k, v in data.items() if k != "agent"}
         return cls(**{**fields, "agent": config_from_dict(agent)})
+
+
+def _matches(kind: Any, value: Any) -> bool:
+    """Whether a JSON value fits a dataclass field's annotation (bool is not a number here)."""
+    origin = typing.get_origin(kind)
+    if origin in (typing.Union, types.UnionType):
+        return any(_matches(k, value) for k in typing.get_args(kind))
+    if kind is type(None):
+        return value is None
+    if kind is bool:
+        return isinstance(value, bool)
+    if kind is int:
+        return isinstance(value, int) and not isinstance(value, bool)
+    if kind is float:
+        return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
+    if kind is str:
+        return isinstance(value, str)
+    if origin is tuple:
+        args = typing.get_args(kind)
+        if not isinstance(value, list | tuple):
+            return False
+        if len(args) == 2 and args[1] is Ellipsis:
+            return all(_matches(args[0], v) for v in value)
+        return len(value) == len(args) and all(_matches(k, v) for k, v in zip(args, value, strict=True))
+    return True  # nested dataclasses are checked on their own
+
+
+def check_field_types(cls: type, data: dict[str, Any], prefix: str = "") -> None:
+    """ValueError naming the first field of ``data`` whose value does not fit ``cls``'s annotation."""
+    hints = typing.get_type_hints(cls)
+    for name, value in data.items():
+        if not _matches(hints[name], value):
+            kind = str(hints[name]).replace("typing.", "")
+            raise ValueError(f"config field {prefix}{name} must be {kind}, got {value!r}")
 
 
 def episode_seed(seed: int, episode: int) -> int:
@@ -99,10 +163,29 @@ def episode_seed(seed: int, episode: int) -> int:
     return int(np.random.SeedSequence([seed, episode]).generate_state(1)[0])
 
 
+class Interrupted(Exception):
+    """Ctrl-C reached a point where the run can stop; the episode in progress is discarded."""
+
+
+class _Stoppable:
+    """A policy that lets Ctrl-C end an evaluation glide at its next step."""
+
+    def __init__(self, policy: Any, check: Any) -> None:
+        self.policy, self.check = policy, check
+
+    def reset(self) -> None:
+        self.policy.reset()
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        self.check()
+        pause_point("train.evaluate")
+        return self.policy(obs)
+
+
 class Trainer:
     """Owns the env, the agent, the buffer and the run directory."""
 
-    def __init__(self, config: TrainConfig, out: Path, save_buffer: bool = False) -> None:
+    def __init__(self, config: TrainConfig, out: Path, save_buffer: bool = True) -> None:
         config.validate()
         self.config, self.out, self.save_buffer = config, out, save_buffer
         torch.set_num_threads(config.torch_threads)
@@ -124,6 +207,7 @@ class Trainer:
         self._chunk: list[Transition] = []
         self._update_debt = 0.0
         self._stop = False
+        self._snapshot: dict[str, Any] | None = None
         self._action_scale = np.float32(config.agent.action_scale)
         self._demonstrators: dict[float | None, Any] = {}
 
@@ -145,13 +229,15 @@ class Trainer:
                    disable=not progress, dynamic_ncols=True)
         previous = signal.signal(signal.SIGINT, self._interrupt)
         started = time.perf_counter() - self.wall_s
+        interrupted = False
         try:
-            while not self._budget_spent() and not self._stop:
+            if not (self.out / "last.pt").is_file():
+                self.save()  # a resume point from the first instant
+            while not self._budget_spent():
+                self._snapshot = self._capture()
                 steps_before = self.env_steps
                 row = self._train_episode()
                 self.wall_s = time.perf_counter() - started
-                if row is None:
-                    break
                 row["wall_s"] = self.wall_s
                 self.rows.append(row)
                 bar.update(1 if cfg.episodes else self.env_steps - steps_before)
@@ -161,29 +247,72 @@ class Trainer:
                     self._evaluate()  # not while the actor is still untrained
                 if self.episode % cfg.checkpoint_interval == 0:
                     self.save()
+            if not self._evaluated_now():
+                self._evaluate()
+        except Interrupted:
+            interrupted = True
+            if self._snapshot is not None:
+                self._restore(self._snapshot)
+        finally:
+            bar.close()
+            signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C must not tear the checkpoint
+        try:
+            self.wall_s = time.perf_counter() - started
+            self.save()
+            plot_learning_curve(self.out / "progress.csv", self.out / "learning_curve.png")
         finally:
             signal.signal(signal.SIGINT, previous)
-            bar.close()
-        self.wall_s = time.perf_counter() - started
-        if not self._stop:
-            self._evaluate()
-        self.save()
-        plot_learning_curve(self.out / "progress.csv", self.out / "learning_curve.png")
-        return "interrupted" if self._stop else "finished"
+        return "interrupted" if interrupted else "finished"
+
+    def finished(self) -> bool:
+        """The budget is spent and the final evaluation is in the rows: nothing is left to do."""
+        return self._budget_spent() and self._evaluated_now()
+
+    def _evaluated_now(self) -> bool:
+        return bool(self.rows) and self.rows[-1]["kind"] == "eval" and self.rows[-1]["episode"] == self.episode
+
+    def _check_stop(self) -> None:
+        if self._stop:
+            raise Interrupted
 
     def _budget_spent(self) -> bool:
         cfg = self.config
         return self.episode >= cfg.episodes if cfg.episodes is not None else self.env_steps >= cfg.steps
 
     def _interrupt(self, signum: int, frame: Any) -> None:
-        self._stop = True  # finish the current step, then save and leave
+        self._stop = True  # the next check point raises Interrupted
 
-    def _train_episode(self) -> dict[str, Any] | None:
+    # ----------------------------------------------------------------- the episode snapshot
+    def _capture(self) -> dict[str, Any]:
+        """Everything an episode changes, as it is at the episode's start; the buffer marks its place."""
+        self.buffer.mark()
+        return {"agent": copy.deepcopy(self.agent.state_dict()), "episode": self.episode,
+                "env_steps": self.env_steps, "best_score": self.best_score,
+                "reward_weights": copy.copy(self.reward_weights),
+                "reward_fns": (self.env.reward_fn, self.eval_env.reward_fn),
+                "explore_rng": copy.deepcopy(self.explore_rng.bit_generator.state), "rows": len(self.rows),
+                "chunk": list(self._chunk), "nstep": self.nstep.state_dict(), "debt": self._update_debt,
+                "pending": list(self._pending)}
+
+    def _restore(self, snap: dict[str, Any]) -> None:
+        self.agent.load_state_dict(snap["agent"])
+        self.episode, self.env_steps, self.best_score = snap["episode"], snap["env_steps"], snap["best_score"]
+        self.reward_weights = snap["reward_weights"]
+        self.env.reward_fn, self.eval_env.reward_fn = snap["reward_fns"]
+        self.explore_rng.bit_generator.state = snap["explore_rng"]
+        del self.rows[snap["rows"]:]
+        self._chunk, self._update_debt, self._pending = list(snap["chunk"]), snap["debt"], list(snap["pending"])
+        self.nstep.load_state_dict(snap["nstep"])
+        self.buffer.rollback()
+
+    def _train_episode(self) -> dict[str, Any]:
         obs, _ = self.env.reset(seed=episode_seed(self.config.seed, self.episode))
         x = features(obs, self.course_rad)
         total, info = 0.0, {}
         while True:
+            self._check_stop()
             if self.env_steps < self.config.exploration_steps:
+                pause_point("train.explore")
                 action = self._explore(obs)
             else:
                 action = self.agent.act(x, explore=True)
@@ -195,8 +324,6 @@ class Trainer:
             x = x_next
             if terminated or truncated:
                 break
-            if self._stop:
-                return None
         self.episode += 1
         return {"kind": "train", "episode": self.episode, "env_steps": self.env_steps, "return": total,
                 "range_km": info["downrange_m"] / 1000.0, "crosstrack_km": info["crossrange_m"] / 1000.0,
@@ -249,8 +376,11 @@ class Trainer:
             return
         batch_size, rng = self.config.agent.batch_size, self.agent.rng
         for _ in range(self.config.pretrain_steps):
+            self._check_stop()
+            pause_point("train.pretrain")
             self.agent.pretrain_actor(self.buffer.sample(batch_size, rng))
         for _ in range(self.config.pretrain_steps):
+            self._check_stop()
             self.agent.update(self.buffer.sample(batch_size, rng), train_actor=False)
 
     def _set_reward_weights(self, weights: list[float]) -> None:
@@ -273,11 +403,14 @@ class Trainer:
         n, self._update_debt = int(self._update_debt), self._update_debt - int(self._update_debt)
         batch_size, rng = self.config.agent.batch_size, self.agent.rng
         for _ in range(n):
+            self._check_stop()
+            pause_point("train.learn")
             self.agent.update(self.buffer.sample(batch_size, rng))
 
     # ----------------------------------------------------------------- evaluation and files
     def _evaluate(self) -> None:
-        policy = DDPGPolicy(self.agent.actor, math.degrees(self.course_rad), self.config.agent.action_scale)
+        actor = DDPGPolicy(self.agent.actor, math.degrees(self.course_rad), self.config.agent.action_scale)
+        policy = _Stoppable(actor, self._check_stop)
         episodes = [fly(self.eval_env, policy, seed=EVAL_SEED + i) for i in range(self.config.eval_episodes)]
         s = [e.summary for e in episodes]
         row = {"kind": "eval", "episode": self.episode, "env_steps": self.env_steps,
@@ -295,10 +428,10 @@ class Trainer:
             self._save_checkpoint(self.out / "best.pt", with_optimisers=False)
 
     def save(self) -> None:
+        """``last.pt`` (the whole run, one atomic file), then ``progress.csv`` as a view of its rows."""
         self._save_checkpoint(self.out / "last.pt", with_optimisers=True)
+        pause_point("train.save")
         write_text(self.out / "progress.csv", pd.DataFrame(self.rows, columns=PROGRESS_COLUMNS).to_csv(index=False))
-        if self.save_buffer:
-            atomic_write(self.out / "buffer.npz", lambda f: np.savez(f, **self.buffer.state_dict()))
 
     def _save_checkpoint(self, path: Path, with_optimisers: bool) -> None:
         agent = self.agent.state_dict()
@@ -308,25 +441,68 @@ class Trainer:
                  "reward_weights": self.reward_weights, "wall_s": self.wall_s,
                  "explore_rng": self.explore_rng.bit_generator.state, "course_deg": math.degrees(self.course_rad),
                  "train_config": json.dumps(asdict(self.config))}
+        if with_optimisers:
+            state.update(rows=json.loads(json.dumps(self.rows, default=float)), feeder=self._feeder_state(),
+                         buffer=_tensors(self.buffer.state_dict()) if self.save_buffer else None)
         atomic_write(path, lambda f: torch.save(state, f))
 
+    def _feeder_state(self) -> dict[str, Any]:
+        """The partly filled chunk, the n-step window, the updates owed and the data awaiting calibration."""
+        pending = self._pending
+        return {"chunk": _tensors({name: _stack([getattr(t, name) for t in self._chunk])
+                                   for name in ("obs", "action", "reward", "next_obs", "discount")}),
+                "nstep": [(torch.from_numpy(np.array(o)), torch.from_numpy(np.array(a)), float(r))
+                          for o, a, r in self.nstep.state_dict()],
+                "debt": float(self._update_debt),
+                "pending": {"arrays": _tensors({"x": _stack([t[0] for t in pending]),
+                                                "action": _stack([t[1] for t in pending]),
+                                                "x_next": _stack([t[3] for t in pending])}),
+                            "reward": [float(t[2]) for t in pending], "terminated": [bool(t[4]) for t in pending],
+                            "truncated": [bool(t[5]) for t in pending],
+                            "terms": [{k: float(v) for k, v in t[6].items()} for t in pending]}}
+
+    def _load_feeder(self, feeder: dict[str, Any]) -> None:
+        c = {k: v.numpy() for k, v in feeder["chunk"].items()}
+        self._chunk = [Transition(c["obs"][i], c["action"][i], float(c["reward"][i]), c["next_obs"][i],
+                                  float(c["discount"][i])) for i in range(len(c["obs"]))]
+        self.nstep.load_state_dict([(o.numpy(), a.numpy(), r) for o, a, r in feeder["nstep"]])
+        self._update_debt = float(feeder["debt"])
+        p = feeder["pending"]
+        arrays = {k: v.numpy() for k, v in p["arrays"].items()}
+        self._pending = [(arrays["x"][i], arrays["action"][i], p["reward"][i], arrays["x_next"][i],
+                          p["terminated"][i], p["truncated"][i], p["terms"][i]) for i in range(len(p["reward"]))]
+
     def resume(self) -> None:
-        """Continue from ``last.pt`` (and ``buffer.npz`` when it was saved)."""
+        """Continue from ``last.pt``: the run exactly as it was at that episode boundary."""
         state = load_checkpoint(self.out / "last.pt")
+        if "rows" not in state:
+            raise CheckpointError(f"{self.out / 'last.pt'} is from an older glider-train; it cannot be resumed")
         self.agent.load_state_dict(state["agent"])
         self.episode, self.env_steps = int(state["episode"]), int(state["env_steps"])
         self.best_score, self.wall_s = float(state["best_score"]), float(state["wall_s"])
         self.explore_rng.bit_generator.state = state["explore_rng"]
         if state["reward_weights"] is not None:
             self._set_reward_weights(list(state["reward_weights"]))
-        progress = self.out / "progress.csv"
-        if progress.is_file():
-            self.rows = pd.read_csv(progress).to_dict("records")
-        buffer = self.out / "buffer.npz"
-        if buffer.is_file():
-            with np.load(buffer) as data:
-                self.buffer.load_state_dict(dict(data))
+        self.rows = list(state["rows"])
+        self._load_feeder(state["feeder"])
+        if state["buffer"] is not None:
+            self.buffer.load_state_dict({k: v.numpy() if isinstance(v, torch.Tensor) else v
+                                         for k, v in state["buffer"].items()})
+        else:
+            print(f"glider-train: warning: {self.out / 'last.pt'} holds no replay buffer (--no-save-buffer): the "
+                  "resumed run starts from an empty buffer and will not equal an uninterrupted one", file=sys.stderr)
 
     def write_config(self) -> None:
         write_json(self.out / "config.json", {"train": asdict(self.config), "features": FEATURE_NAMES,
                                                "reward_weights": self.reward_weights, **run_metadata(self.config.seed)})
+
+
+def _stack(values: list[Any]) -> np.ndarray:
+    """Rows stacked with their own dtype (so a resumed run feeds the same bits), or an empty array."""
+    return np.array(values) if values else np.zeros(0)
+
+
+def _tensors(arrays: dict[str, Any]) -> dict[str, Any]:
+    """numpy arrays as tensors (what ``torch.load(weights_only=True)`` reads back); other values as they are."""
+    return {k: torch.from_numpy(np.ascontiguousarray(v)) if isinstance(v, np.ndarray) else v
+            for k, v in arrays.items()}

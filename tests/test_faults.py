@@ -174,3 +174,134 @@ def test_jobs_beyond_the_cores_are_capped_once(tmp_path: Path, capsys) -> None:
     assert compare_main([*SMALL, "--out", str(tmp_path / "out"), "--jobs", "1000000000"]) == 0
     err = capsys.readouterr().err
     assert err.count("capped at the") == 1 and "--jobs 1000000000" in err
+
+
+# ----------------------------------------------------------------------------- glider-train
+TRAIN = str(Path(sys.executable).parent / "glider-train")
+TINY_RUN = {"launch": "LC2", "reward": "range", "steps": 300, "exploration_steps": 60, "chunk_size": 16,
+            "eval_interval": 2, "checkpoint_interval": 1, "pretrain_steps": 30, "max_flight_time_s": 10.0,
+            "agent": {"buffer_size": 200, "hidden": [32, 32]}}  # the buffer wraps: rollback must restore old rows
+
+
+def train_run(argv: list[str], pause_at: str | None = None, hook_dir: Path | None = None) -> subprocess.Popen:
+    env = dict(os.environ)
+    if pause_at is not None:
+        env[ENV_VAR] = f"{pause_at}:{hook_dir}"
+    return subprocess.Popen([TRAIN, *argv, "--quiet"], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True, start_new_session=True)
+
+
+def finished_state(out: Path) -> tuple[pd.DataFrame, dict]:
+    import torch
+
+    from glider_rl.ddpg import load_checkpoint
+
+    progress = pd.read_csv(out / "progress.csv").drop(columns="wall_s")
+    last = load_checkpoint(out / "last.pt")
+    best = torch.load(out / "best.pt", weights_only=True)
+    return progress, {"last": last["agent"]["actor"], "critic": last["agent"]["critics"],
+                      "best": best["agent"]["actor"], "steps": last["env_steps"], "buffer": last["buffer"]}
+
+
+@pytest.fixture(scope="module")
+def uninterrupted(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
+    import json
+
+    base = tmp_path_factory.mktemp("train")
+    config = base / "tiny.json"
+    config.write_text(json.dumps(TINY_RUN))
+    out = base / "whole"
+    proc = train_run(["--config", str(config), "--out", str(out)])
+    _, err = proc.communicate(timeout=300)
+    assert proc.returncode == 0, err
+    return config, out
+
+
+@pytest.mark.parametrize(("point", "sig"), [("train.explore", signal.SIGKILL), ("train.pretrain", signal.SIGINT),
+                                            ("train.learn", signal.SIGKILL), ("train.learn", signal.SIGINT),
+                                            ("train.save", signal.SIGKILL), ("train.evaluate", signal.SIGINT)])
+def test_train_resumes_to_the_uninterrupted_result(tmp_path: Path, uninterrupted, point: str, sig: int) -> None:
+    import torch
+
+    config, whole = uninterrupted
+    hook, out = tmp_path / "hook", tmp_path / "run"
+    hook.mkdir()
+    proc = train_run(["--config", str(config), "--out", str(out)], point, hook)
+    wait_for(hook / "paused")
+    os.kill(proc.pid, sig)
+    (hook / "release").touch()
+    _, err = proc.communicate(timeout=120)
+    if sig == signal.SIGINT:
+        assert proc.returncode == 130 and "Traceback" not in err, err
+        assert err.strip().splitlines()[-1].startswith("glider-train: interrupted after")
+    else:
+        assert proc.returncode == -signal.SIGKILL
+    resumed = train_run(["--out", str(out), "--resume"])
+    _, err = resumed.communicate(timeout=300)
+    assert resumed.returncode == 0, err
+    progress, state = finished_state(out)
+    expected_progress, expected = finished_state(whole)
+    pd.testing.assert_frame_equal(progress, expected_progress)
+    assert state["steps"] == expected["steps"]
+    for part in ("last", "critic", "best"):
+        for name, tensor in expected[part].items():
+            assert torch.equal(state[part][name], tensor), (part, name)
+    for name, tensor in expected["buffer"].items():
+        assert torch.equal(torch.as_tensor(state["buffer"][name]), torch.as_tensor(tensor)), name
+
+
+def test_a_second_ctrl_c_is_clean_and_a_finished_run_is_not_extended(tmp_path: Path, uninterrupted) -> None:
+    config, _ = uninterrupted
+    hook, out = tmp_path / "hook", tmp_path / "run"
+    hook.mkdir()
+    proc = train_run(["--config", str(config), "--out", str(out)], "train.learn", hook)
+    wait_for(hook / "paused")
+    os.kill(proc.pid, signal.SIGINT)
+    os.kill(proc.pid, signal.SIGINT)
+    (hook / "release").touch()
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130 and "Traceback" not in err, err
+    assert train_run(["--out", str(out), "--resume"]).wait(timeout=300) == 0
+    rows = pd.read_csv(out / "progress.csv")
+    again = train_run(["--out", str(out), "--resume"])
+    stdout, _ = again.communicate(timeout=120)
+    assert again.returncode == 0 and "already finished" in stdout
+    pd.testing.assert_frame_equal(pd.read_csv(out / "progress.csv"), rows)  # no duplicate evaluation row
+
+
+@pytest.mark.parametrize(("field", "value", "message"), [
+    ("steps", "100", "config field steps must be int | None, got '100'"),
+    ("steps", 100.5, "config field steps must be int | None, got 100.5"),
+    ("steps", True, "config field steps must be int | None, got True"),
+    ("demo_alpha_deg", 3, "config field demo_alpha_deg must be tuple[float, ...], got 3"),
+    ("agent", {"hidden": 400}, "config field agent.hidden must be tuple[int, int], got 400"),
+])
+def test_train_config_types_are_checked_before_anything_starts(tmp_path: Path, capsys, field, value,
+                                                               message) -> None:
+    import json
+
+    from glider_rl.cli import train_main
+
+    config = tmp_path / "bad.json"
+    config.write_text(json.dumps({**TINY_RUN, field: value}))
+    out = tmp_path / "run"
+    assert train_main(["--config", str(config), "--out", str(out), "--quiet"]) == 2
+    assert capsys.readouterr().err.strip().splitlines() == [f"glider-train: error: {message}"]
+    assert not out.exists()  # nothing left behind
+
+
+def test_train_force_clears_and_resume_refuses_a_new_config(tmp_path: Path, capsys, uninterrupted) -> None:
+    from glider_rl.cli import train_main
+
+    config, _ = uninterrupted
+    out = tmp_path / "run"
+    out.mkdir()
+    (out / "best.pt").write_bytes(b"another run's model")
+    (out / ".last.pt.x1.tmp").write_bytes(b"")
+    assert train_main(["--config", str(config), "--out", str(out), "--quiet"]) == 2
+    assert "is not empty; use --force" in capsys.readouterr().err
+    assert train_main(["--out", str(out), "--resume", "--config", str(config), "--quiet"]) == 2
+    assert "--config cannot change it" in capsys.readouterr().err
+    assert train_main(["--config", str(config), "--out", str(out), "--force", "--quiet", "--steps", "30"]) == 0
+    assert not list(out.glob(".*.tmp"))
+    assert (out / "best.pt").read_bytes() != b"another run's model"

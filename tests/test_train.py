@@ -35,7 +35,7 @@ def test_run_writes_every_file_and_resumes(tmp_path: Path) -> None:
     progress = pd.read_csv(tmp_path / "progress.csv")
     assert list(progress.columns) == ["kind", "episode", "env_steps", "return", "range_km", "crosstrack_km",
                                       "flight_time_s", "termination", "wall_s"]
-    assert (progress.kind == "train").sum() == 2 and (progress.kind == "eval").sum() >= 2
+    assert (progress.kind == "train").sum() == 2 and (progress.kind == "eval").sum() == 1  # the final one, once
     assert isinstance(DDPGPolicy.load(tmp_path / "best.pt"), DDPGPolicy)
     resumed = Trainer(replace(TINY, episodes=4), tmp_path)
     resumed.resume()
@@ -61,9 +61,11 @@ def test_paper_reward_is_calibrated_from_exploration(tmp_path: Path) -> None:
     assert trainer.env.reward_fn.config.weights == tuple(weights)
 
 
-@pytest.mark.parametrize("bad", [dict(episodes=-1), dict(episodes=None), dict(chunk_size=0)])
-def test_bad_budgets_raise(tmp_path: Path, bad: dict) -> None:
-    with pytest.raises(ValueError):
+@pytest.mark.parametrize(("bad", "message"), [(dict(episodes=-1), "the budget must be positive, got -1"),
+                                              (dict(episodes=None), "give exactly one budget"),
+                                              (dict(chunk_size=0), "chunk_size must be positive, got 0")])
+def test_bad_budgets_raise(tmp_path: Path, bad: dict, message: str) -> None:
+    with pytest.raises(ValueError, match=message):
         Trainer(replace(TINY, **bad), tmp_path)
 
 
@@ -77,9 +79,9 @@ def test_sigint_saves_a_loadable_checkpoint(tmp_path: Path) -> None:
         time.sleep(0.2)
     time.sleep(1.0)
     os.kill(proc.pid, signal.SIGINT)
-    stdout, stderr = proc.communicate(timeout=60)
-    assert proc.returncode == 0, stderr
-    assert "interrupted" in stdout and str(out / "last.pt") in stdout
+    _, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == 130, stderr
+    assert "interrupted" in stderr and str(out / "last.pt") in stderr and "Traceback" not in stderr
     state = load_checkpoint(out / "last.pt")
     assert state["env_steps"] > 0
 
