@@ -19,6 +19,8 @@ import pytest
 from glider_rl.cli import compare_main
 from glider_rl.hooks import ENV_VAR
 
+pytestmark = pytest.mark.faults  # `make faults` (CI runs it after `make test`): about 3.5 minutes
+
 TESTS = Path(__file__).resolve().parent
 COMPARE = str(Path(sys.executable).parent / "glider-compare")
 SMALL = ["--controllers", "lqr", "--launch", "LC2", "--condition", "calm", "--runs", "2",
