@@ -210,6 +210,7 @@ def compare_main(argv: list[str] | None = None) -> int:
     far are kept in --out; ``--resume`` flies the rest).
     """
     from glider_rl import compare
+    from glider_rl.cluster import BackendError
     from glider_rl.conditions import UnknownConditionError
     from glider_rl.ddpg import CheckpointError
     from glider_rl.records import OutputDirectoryError, RunDirectory
@@ -233,6 +234,10 @@ def compare_main(argv: list[str] | None = None) -> int:
     parser.add_argument("--resume", action="store_true",
                         help="keep the runs an interrupted comparison flew into --out and fly the rest")
     parser.add_argument("--jobs", type=int, default=available_cores(), help="worker processes (capped at the cores)")
+    parser.add_argument("--backend", default="pool", choices=compare.BACKENDS,
+                        help="pool: processes on this machine (--jobs); ray: Ray tasks, one CPU each, on a local "
+                             "Ray instance or the cluster at --address (needs the ray extra)")
+    parser.add_argument("--address", default=None, help="with --backend ray: a running cluster, e.g. HOST:6379")
     parser.add_argument("--no-dispersion", action="store_true", help="fly every run from the nominal launch")
     parser.add_argument("--figure-run", type=int, default=0, help="the run whose trajectories the figures show")
     parser.add_argument("--max-flight-time-s", type=float, default=None, help="truncate glides (default: the env's)")
@@ -247,7 +252,7 @@ def compare_main(argv: list[str] | None = None) -> int:
         folder.prepare(force=args.force, resume=args.resume)
         return _run_comparison(args, argv, folder)
     except (compare.CompareError, CheckpointError, UnknownLaunchConditionError, UnknownConditionError,
-            OutputDirectoryError) as error:
+            OutputDirectoryError, BackendError) as error:
         return _fail("glider-compare", error)
     except KeyboardInterrupt:
         kept = len(list((args.out / "runs").glob("*.json"))) if args.out.is_dir() else 0
@@ -278,6 +283,12 @@ def _check_compare_args(args: argparse.Namespace) -> None:
                                    f"got {args.figure_run}")
     if args.force and args.resume:
         raise compare.CompareError("--force clears --out and --resume continues it: give one of them")
+    if args.backend == "ray":
+        from glider_rl.cluster import require_ray
+
+        require_ray()
+    elif args.address is not None:
+        raise compare.CompareError("--address names a Ray cluster: it needs --backend ray")
     cores = available_cores()
     if args.jobs > cores:
         print(f"glider-compare: --jobs {args.jobs} capped at the {cores} cores available", file=sys.stderr)
@@ -324,13 +335,16 @@ def _run_comparison(args: argparse.Namespace, argv: list[str] | None, folder) ->
         return tqdm(it, total=len(remaining), unit="glide", disable=args.quiet, dynamic_ncols=True)
 
     def keep(row: dict) -> None:
-        name = compare.Scenario(row["controller"], row["launch"], row["condition"], row["run"], row["seed"]).name
-        write_json(runs_dir / f"{name}.json", row)
+        write_json(runs_dir / f"{compare.scenario_of(row).name}.json", row)
 
     env_kwargs = {} if args.max_flight_time_s is None else {"max_flight_time_s": args.max_flight_time_s}
+    nodes: dict[str, int] = {}
     summary = compare.run_all(remaining, args.policy, args.out / "trajectories", args.jobs,
                               disperse=not args.no_dispersion, progress=bar, env_kwargs=env_kwargs,
-                              limit_mode=args.limit, on_row=keep, done=list(done.values()))
+                              limit_mode=args.limit, on_row=keep, done=list(done.values()),
+                              backend=args.backend, address=args.address, nodes=nodes)
+    if nodes:
+        write_json(args.out / "ray_nodes.json", nodes)
     stats = compare.statistics(summary)
     write_text(args.out / "summary.csv", summary.to_csv(index=False))
     write_text(args.out / "stats.csv", stats.to_csv(index=False))
@@ -442,4 +456,80 @@ def optimal_main(argv: list[str] | None = None) -> int:
           f"{glide.nodes} intervals)")
     if args.out is not None:
         print(f"  wrote {args.out}/schedule.csv, report.json, optimal_glide.png")
+    return 0
+
+
+def sweep_main(argv: list[str] | None = None) -> int:
+    """``glider-sweep``: glider-train over seeds x a config grid (Ray Tune, or locally), then one shared evaluation.
+
+    Exit status: 0 when every trial finished and was evaluated, 2 for bad input, 130 when
+    interrupted (finished trials and every trial's last.pt are kept; ``--resume`` continues).
+    """
+    from glider_rl import compare, sweep
+    from glider_rl.cluster import BackendError, require_ray
+    from glider_rl.records import OutputDirectoryError, RunDirectory, run_metadata
+    from glider_rl.workers import available_cores
+
+    parser = argparse.ArgumentParser(prog="glider-sweep", description=sweep_main.__doc__,
+                                     formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    parser.add_argument("--config", type=Path, required=True, help="JSON file of TrainConfig fields: the base recipe")
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3, 4], help="one trial per seed and point")
+    parser.add_argument("--grid", nargs="*", default=[], metavar="KEY=V1,V2",
+                        help="config values to sweep, dotted for the agent (agent.actor_lr=1e-4,3e-4)")
+    parser.add_argument("--out", type=Path, required=True, help="sweep directory (trials/, tune/, sweep.csv, ...)")
+    parser.add_argument("--backend", default="ray", choices=("ray", "local"),
+                        help="ray: Ray Tune trials of one CPU each; local: one after another in this process")
+    parser.add_argument("--address", default=None, help="with --backend ray: a running cluster, e.g. HOST:6379")
+    parser.add_argument("--resume", action="store_true", help="continue a stopped sweep in --out (Tune's restore)")
+    parser.add_argument("--force", action="store_true", help="clear a non-empty --out first")
+    parser.add_argument("--eval-launch", nargs="+", default=list(sweep.Matrix.launches), help="evaluation launches")
+    parser.add_argument("--eval-condition", nargs="+", default=list(sweep.Matrix.conditions),
+                        help="evaluation conditions")
+    parser.add_argument("--eval-runs", type=int, default=sweep.Matrix.runs, help="dispersed runs per evaluation cell")
+    parser.add_argument("--eval-max-flight-time-s", type=float, default=None, help="truncate evaluation glides")
+    parser.add_argument("--jobs", type=int, default=available_cores(), help="evaluation worker processes (local)")
+    args = parser.parse_args(argv)
+    folder = RunDirectory(args.out)
+    try:
+        if args.force and args.resume:
+            raise sweep.SweepError("--force clears --out and --resume continues it: give one of them")
+        if args.backend == "ray":
+            require_ray()
+        elif args.address is not None:
+            raise sweep.SweepError("--address names a Ray cluster: it needs --backend ray")
+        if any(seed < 0 for seed in args.seeds):
+            raise sweep.SweepError(f"--seeds must be non-negative, got {args.seeds}")
+        base = json.loads(args.config.read_text())
+        todo = sweep.trials(sorted(set(args.seeds)), sweep.parse_grid(args.grid))
+        for trial in todo:
+            sweep.trial_config(base, trial)  # every trial's config is checked before anything runs
+        compare.check_inputs([], args.eval_launch, args.eval_condition, args.eval_runs, None)
+        folder.prepare(force=args.force, resume=args.resume)
+        if args.backend == "ray":
+            unfinished = sweep.run_ray(todo, base, args.out, args.address, args.resume)
+        else:
+            unfinished = sweep.run_local(todo, base, args.out)
+        if unfinished:
+            print(f"glider-sweep: interrupted; {len(todo) - len(unfinished)} of {len(todo)} trials finished, "
+                  f"every trial's last.pt kept in {args.out} (continue with --resume)", file=sys.stderr)
+            return 130
+        matrix = sweep.Matrix(tuple(a.upper() for a in args.eval_launch), tuple(args.eval_condition),
+                              args.eval_runs, max_flight_time_s=args.eval_max_flight_time_s)
+        evaluation_backend = "ray" if args.backend == "ray" else "pool"
+        table = sweep.evaluate(todo, args.out, matrix, args.jobs, evaluation_backend, args.address)
+        markdown = sweep.write_results(table, todo, args.out, {"argv": argv if argv is not None else sys.argv[1:],
+                                                                "trials": [t.name for t in todo],
+                                                                "matrix": dataclasses.asdict(matrix),
+                                                                **run_metadata(None)})
+    except (sweep.SweepError, compare.CompareError, BackendError, OutputDirectoryError, UnknownLaunchConditionError,
+            ValueError, OSError) as error:
+        return _fail("glider-sweep", error)
+    except KeyboardInterrupt:
+        print(f"glider-sweep: interrupted; every trial's last.pt kept in {args.out} (continue with --resume)",
+              file=sys.stderr)
+        return 130
+    finally:
+        folder.release()
+    print(markdown, end="")
+    print(f"glider-sweep: wrote {args.out / 'sweep.csv'}, sweep.md, learning_curves.png")
     return 0

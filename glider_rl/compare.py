@@ -193,17 +193,27 @@ def _row_of(scenario: Scenario) -> dict[str, Any]:
             "run": scenario.run, "seed": scenario.seed}
 
 
+def scenario_of(row: dict[str, Any]) -> Scenario:
+    """The scenario a summary row belongs to."""
+    return Scenario(row["controller"], row["launch"], row["condition"], int(row["run"]), int(row["seed"]))
+
+
 def error_row(scenario: Scenario, error: Exception | str) -> dict[str, Any]:
     """The summary row of a run that could not be flown: NaN numbers, the cause in ``termination``."""
     return {**_row_of(scenario), **{c: math.nan for c in SUMMARY_COLUMNS[5:-1]}, "termination": f"error: {error}"}
 
 
-def fly_scenario(args: tuple[Scenario, str | None, str | None, bool, dict[str, Any], str, int]) -> dict[str, Any]:
-    """One glide; writes its trajectory CSV and returns its summary row (never raises).
+BACKENDS = ("pool", "ray")
+_TRAJECTORY_KEY = "trajectory_csv"  # a shipped trajectory (Ray), written by the driver
 
-    Nothing is written once the comparison (process ``parent_pid``) is gone.
+
+def fly_scenario(args: tuple[Scenario, str | None, str | None, bool, dict[str, Any], str, int | None, bool]
+                 ) -> dict[str, Any]:
+    """One glide; writes its trajectory CSV (or ships it back as text) and returns its summary row (never raises).
+
+    Nothing is written once the comparison (process ``parent_pid``, None on a Ray node) is gone.
     """
-    scenario, policy_spec, trajectory_dir, disperse, env_kwargs, limit_mode, parent_pid = args
+    scenario, policy_spec, trajectory_dir, disperse, env_kwargs, limit_mode, parent_pid, ship = args
     nominal = scenario.run == NOMINAL_RUN
     row = _row_of(scenario)
     pause_point("compare.fly")
@@ -218,11 +228,13 @@ def fly_scenario(args: tuple[Scenario, str | None, str | None, bool, dict[str, A
     except Exception as error:  # a broken run is a result, not the end of the comparison
         return error_row(scenario, error)
     pause_point("compare.write")
-    if not parent_alive(parent_pid):
+    if parent_pid is not None and not parent_alive(parent_pid):
         return row
+    csv = episode.trajectory.to_csv(index=False, float_format="%.6g")
     if trajectory_dir is not None:
-        path = Path(trajectory_dir) / f"{scenario.name}.csv"
-        write_text(path, episode.trajectory.to_csv(index=False, float_format="%.6g"))
+        write_text(Path(trajectory_dir) / f"{scenario.name}.csv", csv)
+    elif ship:
+        row[_TRAJECTORY_KEY] = csv
     summary = episode.summary.as_dict()
     launched = env.active_launch
     row.update({c: summary[c] for c in _FLIGHT_COLUMNS})
@@ -239,20 +251,36 @@ def run_all(todo: Sequence[Scenario], policy_spec: str | None, trajectory_dir: P
             disperse: bool = True, progress: Callable[[Iterable], Iterable] = lambda it: it,
             env_kwargs: dict[str, Any] | None = None, limit_mode: str = "run",
             on_row: Callable[[dict[str, Any]], None] = lambda row: None,
-            done: Sequence[dict[str, Any]] = ()) -> pd.DataFrame:
-    """Fly every scenario on ``jobs`` processes; rows sorted, so the table is independent of ``jobs``.
+            done: Sequence[dict[str, Any]] = (), backend: str = "pool", address: str | None = None,
+            nodes: dict[str, int] | None = None) -> pd.DataFrame:
+    """Fly every scenario on ``jobs`` processes (or as Ray tasks); rows sorted, so the table is independent of both.
 
     ``on_row`` sees each row as its glide lands (to stream it to disk); ``done`` are rows of an
-    interrupted comparison, kept as they are. A run whose worker dies is flown again alone; if it
-    kills that worker too, it is recorded as an error and the comparison goes on.
+    interrupted comparison, kept as they are. With the pool, a run whose worker dies is flown
+    again alone; if it kills that worker too, it is recorded as an error and the comparison goes
+    on. With ``backend="ray"`` Ray retries it (``cluster.MAX_RETRIES``), on any node, and the
+    trajectories come back to this process to be written; ``nodes`` counts the runs per Ray node.
     """
     where = str(trajectory_dir) if trajectory_dir else None
-    parent = os.getpid()
-    work = [(s, policy_spec, where, disperse, env_kwargs or {}, limit_mode, parent) for s in todo]
+
+    def lost(task: tuple, error: Exception) -> dict[str, Any]:
+        return error_row(task[0], error)
+
+    if backend == "ray":
+        from glider_rl import cluster
+
+        work = [(s, policy_spec, None, disperse, env_kwargs or {}, limit_mode, None, where is not None) for s in todo]
+        results = cluster.run_tasks(fly_scenario, work, lost, address, nodes)
+    else:
+        parent = os.getpid()
+        work = [(s, policy_spec, where, disperse, env_kwargs or {}, limit_mode, parent, False) for s in todo]
+        results = run_tasks(fly_scenario, work, jobs, on_lost=lost)
     rows = list(done)
-    results = run_tasks(fly_scenario, work, jobs, on_lost=lambda task, error: error_row(task[0], error))
     try:
         for row in progress(results):
+            csv = row.pop(_TRAJECTORY_KEY, None)
+            if csv is not None:
+                write_text(Path(where) / f"{scenario_of(row).name}.csv", csv)
             on_row(row)
             rows.append(row)
     finally:

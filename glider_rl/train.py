@@ -26,6 +26,7 @@ import json
 import math
 import signal
 import sys
+import threading
 import time
 import types
 import typing
@@ -227,7 +228,9 @@ class Trainer:
         done_so_far = self.episode if cfg.episodes is not None else self.env_steps
         bar = tqdm(total=total, initial=done_so_far, unit="ep" if cfg.episodes else "step",
                    disable=not progress, dynamic_ncols=True)
-        previous = signal.signal(signal.SIGINT, self._interrupt)
+        # Signals reach the main thread only: a trial in a Ray Tune worker thread is stopped by Tune instead
+        handles_signals = threading.current_thread() is threading.main_thread()
+        previous = signal.signal(signal.SIGINT, self._interrupt) if handles_signals else None
         started = time.perf_counter() - self.wall_s
         interrupted = False
         try:
@@ -255,13 +258,15 @@ class Trainer:
                 self._restore(self._snapshot)
         finally:
             bar.close()
-            signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C must not tear the checkpoint
+            if handles_signals:
+                signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C must not tear the checkpoint
         try:
             self.wall_s = time.perf_counter() - started
             self.save()
             plot_learning_curve(self.out / "progress.csv", self.out / "learning_curve.png")
         finally:
-            signal.signal(signal.SIGINT, previous)
+            if handles_signals:
+                signal.signal(signal.SIGINT, previous)
         return "interrupted" if interrupted else "finished"
 
     def finished(self) -> bool:

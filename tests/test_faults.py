@@ -307,3 +307,36 @@ def test_train_force_clears_and_resume_refuses_a_new_config(tmp_path: Path, caps
     assert train_main(["--config", str(config), "--out", str(out), "--force", "--quiet", "--steps", "30"]) == 0
     assert not list(out.glob(".*.tmp"))
     assert (out / "best.pt").read_bytes() != b"another run's model"
+
+
+def test_a_stopped_sweep_resumes_to_the_uninterrupted_trials(tmp_path: Path, uninterrupted) -> None:
+    """Ctrl-C stops the Tune sweep; --resume restores it, and each trial resumes from its own last.pt."""
+    import torch
+
+    pytest.importorskip("ray")
+    config, whole = uninterrupted
+    hook, out = tmp_path / "hook", tmp_path / "sweep"
+    hook.mkdir()
+    argv = [str(Path(sys.executable).parent / "glider-sweep"), "--config", str(config), "--seeds", "0", "1",
+            "--out", str(out), "--eval-launch", "LC2", "--eval-condition", "calm", "--eval-runs", "1",
+            "--eval-max-flight-time-s", "20"]
+    proc = subprocess.Popen(argv, env={**os.environ, ENV_VAR: f"train.learn:{hook}"}, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    wait_for(hook / "paused", timeout=120)
+    os.kill(proc.pid, signal.SIGINT)
+    (hook / "release").touch()
+    _, err = proc.communicate(timeout=180)
+    assert proc.returncode == 130, err
+    assert "continue with --resume" in err and not (out / "sweep.csv").exists()
+    resumed = subprocess.run([*argv, "--resume"], capture_output=True, text=True, timeout=300)
+    assert resumed.returncode == 0, resumed.stderr
+    table = pd.read_csv(out / "sweep.csv")
+    assert table.trial.tolist() == ["seed0", "seed1"] and (table.env_steps >= TINY_RUN["steps"]).all()
+    assert (out / "sweep.md").read_text().startswith("| grid point | seeds | median range km")
+    assert (out / "learning_curves.png").stat().st_size > 10_000
+    # seed 0 is the uninterrupted fixture's run: the stopped and restored trial ends exactly there
+    progress, state = finished_state(out / "trials" / "seed0")
+    expected_progress, expected = finished_state(whole)
+    pd.testing.assert_frame_equal(progress, expected_progress)
+    for name, tensor in expected["last"].items():
+        assert torch.equal(state["last"][name], tensor), name
