@@ -12,12 +12,10 @@ tasks go to that cluster; every node needs ``glider-rl`` installed (same version
 
 from __future__ import annotations
 
-import os
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
 MAX_RETRIES = 3
-_FORWARDED_ENV = ("GLIDER_RL_CACHE", "GLIDER_RL_PAUSE_AT", "PYTHONPATH")
 
 
 class BackendError(RuntimeError):
@@ -40,9 +38,9 @@ def connect(address: str | None = None) -> Any:
     ray = require_ray()
     if ray.is_initialized():
         return ray
-    env = {"OMP_NUM_THREADS": "1", **{k: os.environ[k] for k in _FORWARDED_ENV if k in os.environ}}
-    kwargs: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False,
-                              "runtime_env": {"env_vars": env}, "configure_logging": False}
+    # No runtime_env: building one costs seconds per worker. A local instance's workers inherit this
+    # process's environment (the cache folder, test hooks); Ray gives each task OMP_NUM_THREADS = its 1 CPU.
+    kwargs: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False, "configure_logging": False}
     if address is None:
         kwargs["num_cpus"] = available_cores()
     try:
@@ -60,13 +58,25 @@ def _with_node(fn: Callable[[Any], Any], task: Any) -> tuple[Any, str]:
 
 def run_tasks(fn: Callable[[Any], Any], tasks: Sequence[Any], on_lost: Callable[[Any, Exception], Any],
               address: str | None = None, nodes: dict[str, int] | None = None) -> Iterator[Any]:
-    """Yield ``fn(task)`` for every task as Ray finishes it; ``nodes`` counts the tasks each node ran."""
+    """Yield ``fn(task)`` for every task as Ray finishes it; ``nodes`` counts the tasks each node ran.
+
+    A few tasks per cluster CPU are in flight at a time, so that 40,000 glides cost neither
+    40,000 pending objects nor a wait over all of them per result.
+    """
     ray = connect(address)
     remote = ray.remote(num_cpus=1, max_retries=MAX_RETRIES)(_with_node)
     fn_ref = ray.put(fn)
-    pending = {remote.remote(fn_ref, task): task for task in tasks}
+    window = max(4, 2 * int(ray.cluster_resources().get("CPU", 1)))
+    queue = iter(tasks)
+    pending: dict[Any, Any] = {}
     try:
-        while pending:
+        while True:
+            for task in queue:
+                pending[remote.remote(fn_ref, task)] = task
+                if len(pending) >= window:
+                    break
+            if not pending:
+                return
             ready, _ = ray.wait(list(pending), num_returns=1)
             task = pending.pop(ready[0])
             try:
