@@ -20,7 +20,7 @@ from pathlib import Path
 from common import save
 
 BIN = Path(sys.executable).parent
-ROUNDS = 4  # two of each, alternating
+ROUNDS = 6  # three of each, alternating
 # 13 dispersed runs x 3 conditions + the nominal glide = 40 full LC2 glides
 GLIDES = ["--controllers", "lqr", "--launch", "LC2", "--condition", "calm", "turbulence", "gusts", "--runs", "13",
           "--limit", "none", "--quiet"]
