@@ -281,18 +281,23 @@ def _check_compare_args(args: argparse.Namespace) -> None:
     if not 0 <= args.figure_run < args.runs:
         raise compare.CompareError(f"--figure-run must be between 0 and --runs - 1 = {args.runs - 1}, "
                                    f"got {args.figure_run}")
-    if args.force and args.resume:
-        raise compare.CompareError("--force clears --out and --resume continues it: give one of them")
-    if args.backend == "ray":
-        from glider_rl.cluster import require_ray
-
-        require_ray()
-    elif args.address is not None:
-        raise compare.CompareError("--address names a Ray cluster: it needs --backend ray")
+    _check_folder_and_backend(args, compare.CompareError)
     cores = available_cores()
     if args.jobs > cores:
         print(f"glider-compare: --jobs {args.jobs} capped at the {cores} cores available", file=sys.stderr)
         args.jobs = cores
+
+
+def _check_folder_and_backend(args: argparse.Namespace, error: type[Exception]) -> None:
+    """--force with --resume, and --address without Ray, refused (``error`` names the command's own class)."""
+    from glider_rl.cluster import require_ray
+
+    if args.force and args.resume:
+        raise error("--force clears --out and --resume continues it: give one of them")
+    if args.backend == "ray":
+        require_ray()
+    elif args.address is not None:
+        raise error("--address names a Ray cluster: it needs --backend ray")
 
 
 def _run_comparison(args: argparse.Namespace, argv: list[str] | None, folder) -> int:
@@ -466,7 +471,7 @@ def sweep_main(argv: list[str] | None = None) -> int:
     interrupted (finished trials and every trial's last.pt are kept; ``--resume`` continues).
     """
     from glider_rl import compare, sweep
-    from glider_rl.cluster import BackendError, require_ray
+    from glider_rl.cluster import BackendError
     from glider_rl.records import OutputDirectoryError, RunDirectory, run_metadata
     from glider_rl.workers import available_cores
 
@@ -491,12 +496,7 @@ def sweep_main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     folder = RunDirectory(args.out)
     try:
-        if args.force and args.resume:
-            raise sweep.SweepError("--force clears --out and --resume continues it: give one of them")
-        if args.backend == "ray":
-            require_ray()
-        elif args.address is not None:
-            raise sweep.SweepError("--address names a Ray cluster: it needs --backend ray")
+        _check_folder_and_backend(args, sweep.SweepError)
         if any(seed < 0 for seed in args.seeds):
             raise sweep.SweepError(f"--seeds must be non-negative, got {args.seeds}")
         base = json.loads(args.config.read_text())
