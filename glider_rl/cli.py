@@ -1,4 +1,4 @@
-"""Command-line entry points: ``glider-trim``, ``glider-optimal``, ``glider-train`` and ``glider-compare``."""
+"""Command-line entry points: glider-trim, glider-optimal, glider-train, glider-compare and glider-sweep."""
 
 from __future__ import annotations
 
@@ -141,8 +141,7 @@ def train_main(argv: list[str] | None = None) -> int:
     try:
         if args.resume and args.config is not None:
             raise ValueError("--resume continues the run with its own config.json; --config cannot change it")
-        if args.resume and args.force:
-            raise ValueError("--force clears --out and --resume continues it: give one of them")
+        _check_force_or_resume(args, ValueError)
         config = _train_config(args)
         folder.prepare(force=args.force, resume=args.resume)
         return _train(args, config)
@@ -288,12 +287,16 @@ def _check_compare_args(args: argparse.Namespace) -> None:
         args.jobs = cores
 
 
+def _check_force_or_resume(args: argparse.Namespace, error: type[Exception]) -> None:
+    if args.force and args.resume:
+        raise error("--force clears --out and --resume continues it: give one of them")
+
+
 def _check_folder_and_backend(args: argparse.Namespace, error: type[Exception]) -> None:
     """--force with --resume, and --address without Ray, refused (``error`` names the command's own class)."""
     from glider_rl.cluster import require_ray
 
-    if args.force and args.resume:
-        raise error("--force clears --out and --resume continues it: give one of them")
+    _check_force_or_resume(args, error)
     if args.backend == "ray":
         require_ray()
     elif args.address is not None:

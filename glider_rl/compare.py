@@ -230,11 +230,12 @@ def fly_scenario(args: tuple[Scenario, str | None, str | None, bool, dict[str, A
     pause_point("compare.write")
     if parent_pid is not None and not parent_alive(parent_pid):
         return row
-    csv = episode.trajectory.to_csv(index=False, float_format="%.6g")
-    if trajectory_dir is not None:
-        write_text(Path(trajectory_dir) / f"{scenario.name}.csv", csv)
-    elif ship:
-        row[_TRAJECTORY_KEY] = csv
+    if trajectory_dir is not None or ship:
+        csv = episode.trajectory.to_csv(index=False, float_format="%.6g")
+        if trajectory_dir is not None:
+            write_text(Path(trajectory_dir) / f"{scenario.name}.csv", csv)
+        else:
+            row[_TRAJECTORY_KEY] = csv
     summary = episode.summary.as_dict()
     launched = env.active_launch
     row.update({c: summary[c] for c in _FLIGHT_COLUMNS})

@@ -270,10 +270,10 @@ class LQRController:
         if schedule_on not in ("altitude", "energy"):
             raise ValueError(f"schedule_on must be 'altitude' or 'energy', got {schedule_on!r}")
         self._energy = schedule_on == "energy"
+        self.states = tuple(states)
         keyed = [(self._schedule_value(p), p) for p in points]
         keyed.sort(key=lambda kp: kp[0])
         self.points = tuple(p for _, p in keyed)
-        self.states = tuple(states)
         self._h = [k for k, _ in keyed]
         K, z0, u0 = (np.stack([getattr(p, k) for p in self.points]) for k in ("K", "z0", "u0"))
         # Per segment: value at its lower end and its change across it (one point: no change).
@@ -288,7 +288,7 @@ class LQRController:
     def _schedule_value(self, point: DesignPoint) -> float:
         if not self._energy:
             return point.trim.altitude_ft
-        z = dict(zip(FULL_STATES, point.z0, strict=False))
+        z = dict(zip(self.states, point.z0, strict=True))
         return energy_height_ft(point.trim.altitude_ft, math.hypot(z["U"], z["W"]))
 
     def reset(self) -> None:

@@ -18,6 +18,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
+from glider_rl.optimal import reference_body_states
 from glider_rl.records import atomic_write
 from glider_rl.units import FT_TO_M
 
@@ -55,9 +56,8 @@ def _decorate(ax: plt.Axes, xlabel: str, ylabel: str, title: str, legend: bool =
 
 def reference_columns(schedule: pd.DataFrame) -> pd.DataFrame:
     """The optimal schedule with the trajectory columns it has an answer for (U, V, W in still air, ft/s)."""
-    alpha = np.radians(schedule.alpha_deg.to_numpy())
-    return schedule.assign(U_fps=schedule.tas_fps * np.cos(alpha), V_fps=0.0, W_fps=schedule.tas_fps * np.sin(alpha),
-                           crossrange_m=0.0)
+    body = reference_body_states(schedule)
+    return schedule.assign(U_fps=body.U_fps.to_numpy(), V_fps=0.0, W_fps=body.W_fps.to_numpy(), crossrange_m=0.0)
 
 
 def time_histories(trajectories: Trajectories, out: Path, label: str,
