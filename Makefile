@@ -13,13 +13,13 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet -e ".[dev]"
 	touch $(STAMP)
 
+# The comparison clears results/demo (--force: a repeated demo starts clean), then the stock script writes beside it.
 demo: $(STAMP)
-	mkdir -p results/demo
-	$(BIN)/jsbsim --root . scripts/vtail_glider_lc2.xml --outputpath results/demo > /dev/null
-	$(BIN)/python -m glider_rl.script_summary results/demo/vtail_glider_lc2.csv
 	$(BIN)/glider-compare --policy results/policies/ddpg_lc1.pt \
 		--controllers ddpg lqr lqr-decoupled lqr-glide lqr-optimal \
-		--launch LC1 LC2 --condition calm turbulence --runs 3 --seed 0 --out results/demo --quiet
+		--launch LC1 LC2 --condition calm turbulence --runs 3 --seed 0 --out results/demo --force --quiet
+	$(BIN)/jsbsim --root . scripts/vtail_glider_lc2.xml --outputpath results/demo > /dev/null
+	$(BIN)/python -m glider_rl.script_summary results/demo/vtail_glider_lc2.csv
 
 test: $(STAMP)
 	$(BIN)/python -m pytest
