@@ -217,18 +217,30 @@ def compare_main(argv: list[str] | None = None) -> int:
 
     parser = argparse.ArgumentParser(prog="glider-compare", description=compare_main.__doc__,
                                      formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    parser.add_argument("--list", action="store_true", help="list the launches, conditions and controllers, and exit")
     parser.add_argument("--policy", default=None,
-                        help="the learned controller 'ddpg': a glider-train checkpoint (.pt), a Stable-Baselines3 "
-                             "model (.zip, TD3/SAC/DDPG/PPO trained on GliderEnv's observation), or module:attr "
-                             "naming a Policy (reset(), __call__(obs) -> action) or a callable returning one")
-    parser.add_argument("--controllers", nargs="+", default=list(compare.CONTROLLERS),
-                        help=f"any of {', '.join(compare.CONTROLLERS)}")
+                        help="the learned controller: a glider-train checkpoint (.pt), a Stable-Baselines3 model "
+                             "(.zip: TD3, SAC, DDPG, PPO or A2C trained on a GliderEnv observation), or "
+                             "module:attr naming a Policy (reset(), __call__(obs) -> action), a class or a factory")
+    parser.add_argument("--label", default=None,
+                        help="the learned controller's name in tables and files (default: the model's algorithm, "
+                             "e.g. ddpg, td3, sac; for module:attr the attr)")
+    parser.add_argument("--vecnormalize", default=None, metavar="FILE",
+                        help="an SB3 VecNormalize statistics file saved with the .zip model: observations are "
+                             "normalised as in training")
+    parser.add_argument("--observation", default=None, choices=("state", "extended"),
+                        help="the observation the model was trained on (default: from the model)")
+    parser.add_argument("--control-hz", type=float, default=None,
+                        help="the control rate the model was trained at (default: from a .pt checkpoint, else 10)")
+    parser.add_argument("--controllers", nargs="+", default=list(VARIANTS),
+                        help=f"any of {', '.join(compare.CONTROLLERS)} ('learned' or 'ddpg' is the --policy)")
     parser.add_argument("--launch", nargs="+", default=["LC1", "LC2"], help="launch conditions")
     parser.add_argument("--condition", nargs="+", default=["calm"], help="calm, wind, turbulence, gusts or a + mix")
     parser.add_argument("--runs", type=int, default=5,
                         help=f"dispersed runs per launch and condition (at most {compare.MAX_RUNS})")
     parser.add_argument("--seed", type=int, default=0, help="base seed of the scenarios (non-negative)")
-    parser.add_argument("--out", type=Path, required=True, help="output directory (locked while the run writes)")
+    parser.add_argument("--out", type=Path, default=None, help="output directory, required (locked while the run "
+                                                                "writes)")
     parser.add_argument("--force", action="store_true", help="clear a non-empty --out first")
     parser.add_argument("--resume", action="store_true",
                         help="keep the runs an interrupted comparison flew into --out and fly the rest")
@@ -243,15 +255,28 @@ def compare_main(argv: list[str] | None = None) -> int:
     parser.add_argument("--limit", default="run", choices=compare.LIMITS,
                         help="range limit per run: from its own launch state (run, about 5 s of IPOPT per new "
                              "launch state, cached), from the nominal launch (nominal), or not at all (none)")
+    parser.add_argument("--course-tolerance-km", type=float, default=compare.COURSE_TOLERANCE_KM,
+                        help="a run is on course when abs(cross-track) at the end is under this; success = reached "
+                             "the ground inside the envelope and on course")
+    parser.add_argument("--figures", nargs="+", default=["all"], metavar="LAUNCH:CONDITION",
+                        help="the cells to draw, each in figures/<launch>_<condition>/: all, none, or e.g. LC1:calm")
+    parser.add_argument("--acmi", action="store_true",
+                        help="also write each trajectory as Tacview ACMI (trajectories/*.acmi)")
+    _airframe_arguments(parser)
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     args = parser.parse_args(argv)
+    if args.list:
+        print(_listing())
+        return 0
+    if args.out is None:
+        return _fail("glider-compare", ValueError("--out is required (the output directory)"))
     folder = RunDirectory(args.out)
     try:
-        _check_compare_args(args)
+        learner = _check_compare_args(args)
         folder.prepare(force=args.force, resume=args.resume)
-        return _run_comparison(args, argv, folder)
+        return _run_comparison(args, argv, learner)
     except (compare.CompareError, CheckpointError, UnknownLaunchConditionError, UnknownConditionError,
-            OutputDirectoryError, BackendError) as error:
+            OutputDirectoryError, BackendError, AircraftNotFoundError, SimulationError) as error:
         return _fail("glider-compare", error)
     except KeyboardInterrupt:
         kept = len(list((args.out / "runs").glob("*.json"))) if args.out.is_dir() else 0
@@ -262,14 +287,65 @@ def compare_main(argv: list[str] | None = None) -> int:
         folder.release()
 
 
-def _check_compare_args(args: argparse.Namespace) -> None:
-    """Every option checked before anything is flown (CompareError names the option)."""
+def _airframe_arguments(parser: argparse.ArgumentParser) -> None:
+    from glider_rl.assets import AIRCRAFT_NAME
+
+    parser.add_argument("--aircraft", default=AIRCRAFT_NAME,
+                        help="the JSBSim aircraft to fly (aircraft/<name>/<name>.xml under --root)")
+    parser.add_argument("--root", default=None,
+                        help="the JSBSim root holding aircraft/ (default: the one glider-rl ships)")
+
+
+def _airframe(args: argparse.Namespace) -> dict[str, str]:
+    """The env keywords of --root/--aircraft, checked by loading the aircraft (AircraftNotFoundError, SimulationError)."""
+    from glider_rl.assets import AIRCRAFT_NAME
+
+    if args.root is None and args.aircraft == AIRCRAFT_NAME:
+        return {}
+    root = str(Path(args.root).resolve()) if args.root is not None else None
+    GliderSim(root, args.aircraft)
+    return {"root": root, "aircraft": args.aircraft} if root is not None else {"aircraft": args.aircraft}
+
+
+def _listing() -> str:
+    from glider_rl import compare
+    from glider_rl.conditions import PRESETS
+
+    launches = "\n".join(f"  {lc.name:<6} {lc.altitude_ft:.0f} ft, Mach {lc.mach:g}, alpha {lc.alpha_deg:g} deg"
+                         for lc in LAUNCH_CONDITIONS.values())
+    conditions = ", ".join(PRESETS) + " (combine with +, e.g. wind+turbulence)"
+    controllers = ", ".join(VARIANTS) + "; learned (alias ddpg): the --policy"
+    return f"launches:\n{launches}\nconditions: {conditions}\ncontrollers: {controllers}\n" + \
+        f"limits: {', '.join(compare.LIMITS)}"
+
+
+def _check_compare_args(args: argparse.Namespace) -> tuple[str, object] | None:
+    """Every option checked before anything is flown (CompareError names the option); the learner
+    (its label and PolicySource) if a learned controller is compared."""
     import math
 
     from glider_rl import compare
+    from glider_rl.learned import PolicyError, PolicySource
     from glider_rl.workers import available_cores
 
     compare.check_inputs(args.controllers, args.launch, args.condition, args.runs, args.policy, args.limit)
+    if not (math.isfinite(args.course_tolerance_km) and args.course_tolerance_km > 0):
+        raise compare.CompareError(f"--course-tolerance-km must be a positive number, got {args.course_tolerance_km}")
+    args.env_kwargs = _airframe(args)
+    if args.max_flight_time_s is not None:
+        args.env_kwargs["max_flight_time_s"] = args.max_flight_time_s
+    args.cells = _figure_cells(args.figures, [a.upper() for a in args.launch], args.condition)
+    learner = None
+    if any(c in compare.LEARNED for c in args.controllers):
+        source = PolicySource(args.policy, args.vecnormalize, args.observation, args.control_hz)
+        try:
+            label, _ = compare.learned_controller(source, args.label)
+        except PolicyError as error:
+            raise compare.CompareError(str(error)) from None
+        learner = (label, source)
+        args.controllers = list(dict.fromkeys(label if c in compare.LEARNED else c for c in args.controllers))
+    elif args.policy or args.label or args.vecnormalize:
+        raise compare.CompareError("--policy, --label and --vecnormalize need 'learned' in --controllers")
     if args.seed < 0:
         raise compare.CompareError(f"--seed must be a non-negative integer, got {args.seed}")
     if args.jobs < 1:
@@ -285,6 +361,26 @@ def _check_compare_args(args: argparse.Namespace) -> None:
     if args.jobs > cores:
         print(f"glider-compare: --jobs {args.jobs} capped at the {cores} cores available", file=sys.stderr)
         args.jobs = cores
+    return learner
+
+
+def _figure_cells(figures: list[str], launches: list[str], conditions: list[str]) -> list[tuple[str, str]]:
+    """--figures as (launch, condition) cells of the comparison."""
+    from glider_rl import compare
+
+    every = [(launch, condition) for launch in launches for condition in conditions]
+    if figures == ["all"]:
+        return every
+    if figures == ["none"]:
+        return []
+    cells = []
+    for item in figures:
+        launch, _, condition = item.partition(":")
+        if (launch.upper(), condition) not in every:
+            raise compare.CompareError(f"--figures {item!r} is not a cell of this comparison; use all, none or "
+                                       f"LAUNCH:CONDITION with {', '.join(f'{a}:{b}' for a, b in every)}")
+        cells.append((launch.upper(), condition))
+    return cells
 
 
 def _check_force_or_resume(args: argparse.Namespace, error: type[Exception]) -> None:
@@ -303,7 +399,7 @@ def _check_folder_and_backend(args: argparse.Namespace, error: type[Exception]) 
         raise error("--address names a Ray cluster: it needs --backend ray")
 
 
-def _run_comparison(args: argparse.Namespace, argv: list[str] | None, folder) -> int:
+def _run_comparison(args: argparse.Namespace, argv: list[str] | None, learner) -> int:
     import json
 
     from tqdm import tqdm
@@ -312,7 +408,8 @@ def _run_comparison(args: argparse.Namespace, argv: list[str] | None, folder) ->
     from glider_rl.records import run_metadata, write_json, write_text
 
     identity = {k: getattr(args, k) for k in ("controllers", "launch", "condition", "runs", "seed", "policy",
-                                               "no_dispersion", "max_flight_time_s", "limit")}
+                                               "vecnormalize", "observation", "control_hz", "no_dispersion",
+                                               "max_flight_time_s", "limit", "root", "aircraft")}
     record = args.out / "comparison.json"
     if args.resume:
         if not record.is_file():
@@ -323,7 +420,7 @@ def _run_comparison(args: argparse.Namespace, argv: list[str] | None, folder) ->
             raise compare.CompareError(f"--resume: {args.out} holds a different comparison (differs in "
                                        f"{', '.join('--' + k.replace('_', '-') for k in changed)})")
     write_json(record, identity)
-    if compare.LEARNED in args.controllers:
+    if learner is not None:
         import torch
 
         torch.set_num_threads(1)  # as in every pool worker: --jobs 1 and --jobs N fly the same numbers
@@ -345,23 +442,27 @@ def _run_comparison(args: argparse.Namespace, argv: list[str] | None, folder) ->
     def keep(row: dict) -> None:
         write_json(runs_dir / f"{compare.scenario_of(row).name}.json", row)
 
-    env_kwargs = {} if args.max_flight_time_s is None else {"max_flight_time_s": args.max_flight_time_s}
     nodes: dict[str, int] = {}
-    summary = compare.run_all(remaining, args.policy, args.out / "trajectories", args.jobs,
-                              disperse=not args.no_dispersion, progress=bar, env_kwargs=env_kwargs,
+    summary = compare.run_all(remaining, learner, args.out / "trajectories", args.jobs,
+                              disperse=not args.no_dispersion, progress=bar, env_kwargs=args.env_kwargs,
                               limit_mode=args.limit, on_row=keep, done=list(done.values()),
                               backend=args.backend, address=args.address, nodes=nodes)
     if nodes:
         write_json(args.out / "ray_nodes.json", nodes)
+    summary = compare.judge(summary, args.course_tolerance_km)
     stats = compare.statistics(summary)
     write_text(args.out / "summary.csv", summary.to_csv(index=False))
     write_text(args.out / "stats.csv", stats.to_csv(index=False))
-    table = compare.markdown(stats)
-    write_text(args.out / "summary.md", table)
+    write_text(args.out / "summary.md", compare.markdown(stats))
     write_json(args.out / "config.json", {"argv": argv if argv is not None else sys.argv[1:],
-                                          "scenarios": len(todo), **run_metadata(args.seed)})
-    _compare_figures(args, summary, stats, launches, plots)
-    print(table, end="")
+                                          "scenarios": len(todo), "learned": learner[0] if learner else None,
+                                          **run_metadata(args.seed)})
+    if args.acmi:
+        _write_acmi(todo, args.out / "trajectories")
+    drawn = _compare_figures(args, summary, args.out, plots)
+    print(compare.text_table(stats), end="")
+    print(f"glider-compare: wrote {args.out}/: summary.csv, stats.csv, summary.md, trajectories/"
+          f"{' (with .acmi)' if args.acmi else ''}{f', figures/ ({drawn} cells)' if drawn else ''}")
     errors = summary[summary.termination.astype(str).str.startswith("error")]
     if len(errors):
         print(f"glider-compare: {len(errors)} of {len(summary)} runs ended in an error:", file=sys.stderr)
@@ -371,22 +472,39 @@ def _run_comparison(args: argparse.Namespace, argv: list[str] | None, folder) ->
     return 0
 
 
-def _compare_figures(args: argparse.Namespace, summary, stats, launches: list[str], plots) -> None:
+def _write_acmi(todo, folder: Path) -> None:
+    from glider_rl.acmi import write_acmi
+    from glider_rl.launch import get_launch
+
+    for scenario in todo:
+        csv = folder / f"{scenario.name}.csv"
+        if csv.is_file():
+            write_acmi(csv, get_launch(scenario.launch), name=scenario.controller)
+
+
+def _compare_figures(args: argparse.Namespace, summary, out: Path, plots) -> int:
+    """The figures of each --figures cell in figures/<launch>_<condition>/; the number of cells drawn."""
     import pandas as pd
 
     from glider_rl import compare
 
-    launch, condition = launches[0], args.condition[0]
-    trajectories = {}
-    for controller in args.controllers:
-        name = compare.Scenario(controller, launch, condition, args.figure_run, seed=0).name
-        path = args.out / "trajectories" / f"{name}.csv"
-        if path.is_file():
-            trajectories[controller] = pd.read_csv(path)
     progress = [Path(args.policy).parent / "progress.csv"] if args.policy and args.policy.endswith(".pt") else []
-    if trajectories:
-        plots.all_figures(trajectories, summary, stats, args.out, f"{launch} {condition} run {args.figure_run}",
-                          [p for p in progress if p.is_file()], _reference(args, summary, launch, condition))
+    drawn = 0
+    for launch, condition in args.cells:
+        trajectories = {}
+        for controller in args.controllers:
+            name = compare.Scenario(controller, launch, condition, args.figure_run, seed=0).name
+            path = out / "trajectories" / f"{name}.csv"
+            if path.is_file():
+                trajectories[controller] = pd.read_csv(path)
+        if not trajectories:
+            continue
+        cell = summary[(summary.launch == launch) & ((summary.condition == condition) | (summary.run == -1))]
+        plots.all_figures(trajectories, cell, condition, out / "figures" / f"{launch}_{condition.replace('+', '-')}",
+                          f"{launch} {condition} run {args.figure_run}", [p for p in progress if p.is_file()],
+                          _reference(args, summary, launch, condition))
+        drawn += 1
+    return drawn
 
 
 def _reference(args: argparse.Namespace, summary, launch: str, condition: str):
@@ -401,7 +519,7 @@ def _reference(args: argparse.Namespace, summary, launch: str, condition: str):
     lc = get_launch(launch)
     if args.limit == "run" and len(rows):
         lc = dataclasses.replace(lc, altitude_ft=float(rows.launch_h_ft.iloc[0]), mach=float(rows.launch_mach.iloc[0]))
-    optimum = compare.range_limit(lc, condition)
+    optimum = compare.range_limit(lc, condition, GliderSim(args.env_kwargs.get("root"), args.aircraft))
     return optimum.schedule if optimum is not None else None
 
 
@@ -535,4 +653,68 @@ def sweep_main(argv: list[str] | None = None) -> int:
         folder.release()
     print(markdown, end="")
     print(f"glider-sweep: wrote {args.out / 'sweep.csv'}, sweep.md, learning_curves.png")
+    return 0
+
+
+def replay_main(argv: list[str] | None = None) -> int:
+    """``glider-replay CSV... --acmi``: trajectory CSVs as Tacview ACMI files (open them in Tacview)."""
+    from glider_rl.acmi import ReplayError, write_acmi
+
+    parser = argparse.ArgumentParser(prog="glider-replay", description=replay_main.__doc__,
+                                     formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    parser.add_argument("csv", nargs="+", type=Path, help="trajectory CSVs written by glider-compare")
+    parser.add_argument("--acmi", action="store_true", required=True, help="write <csv stem>.acmi (Tacview)")
+    parser.add_argument("--launch", default=None,
+                        help="the launch whose latitude and longitude place the glide (default: read from the "
+                             "file name <controller>_<launch>_..., else LC1)")
+    parser.add_argument("--out", type=Path, default=None, help="folder for the .acmi files (default: beside each CSV)")
+    args = parser.parse_args(argv)
+    written = []
+    try:
+        for csv in args.csv:
+            if not csv.is_file():
+                raise ReplayError(f"{csv} does not exist")
+            launch = get_launch(args.launch or _launch_in_name(csv.stem))
+            target = (args.out / f"{csv.stem}.acmi") if args.out is not None else None
+            written.append(write_acmi(csv, launch, target))
+    except (ReplayError, UnknownLaunchConditionError) as error:
+        return _fail("glider-replay", error)
+    for path in written:
+        print(f"glider-replay: wrote {path}")
+    return 0
+
+
+def _launch_in_name(stem: str) -> str:
+    """The launch in a comparison trajectory's name (``<controller>_<launch>_<condition>_<run>``), else LC1."""
+    names = [part for part in stem.split("_") if part.upper() in LAUNCH_CONDITIONS]
+    return names[-1].upper() if names else "LC1"
+
+
+def jsbsim_main(argv: list[str] | None = None) -> int:
+    """``glider-jsbsim SCRIPT --out DIR``: fly a stock JSBSim script of the installed aircraft, no project code.
+
+    What ``jsbsim --root <root> scripts/SCRIPT.xml`` does from a checkout, for an installed package: the
+    script runs in JSBSim against the bundled root, and its output files land in --out.
+    """
+    from glider_rl.assets import jsbsim_root, run_script, stock_scripts
+
+    parser = argparse.ArgumentParser(prog="glider-jsbsim", description=jsbsim_main.__doc__,
+                                     formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    parser.add_argument("script", nargs="?", default=None,
+                        help=f"a stock script name or file: {', '.join(stock_scripts())}")
+    parser.add_argument("--out", type=Path, default=Path("."), help="folder for the script's output files")
+    parser.add_argument("--flightgear", action="store_true",
+                        help="also stream to FlightGear (data_output/flightgear.xml: UDP localhost:5550, watch with "
+                             "fgfs --fdm=null --native-fdm=socket,in,60,,5550,udp)")
+    parser.add_argument("--list", action="store_true", help="list the stock scripts and the JSBSim root, and exit")
+    args = parser.parse_args(argv)
+    if args.list or args.script is None:
+        print(f"JSBSim root: {jsbsim_root()}\nscripts: {', '.join(stock_scripts())}")
+        return 0 if args.list else 2
+    try:
+        written = run_script(args.script, args.out, flightgear=args.flightgear)
+    except (AircraftNotFoundError, SimulationError, OSError) as error:
+        return _fail("glider-jsbsim", error)
+    for path in written:
+        print(f"glider-jsbsim: wrote {path}")
     return 0

@@ -14,7 +14,6 @@ so every controller of a scenario, and every later comparison, reuses them.
 
 from __future__ import annotations
 
-import importlib
 import math
 import os
 from collections.abc import Callable, Iterable, Sequence
@@ -31,13 +30,16 @@ from glider_rl.hooks import pause_point
 from glider_rl.launch import LaunchCondition, get_launch
 from glider_rl.lqr import VARIANTS, make_lqr
 from glider_rl.optimal import OptimalControlError, OptimalGlide, SteadyWind, limit
+from glider_rl.polar import load_polar
+from glider_rl.learned import Learned, PolicySource, check_label, load
 from glider_rl.policy import Policy
 from glider_rl.records import write_text
 from glider_rl.rollout import fly
+from glider_rl.sim import GliderSim
 from glider_rl.workers import parent_alive, run_tasks
 
-LEARNED = "ddpg"
-CONTROLLERS = (LEARNED, *VARIANTS)
+LEARNED = ("learned", "ddpg")  # names in --controllers for the --policy (rows use its label)
+CONTROLLERS = (*LEARNED, *VARIANTS)
 SUMMARY_COLUMNS = ("controller", "launch", "condition", "run", "seed", "range_km", "crosstrack_km", "flight_time_s",
                    "impact_north_km", "impact_east_km", "mean_alpha_deg", "max_abs_beta_deg", "rms_p_dps",
                    "rms_r_dps", "fin_effort", "launch_h_ft", "launch_mach", "limit_km", "range_pct_of_limit",
@@ -89,7 +91,8 @@ def scenarios(controllers: Sequence[str], launches: Sequence[str], conditions: S
 
 def check_inputs(controllers: Sequence[str], launches: Sequence[str], conditions: Sequence[str], runs: int,
                  policy: str | None, limit_mode: str = "run") -> None:
-    """Raise CompareError (or the name's own error) before any glide is flown."""
+    """Raise CompareError (or the name's own error) before any glide is flown; the policy is checked by
+    :func:`learned_controller`."""
     if limit_mode not in LIMITS:
         raise CompareError(f"unknown --limit {limit_mode!r}; valid: {', '.join(LIMITS)}")
     unknown = [c for c in controllers if c not in CONTROLLERS]
@@ -101,69 +104,35 @@ def check_inputs(controllers: Sequence[str], launches: Sequence[str], conditions
         get_launch(launch)
     for condition in conditions:
         get_conditions(condition)
-    if LEARNED in controllers:
-        if policy is None:
-            raise CompareError("controller 'ddpg' needs --policy (a glider-train .pt, an SB3 .zip or module:attr)")
-        load_learned(policy, 0.0)  # fail now, not in a worker
+    if any(c in LEARNED for c in controllers) and policy is None:
+        raise CompareError("controller 'learned' (or 'ddpg') needs --policy (a glider-train .pt, an SB3 .zip "
+                           "or module:attr)")
 
 
 # ----------------------------------------------------------------------------- policies
-class SB3Policy:
-    """A Stable-Baselines3 model (trained on GliderEnv's observation) as a Policy."""
-
-    def __init__(self, model: Any) -> None:
-        self.model = model
-
-    def reset(self) -> None:
-        """Stateless."""
-
-    def __call__(self, obs: np.ndarray) -> np.ndarray:
-        return self.model.predict(obs, deterministic=True)[0]
-
-
-def load_learned(spec: str, course_deg: float) -> Policy:
-    """``--policy``: a glider-train checkpoint (.pt), an SB3 model (.zip) or ``module:attr``.
-
-    ``module:attr`` names a Policy object, or a callable that returns one.
-    """
-    from glider_rl.ddpg import CheckpointError, DDPGPolicy
-
-    if spec.endswith(".zip"):
-        if not Path(spec).is_file():
-            raise CheckpointError(f"policy {spec} does not exist")
-        import stable_baselines3 as sb3
-
-        for algo in ("TD3", "SAC", "DDPG", "PPO"):
-            try:
-                return SB3Policy(getattr(sb3, algo).load(spec, device="cpu"))
-            except (ValueError, KeyError, TypeError, AssertionError):
-                continue
-        raise CheckpointError(f"policy {spec} is not a Stable-Baselines3 TD3/SAC/DDPG/PPO model")
-    if spec.endswith(".pt"):
-        return DDPGPolicy.load(spec, course_deg)
-    if ":" in spec:
-        module, _, attr = spec.partition(":")
-        try:
-            obj = getattr(importlib.import_module(module), attr)
-        except (ImportError, AttributeError) as error:
-            raise CompareError(f"cannot import policy {spec!r}: {error}") from None
-        # a class (which passes the protocol check itself) or a factory is called; an instance is used as it is
-        policy = obj() if isinstance(obj, type) or (callable(obj) and not isinstance(obj, Policy)) else obj
-        if not isinstance(policy, Policy):
-            raise CompareError(f"{spec} is not a Policy (needs reset() and __call__(obs) -> action)")
-        return policy
-    raise CompareError(f"policy {spec!r}: expected a .pt checkpoint, an SB3 .zip or module:attr")
+def learned_controller(source: PolicySource, label: str | None = None) -> tuple[str, Learned]:
+    """The learned controller's label (``label``, else the model's own: ddpg, td3, sac, ...) and the model,
+    loaded once here so that a bad policy fails before any glide."""
+    learned = load(source, 0.0)
+    return check_label(label or learned.label, VARIANTS), learned
 
 
 # ----------------------------------------------------------------------------- flying
-_CACHE: dict[tuple[str, str, str | None], Policy] = {}  # per worker process
+_CACHE: dict[tuple, Any] = {}  # per worker process
 
 
-def _policy(controller: str, launch: str, policy_spec: str | None) -> Policy:
-    key = (controller, launch, policy_spec)
+def _lqr(controller: str, launch: str, sim: GliderSim) -> Policy:
+    """An LQR variant for a launch, designed on ``sim``'s aircraft."""
+    key = (controller, launch, str(sim.root), sim.aircraft)
     if key not in _CACHE:
-        course = get_launch(launch).heading_deg
-        _CACHE[key] = load_learned(policy_spec, course) if controller == LEARNED else make_lqr(controller, launch)
+        _CACHE[key] = make_lqr(controller, launch, sim=sim)
+    return _CACHE[key]
+
+
+def _learned(source: PolicySource, launch: str) -> Learned:
+    key = (source, launch)
+    if key not in _CACHE:
+        _CACHE[key] = load(source, get_launch(launch).heading_deg)
     return _CACHE[key]
 
 
@@ -180,10 +149,11 @@ def _planned_from_launch(env: GliderEnv, scenario: Scenario) -> Policy:
                     wind=SteadyWind.of(scenario.condition))
 
 
-def range_limit(launch: LaunchCondition, condition: str) -> OptimalGlide | None:
-    """The cached maximum-range glide from a launch state in a condition's steady wind; None if IPOPT fails."""
+def range_limit(launch: LaunchCondition, condition: str, sim: GliderSim | None = None) -> OptimalGlide | None:
+    """The cached maximum-range glide of ``sim``'s aircraft (default: the bundled one) from a launch state
+    in a condition's steady wind; None if IPOPT fails."""
     try:
-        return limit(launch, SteadyWind.of(condition))
+        return limit(launch, SteadyWind.of(condition), load_polar(sim))
     except OptimalControlError:
         return None
 
@@ -207,23 +177,30 @@ BACKENDS = ("pool", "ray")
 _TRAJECTORY_KEY = "trajectory_csv"  # a shipped trajectory (Ray), written by the driver
 
 
-def fly_scenario(args: tuple[Scenario, str | None, str | None, bool, dict[str, Any], str, int | None, bool]
+Learner = tuple[str, PolicySource] | None  # the learned controller's label and source
+
+
+def fly_scenario(args: tuple[Scenario, Learner, str | None, bool, dict[str, Any], str, int | None, bool]
                  ) -> dict[str, Any]:
     """One glide; writes its trajectory CSV (or ships it back as text) and returns its summary row (never raises).
 
     Nothing is written once the comparison (process ``parent_pid``, None on a Ray node) is gone.
     """
-    scenario, policy_spec, trajectory_dir, disperse, env_kwargs, limit_mode, parent_pid, ship = args
+    scenario, learner, trajectory_dir, disperse, env_kwargs, limit_mode, parent_pid, ship = args
     nominal = scenario.run == NOMINAL_RUN
     row = _row_of(scenario)
     pause_point("compare.fly")
     try:
+        learned = _learned(learner[1], scenario.launch) if learner and scenario.controller == learner[0] else None
         env = GliderEnv(launch=scenario.launch, condition=scenario.condition,
-                        dispersion=Dispersion() if disperse and not nominal else None, **env_kwargs)
-        if scenario.controller == "lqr-optimal":
+                        dispersion=Dispersion() if disperse and not nominal else None,
+                        **env_kwargs, **(learned.env if learned else {}))
+        if learned is not None:
+            policy = learned.policy
+        elif scenario.controller == "lqr-optimal":
             policy = _planned_from_launch(env, scenario)
         else:
-            policy = _policy(scenario.controller, scenario.launch, policy_spec)
+            policy = _lqr(scenario.controller, scenario.launch, env.sim)
         episode = fly(env, policy, seed=scenario.seed)
     except Exception as error:  # a broken run is a result, not the end of the comparison
         return error_row(scenario, error)
@@ -242,13 +219,14 @@ def fly_scenario(args: tuple[Scenario, str | None, str | None, bool, dict[str, A
     row.update(launch_h_ft=launched.altitude_ft, launch_mach=launched.mach, limit_km=math.nan,
                range_pct_of_limit=math.nan, termination=summary["termination"])
     if limit_mode != "none":
-        optimum = range_limit(launched if limit_mode == "run" else get_launch(scenario.launch), scenario.condition)
+        optimum = range_limit(launched if limit_mode == "run" else get_launch(scenario.launch), scenario.condition,
+                              env.sim)
         if optimum is not None:
             row.update(limit_km=optimum.range_km, range_pct_of_limit=100.0 * summary["range_km"] / optimum.range_km)
     return row
 
 
-def run_all(todo: Sequence[Scenario], policy_spec: str | None, trajectory_dir: Path | None, jobs: int,
+def run_all(todo: Sequence[Scenario], learner: Learner, trajectory_dir: Path | None, jobs: int,
             disperse: bool = True, progress: Callable[[Iterable], Iterable] = lambda it: it,
             env_kwargs: dict[str, Any] | None = None, limit_mode: str = "run",
             on_row: Callable[[dict[str, Any]], None] = lambda row: None,
@@ -270,11 +248,11 @@ def run_all(todo: Sequence[Scenario], policy_spec: str | None, trajectory_dir: P
     if backend == "ray":
         from glider_rl import cluster
 
-        work = [(s, policy_spec, None, disperse, env_kwargs or {}, limit_mode, None, where is not None) for s in todo]
+        work = [(s, learner, None, disperse, env_kwargs or {}, limit_mode, None, where is not None) for s in todo]
         results = cluster.run_tasks(fly_scenario, work, lost, address, nodes)
     else:
         parent = os.getpid()
-        work = [(s, policy_spec, where, disperse, env_kwargs or {}, limit_mode, parent, False) for s in todo]
+        work = [(s, learner, where, disperse, env_kwargs or {}, limit_mode, parent, False) for s in todo]
         results = run_tasks(fly_scenario, work, jobs, on_lost=lost)
     rows = list(done)
     try:
@@ -300,23 +278,51 @@ def cep50(points: np.ndarray, center: np.ndarray | None = None) -> float:
     return float(np.median(np.linalg.norm(pts - c, axis=1)))
 
 
-def statistics(summary: pd.DataFrame) -> pd.DataFrame:
-    """Per controller x launch x condition: success, range, cross-track, CEP50, flight time."""
+COURSE_TOLERANCE_KM = 1.0  # "on course": |cross-track| at impact under this (the success criterion of issue 11)
+JUDGEMENT_COLUMNS = ("reached_ground", "on_course", "success")
+
+
+def judge(summary: pd.DataFrame, course_tolerance_km: float = COURSE_TOLERANCE_KM) -> pd.DataFrame:
+    """The summary with ``reached_ground`` (ended on the ground, inside the envelope), ``on_course``
+    (abs(cross-track) < ``course_tolerance_km`` at the end) and ``success``, their conjunction."""
+    ground = summary.termination == "ground"
+    on_course = summary.crosstrack_km.abs() < course_tolerance_km
+    return summary.assign(reached_ground=ground, on_course=on_course, success=ground & on_course)
+
+
+def failure_counts(group: pd.DataFrame) -> str:
+    """Why runs failed, most common first: ``alpha 2, off course 1`` (errors count as ``error``)."""
+    reasons = group.termination.astype(str).where(~group.termination.astype(str).str.startswith("error"), "error")
+    reasons = reasons.where(~group.reached_ground, "off course").where(~group.success, None).dropna()
+    counts = reasons.value_counts()
+    return ", ".join(f"{reason} {n}" for reason, n in sorted(counts.items(), key=lambda kv: (-kv[1], kv[0])))
+
+
+def statistics(summary: pd.DataFrame, course_tolerance_km: float = COURSE_TOLERANCE_KM) -> pd.DataFrame:
+    """Per controller x launch x condition: success (and its parts), failures, range, cross-track, CEP50, time.
+
+    Spreads are sample statistics (std with ddof=1, CEP50 about the mean) and NaN for a single run.
+    """
+    if "success" not in summary:
+        summary = judge(summary, course_tolerance_km)
     rows = []
     runs = summary[summary.run != NOMINAL_RUN]
     for (controller, launch, condition), group in runs.groupby(["controller", "launch", "condition"], sort=True):
         nominal = summary[(summary.controller == controller) & (summary.launch == launch)
                           & (summary.run == NOMINAL_RUN)]
         impacts = group[["impact_north_km", "impact_east_km"]].dropna().to_numpy()
-        center = nominal[["impact_north_km", "impact_east_km"]].to_numpy()[0] if len(nominal) else None
+        center = nominal[["impact_north_km", "impact_east_km"]].dropna().to_numpy()
         rows.append({
             "controller": controller, "launch": launch, "condition": condition, "runs": len(group),
-            "success_rate": float((group.termination == "ground").mean()),
-            "range_mean_km": group.range_km.mean(), "range_std_km": group.range_km.std(ddof=0),
+            "success_rate": float(group.success.mean()),
+            "reached_ground_rate": float(group.reached_ground.mean()),
+            "on_course_rate": float(group.on_course.mean()),
+            "failures": failure_counts(group),
+            "range_mean_km": group.range_km.mean(), "range_std_km": group.range_km.std(ddof=1),
             "crosstrack_mean_km": group.crosstrack_km.mean(),
             "abs_crosstrack_mean_km": group.crosstrack_km.abs().mean(),
-            "cep50_about_mean_km": cep50(impacts),
-            "cep50_about_nominal_km": cep50(impacts, center) if center is not None else math.nan,
+            "cep50_about_mean_km": cep50(impacts) if len(impacts) > 1 else math.nan,
+            "cep50_about_nominal_km": cep50(impacts, center[0]) if len(center) else math.nan,
             "flight_time_mean_s": group.flight_time_s.mean(),
             "limit_mean_km": group.limit_km.mean(),
             "range_pct_of_limit_mean": group.range_pct_of_limit.mean(),
@@ -324,14 +330,41 @@ def statistics(summary: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+_TABLE = (  # (header, stats column or a function of the row, format)
+    ("controller", "controller", "{}"), ("launch", "launch", "{}"), ("condition", "condition", "{}"),
+    ("runs", "runs", "{}"), ("success", "success_rate", "{:.0%}"),
+    ("range km (mean ± std)", None, None), ("% of limit", "range_pct_of_limit_mean", "{:.1f}"),
+    ("|cross-track| km", "abs_crosstrack_mean_km", "{:.2f}"), ("CEP50 about mean km", "cep50_about_mean_km", "{:.2f}"),
+    ("CEP50 about nominal km", "cep50_about_nominal_km", "{:.2f}"), ("flight s", "flight_time_mean_s", "{:.0f}"),
+    ("failures", "failures", "{}"),
+)
+
+
+def _cells(r: Any) -> list[str]:
+    cells = []
+    for _, column, fmt in _TABLE:
+        if column is None:
+            std = f"{r.range_std_km:.1f}" if math.isfinite(r.range_std_km) else "n/a"
+            cells.append(f"{r.range_mean_km:.1f} ± {std}" if math.isfinite(r.range_mean_km) else "n/a")
+            continue
+        value = getattr(r, column)
+        missing = isinstance(value, float) and not math.isfinite(value)
+        cells.append("n/a" if missing else (fmt.format(value) if value != "" else "none"))
+    return cells
+
+
 def markdown(stats: pd.DataFrame) -> str:
-    """stats.csv as the table summary.md and the README show."""
-    header = ("| controller | launch | condition | runs | success | range km (mean ± std) | % of limit "
-              "| \\|cross-track\\| km | CEP50 about mean km | CEP50 about nominal km | flight s |")
-    lines = [header, "|" + "---|" * 11]
-    for r in stats.itertuples():
-        pct = f"{r.range_pct_of_limit_mean:.1f}" if math.isfinite(r.range_pct_of_limit_mean) else "n/a"
-        lines.append(f"| {r.controller} | {r.launch} | {r.condition} | {r.runs} | {r.success_rate:.0%} | "
-                     f"{r.range_mean_km:.1f} ± {r.range_std_km:.1f} | {pct} | {r.abs_crosstrack_mean_km:.2f} | "
-                     f"{r.cep50_about_mean_km:.2f} | {r.cep50_about_nominal_km:.2f} | {r.flight_time_mean_s:.0f} |")
+    """stats.csv as the Markdown table summary.md and the README show (n/a where a statistic needs two runs)."""
+    header = [h.replace("|", "\\|") for h, _, _ in _TABLE]
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(_TABLE)]
+    lines += ["| " + " | ".join(_cells(r)) + " |" for r in stats.itertuples()]
+    return "\n".join(lines) + "\n"
+
+
+def text_table(stats: pd.DataFrame) -> str:
+    """stats.csv as a plain-text table for the terminal: aligned columns, no Markdown escapes."""
+    rows = [[h for h, _, _ in _TABLE], *(_cells(r) for r in stats.itertuples())]
+    widths = [max(len(row[i]) for row in rows) for i in range(len(_TABLE))]
+    lines = ["  ".join(cell.ljust(w) for cell, w in zip(row, widths, strict=True)).rstrip() for row in rows]
+    lines.insert(1, "  ".join("-" * w for w in widths))
     return "\n".join(lines) + "\n"

@@ -69,10 +69,7 @@ class Conditions:
     gust: Gust | None = None
 
     def set_turbulence(self, sim: GliderSim) -> None:
-        """Select JSBSim's turbulence model; before ``GliderSim.reset_models``, which seeds it.
-
-        Set after the reset instead, the turbulence no longer repeats for one seed.
-        """
+        """Select JSBSim's turbulence model; after ``GliderSim.reset_models``, which rebuilds and seeds JSBSim."""
         turb = self.turbulence
         sim.set(prop.TURB_TYPE, turb.model if turb else 0)
         sim.set(prop.TURB_SEVERITY, turb.severity if turb else 0)

@@ -3,30 +3,36 @@
 from __future__ import annotations
 
 import math
+import tempfile
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
+from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
 from glider_rl import properties as prop
+from glider_rl.assets import AIRCRAFT_NAME, flightgear_directive
 from glider_rl.conditions import Conditions, get_conditions
 from glider_rl.envelope import Envelope
 from glider_rl.launch import LaunchCondition, check_launch, get_launch
 from glider_rl.reward import Flight, Reward, make_reward
+from glider_rl.render import FlightPicture, Snapshot
 from glider_rl.sim import SIM_RATE_HZ, GliderSim
 from glider_rl.units import FT_TO_M, RAD_TO_DEG
 
 __all__ = ["Dispersion", "EnvConfig", "Envelope", "GliderEnv"]
 
 CONTROL_HZ = 10.0  # agent rate; the paper leaves it open
+FLIGHTGEAR_HZ = 60.0  # FlightGear's native-fdm rate (its --native-fdm=socket,in,60,... option)
 MAX_FLIGHT_TIME_S = 1500.0  # about twice the longest glide measured (LC1, 679 s)
 ACTION_NAMES = ("RCF", "LCF")
 OBSERVATIONS = ("state", "extended")
 EXTENDED_NAMES = ("alpha", "beta", "mach", "crossrange", "course_error", "prev_RCF", "prev_LCF")
 _EXTENDED_LOW = np.array([-math.pi / 2, -math.pi / 2, 0.0, -1.0e6, -math.pi, -1.0, -1.0])
 _EXTENDED_HIGH = np.array([math.pi / 2, math.pi / 2, 3.0, 1.0e6, math.pi, 1.0, 1.0])
+_POSITION = (10, 11)  # P_N, P_E in the observation
 
 
 @dataclass(frozen=True)
@@ -53,6 +59,10 @@ class EnvConfig:
     envelope: Envelope = field(default_factory=Envelope)
     initial_fins: tuple[float, float] = (0.0, 0.0)  # Sec. 3: "all 3 rates initialized at zero"; fins neutral
     course_deg: float | None = None  # None: the launch heading
+    exclude_position: bool = False  # drop P_N, P_E (obs 10-11), as Gymnasium's MuJoCo envs drop x, y
+    root: str | None = None  # a JSBSim root with aircraft/<aircraft>/<aircraft>.xml; None: the bundled one
+    aircraft: str = AIRCRAFT_NAME  # needs the fcs/rcf-cmd-norm and fcs/lcf-cmd-norm inputs (properties.py)
+    flightgear_port: int | None = None  # stream JSBSim's FlightGear packets to UDP localhost:port (60 Hz)
 
 
 class GliderEnv(gym.Env):
@@ -101,6 +111,9 @@ class GliderEnv(gym.Env):
     | 16 | course error (ground track minus course) | rad | -pi | pi |
     | 17-18 | previous action RCF, LCF | - | -1 | 1 |
 
+    ``exclude_position=True`` drops P_N and P_E (obs 10-11; 10 or 17 in all), as Gymnasium's
+    MuJoCo envs drop x and y: a policy then cannot depend on where the launch was.
+
     ## Rewards
 
     Chosen by name (``reward=``), see ``glider_rl.reward``:
@@ -110,7 +123,11 @@ class GliderEnv(gym.Env):
     | `paper` | eqs. (7)-(8): ``1e-3 xcurr^2 + (36000 - zcurr) - pen`` (default) |
     | `range` | distance along the course per unit energy, minus course, rate and envelope penalties |
 
-    Every term of the step is in ``info["reward_terms"]``.
+    Every term of the step is in ``info["reward_terms"]``. Scale: the paper's reward grows
+    with the square of the distance flown (1e-3 ft^-1 x^2), so a step late in a glide is worth
+    about 2e8 and an episode's return is near 1e11 (an LQR glide: 4.8e11 from LC1, 1.9e11 from
+    LC2); normalise it (or calibrate its weights, ``reward.calibrate_paper_weights``) before
+    learning on it. ``range`` steps are O(0.1-1), returns O(1e3).
 
     ## Starting State
 
@@ -135,9 +152,20 @@ class GliderEnv(gym.Env):
     | `state_bounds` | a state left the observation bounds |
     | `nonfinite` | the simulation produced NaN or inf |
 
-    Truncated when the flight time reaches ``max_flight_time_s`` (default 1500 s).
-    ``info`` also carries ``time_s``, ``downrange_m``, ``crossrange_m``, ``h_ft``,
-    ``alpha_deg``, ``beta_deg``, ``mach`` and the fin positions ``rcf_deg``, ``lcf_deg``.
+    Truncated when the flight time reaches ``max_flight_time_s`` (default 1500 s). After either,
+    ``step`` raises ``RuntimeError`` until ``reset``. A ``nonfinite`` end's observation keeps the
+    previous step's value wherever JSBSim produced NaN, so no NaN reaches a replay buffer.
+    ``info`` also carries ``time_s``, ``state`` (eq. 2 as JSBSim has it, unclipped, 12 floats),
+    ``downrange_m``, ``crossrange_m``, ``h_ft``, ``alpha_deg``, ``beta_deg``, ``mach`` and the
+    fin positions ``rcf_deg``, ``lcf_deg``.
+
+    ## Rendering
+
+    ``render_mode="rgb_array"``: ``render()`` returns a 360 x 960 RGB frame (``glider_rl.render``):
+    the attitude seen from behind with the fin deflections, the ground track and the altitude
+    so far, and the time, Mach, alpha, beta and altitude; ``metadata["render_fps"]`` is the
+    control rate, so ``gymnasium.wrappers.RecordVideo`` plays it in real time (it needs the
+    ``video`` extra). A frame costs about 0.2 s.
 
     ## Arguments
 
@@ -146,18 +174,23 @@ class GliderEnv(gym.Env):
     ``condition`` ("calm", "wind", "turbulence", "gusts", combined with "+", or a
     ``Conditions``), ``reward`` ("paper", "range" or a callable), ``observation``,
     ``control_hz`` (a divisor of 120), ``max_flight_time_s``, ``dispersion``,
-    ``envelope``, ``initial_fins``, ``course_deg``. ``reset(seed=...)`` also seeds JSBSim's turbulence.
+    ``envelope``, ``initial_fins``, ``course_deg``, ``exclude_position``, ``root`` and
+    ``aircraft`` (a JSBSim root and aircraft name: your own airframe, with the two fin command
+    inputs of ``properties.py``), ``flightgear_port`` (JSBSim streams FlightGear's native-fdm
+    packets there; watch with ``fgfs --fdm=null --native-fdm=socket,in,60,,PORT,udp``). ``reset(seed=...)`` also seeds JSBSim's turbulence, and
+    rebuilds JSBSim's models, so a seed replays bit for bit whatever was flown before.
 
     ## Version History
 
     * v0: initial version.
     """
 
-    metadata: dict[str, Any] = {"render_modes": []}  # noqa: RUF012 (Gymnasium's convention)
+    metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": CONTROL_HZ}  # noqa: RUF012
 
     def __init__(self, config: EnvConfig | None = None, render_mode: str | None = None, **overrides: Any) -> None:
-        if render_mode is not None:
-            raise ValueError(f"render_mode {render_mode!r} is not supported; GliderEnv does not render")
+        if render_mode not in (None, *self.metadata["render_modes"]):
+            raise ValueError(f"render_mode {render_mode!r} is not supported; valid: None, 'rgb_array'")
+        self.render_mode = render_mode
         self.config = cfg = replace(config or EnvConfig(), **overrides)
         self.launch = check_launch(_launch(cfg.launch), cfg.envelope)
         if cfg.dispersion is not None and not isinstance(cfg.dispersion, Dispersion):
@@ -176,19 +209,22 @@ class GliderEnv(gym.Env):
         high = np.array([p.high for p in prop.STATE])
         if cfg.observation == "extended":
             low, high = np.concatenate([low, _EXTENDED_LOW]), np.concatenate([high, _EXTENDED_HIGH])
-        self._low, self._high = low, high
         self._state_low, self._state_high = low[:12].tolist(), high[:12].tolist()
-        self.observation_space = gym.spaces.Box(low.astype(np.float32), high.astype(np.float32), dtype=np.float32)
+        self._kept = [i for i in range(len(low)) if not (cfg.exclude_position and i in _POSITION)]
+        self._low, self._high = low[self._kept], high[self._kept]
+        self.observation_space = gym.spaces.Box(self._low.astype(np.float32), self._high.astype(np.float32),
+                                                dtype=np.float32)
+        self.metadata = {**self.metadata, "render_fps": cfg.control_hz}
+        self._picture = FlightPicture()
 
-        self.sim = GliderSim()
-        self._alpha = self.sim.node(prop.ALPHA_RAD)
-        self._beta = self.sim.node(prop.BETA_RAD)
-        self._mach = self.sim.node(prop.MACH)
-        self._vt = self.sim.node(prop.VTRUE_FPS)
-        self._v_north = self.sim.node(prop.V_NORTH_FPS)
-        self._v_east = self.sim.node(prop.V_EAST_FPS)
-        self._rcf_pos = self.sim.node(prop.RCF_POS_RAD)
-        self._lcf_pos = self.sim.node(prop.LCF_POS_RAD)
+        directive = None
+        if cfg.flightgear_port is not None:
+            self._output_dir = tempfile.TemporaryDirectory(prefix="glider-rl-fg-")
+            directive = flightgear_directive(cfg.flightgear_port, FLIGHTGEAR_HZ, Path(self._output_dir.name))
+        self.sim = GliderSim(cfg.root, cfg.aircraft, output_directive=directive)
+        self._bind_nodes()
+        self._obs = np.zeros(len(self._kept), dtype=np.float32)
+        self._ended: str | None = None
         self._course = 0.0
         self._steps = 0
         self._flight: Flight | None = None
@@ -210,8 +246,9 @@ class GliderEnv(gym.Env):
         if self.config.dispersion is not None:
             launch = self._disperse(launch, self.config.dispersion)
         self.active_launch, self.active_conditions = launch, conditions
-        conditions.set_turbulence(self.sim)
         self.sim.reset_models(jsbsim_seed)
+        self._bind_nodes()
+        conditions.set_turbulence(self.sim)
         self.sim.apply_launch(launch, self.config.initial_fins)
         conditions.set_wind(self.sim, self._course)
         self._steps = 0
@@ -219,13 +256,18 @@ class GliderEnv(gym.Env):
         self._gust_pending = conditions.gust is not None
         x = self.sim.state_values()
         self._flight = self._read_flight(x)
-        info = self._info(self._flight, None, 0.0, {})
+        info = self._info(x, self._flight, None, 0.0, {})
         info["jsbsim_seed"] = jsbsim_seed
+        self._ended = None
+        self._picture.clear()
+        self._remember(info)
         return self._observe(x, self._flight), info
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         if self._flight is None:
             raise RuntimeError("call reset() before step()")
+        if self._ended is not None:
+            raise RuntimeError(f"the episode has ended ({self._ended}); call reset() before step()")
         rcf, lcf = _checked_action(action)
         self.sim.set_fins(rcf, lcf)
         airborne = self.sim.step(self.substeps)
@@ -241,13 +283,31 @@ class GliderEnv(gym.Env):
         reward, terms = self.reward_fn(self._flight, flight, self._action, termination)
         self._flight = flight
         truncated = termination is None and time_s >= self.config.max_flight_time_s
-        return (self._observe(x, flight), float(reward), termination is not None, truncated,
-                self._info(flight, termination, value, terms))
+        if termination is not None or truncated:
+            self._ended = termination or "truncated"
+        info = self._info(x, flight, termination, value, terms)
+        self._remember(info)
+        return self._observe(x, flight), float(reward), termination is not None, truncated, info
+
+    def render(self) -> np.ndarray | None:
+        """``render_mode="rgb_array"``: the frame of ``glider_rl.render`` (attitude and fins, ground track,
+        altitude), ``render.FRAME_SHAPE`` uint8. ``None`` without a render mode, as Gymnasium expects."""
+        if self.render_mode is None:
+            return None
+        return self._picture.frame()
 
     def close(self) -> None:
         self._flight = None
+        self._picture.clear()
 
     # ----------------------------------------------------------------- internals
+    def _bind_nodes(self) -> None:
+        """The property nodes read every step, taken again after each rebuild of the models."""
+        node = self.sim.node
+        self._alpha, self._beta, self._mach = node(prop.ALPHA_RAD), node(prop.BETA_RAD), node(prop.MACH)
+        self._vt, self._v_north, self._v_east = node(prop.VTRUE_FPS), node(prop.V_NORTH_FPS), node(prop.V_EAST_FPS)
+        self._rcf_pos, self._lcf_pos = node(prop.RCF_POS_RAD), node(prop.LCF_POS_RAD)
+
     def _read_flight(self, x: list[float]) -> Flight:
         north, east = x[10], x[11]
         cos_c, sin_c = math.cos(self._course), math.sin(self._course)
@@ -262,13 +322,27 @@ class GliderEnv(gym.Env):
         )
 
     def _observe(self, x: list[float], flight: Flight) -> np.ndarray:
+        """Clipped into the bounds; a NaN (a ``nonfinite`` end) keeps the previous observation's value."""
         if self.config.observation == "extended":
             x = [*x, flight.alpha_rad, flight.beta_rad, self._mach.get_double_value(),
                  flight.crossrange_ft, flight.course_error_rad, *self._action]
-        obs = np.array(x)
+        obs = np.array(x)[self._kept] if self.config.exclude_position else np.array(x)
         np.maximum(obs, self._low, out=obs)
         np.minimum(obs, self._high, out=obs)
-        return obs.astype(np.float32)
+        obs = obs.astype(np.float32)
+        nan = np.isnan(obs)
+        if nan.any():
+            obs[nan] = self._obs[nan]
+        self._obs = obs
+        return obs.copy()
+
+    def _remember(self, info: Mapping[str, Any]) -> None:
+        if self.render_mode is None:
+            return
+        x = info["state"]
+        self._picture.add(Snapshot(info["time_s"], x[3], x[4], info["rcf_deg"], info["lcf_deg"], info["alpha_deg"],
+                                   info["beta_deg"], info["mach"], info["h_ft"], info["downrange_m"],
+                                   info["crossrange_m"]))
 
     def _termination(self, x: list[float], flight: Flight, airborne: bool) -> tuple[str | None, float]:
         env = self.config.envelope
@@ -277,6 +351,9 @@ class GliderEnv(gym.Env):
         for v, low, high in zip(x, self._state_low, self._state_high, strict=True):
             if not low <= v <= high:  # NaN fails every comparison
                 return ("state_bounds", v) if math.isfinite(v) else ("nonfinite", v)
+        for v in (flight.alpha_rad, flight.beta_rad, self._mach.get_double_value()):
+            if not math.isfinite(v):
+                return "nonfinite", v
         alpha_deg = flight.alpha_rad * RAD_TO_DEG
         if not env.alpha_deg[0] <= alpha_deg <= env.alpha_deg[1]:
             return "alpha", alpha_deg
@@ -288,10 +365,11 @@ class GliderEnv(gym.Env):
             return "mach", mach
         return None, 0.0
 
-    def _info(self, flight: Flight, termination: str | None, value: float,
+    def _info(self, x: list[float], flight: Flight, termination: str | None, value: float,
               terms: Mapping[str, float]) -> dict[str, Any]:
         return {
             "time_s": self._steps * self.dt_s,
+            "state": x,
             "downrange_m": flight.downrange_ft * FT_TO_M,
             "crossrange_m": flight.crossrange_ft * FT_TO_M,
             "h_ft": flight.h_ft,

@@ -39,6 +39,23 @@ TIME_FIGURES: dict[str, tuple[str, list[tuple[str, str]]]] = {
 }
 
 
+_LINE_STYLES = ("-", "--", "-.", ":")
+
+
+def styles(controllers: Sequence[str]) -> dict[str, dict[str, object]]:
+    """One colour and line style per controller, the same in every figure (lines that overlap stay visible)."""
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    return {c: {"color": colours[i % len(colours)], "ls": _LINE_STYLES[i % len(_LINE_STYLES)],
+                "lw": 1.6 if i % len(_LINE_STYLES) else 1.0} for i, c in enumerate(controllers)}
+
+
+def _column(t: pd.DataFrame, column: str) -> np.ndarray:
+    """A trajectory column as plotted: the heading unwrapped (no jump between 359 and 0 deg)."""
+    if column == "psi_deg":
+        return np.degrees(np.unwrap(np.radians(t[column].to_numpy())))
+    return t[column].to_numpy()
+
+
 def _save(fig: plt.Figure, path: Path) -> None:
     fig.tight_layout()
     atomic_write(path, lambda f: fig.savefig(f, format="png", dpi=90))
@@ -65,13 +82,14 @@ def time_histories(trajectories: Trajectories, out: Path, label: str,
     """Figs. 2, 3, 5, 6, 7: each quantity against time, the controllers overlaid."""
     written = []
     ref = reference_columns(reference) if reference is not None else None
+    style = styles(list(trajectories))
     for name, (title, panels) in TIME_FIGURES.items():
         fig, axes = plt.subplots(len(panels), 1, figsize=(7, 2.2 * len(panels) + 0.6), sharex=True, squeeze=False)
         for ax, (column, ylabel) in zip(axes[:, 0], panels, strict=True):
             if ref is not None and column in ref:
                 ax.plot(ref.t_s, ref[column], **_REFERENCE_STYLE)
             for controller, t in trajectories.items():
-                ax.plot(t.t_s, t[column], lw=1.0, label=controller)
+                ax.plot(t.t_s, _column(t, column), label=controller, **style[controller])
             ax.set_ylabel(ylabel)
             ax.grid(alpha=0.3)
         axes[0, 0].set_title(f"{title}: {label}")
@@ -90,9 +108,11 @@ def glide_path(trajectories: Trajectories, out: Path, label: str, reference: pd.
     if reference is not None:
         ax3.plot(np.zeros(len(reference)), reference.downrange_m / 1000, reference.h_ft * FT_TO_M / 1000,
                  **_REFERENCE_STYLE)
+    style = styles(list(trajectories))
     for controller, t in trajectories.items():
-        ax3.plot(t.crossrange_m / 1000, t.downrange_m / 1000, t.h_ft * FT_TO_M / 1000, label=controller)
-        ax2.plot(t.crossrange_m / 1000, t.downrange_m / 1000, label=controller)
+        ax3.plot(t.crossrange_m / 1000, t.downrange_m / 1000, t.h_ft * FT_TO_M / 1000, label=controller,
+                 **style[controller])
+        ax2.plot(t.crossrange_m / 1000, t.downrange_m / 1000, label=controller, **style[controller])
     ax3.set_xlabel("cross-range [km]")
     ax3.set_ylabel("downrange [km]")
     ax3.set_zlabel("altitude [km]")
@@ -107,8 +127,9 @@ def ground_tracks(trajectories: Trajectories, out: Path, label: str) -> Path:
     fig, axes = plt.subplots(1, len(trajectories), figsize=(4 * len(trajectories), 4.5), sharey=True,
                              squeeze=False)
     xmax = max(float(np.abs(t.crossrange_m).max()) for t in trajectories.values()) / 1000 * 1.2 + 0.1
+    style = styles(list(trajectories))
     for ax, (controller, t) in zip(axes[0], trajectories.items(), strict=True):
-        ax.plot(t.crossrange_m / 1000, t.downrange_m / 1000)
+        ax.plot(t.crossrange_m / 1000, t.downrange_m / 1000, **style[controller])
         ax.axvline(0.0, color="grey", lw=0.8, ls="--")
         ax.set_xlim(-xmax, xmax)
         _decorate(ax, "cross-range [km]", "", f"{controller} (cf. Figs. 9-10)", legend=False)
@@ -117,21 +138,28 @@ def ground_tracks(trajectories: Trajectories, out: Path, label: str) -> Path:
     return out / "fig9_10_ground_tracks.png"
 
 
-def impact_scatter(summary: pd.DataFrame, stats: pd.DataFrame, out: Path) -> Path:
-    """Impact points per controller and launch, with the CEP50 circle about their mean."""
-    runs = summary[summary.run >= 0].dropna(subset=["impact_north_km"])
-    launches = sorted(runs.launch.unique())
-    fig, axes = plt.subplots(1, len(launches), figsize=(5.5 * len(launches), 4.8), squeeze=False)
-    for ax, launch in zip(axes[0], launches, strict=True):
-        for controller, group in runs[runs.launch == launch].groupby("controller"):
-            pts = group[["impact_east_km", "impact_north_km"]].to_numpy()
-            (dots,) = ax.plot(pts[:, 0], pts[:, 1], "o", ms=4, label=controller)
-            radius = stats[(stats.controller == controller) & (stats.launch == launch)].cep50_about_mean_km
-            center = pts.mean(axis=0)
-            r = float(np.nanmean(radius)) if len(radius) else 0.0
-            ax.add_patch(plt.Circle(center, r, fill=False, color=dots.get_color(), lw=1.0))
-        ax.axis("equal")
-        _decorate(ax, "east [km]", "north [km]", f"Impact points and CEP50, {launch}")
+def impact_scatter(summary: pd.DataFrame, condition: str, out: Path, label: str) -> Path:
+    """One launch's impact points in one condition per controller: the CEP50 circle about their mean (+ its
+    centre) and the controller's nominal calm impact (x), which ``cep50_about_nominal_km`` is measured from."""
+    from glider_rl.compare import NOMINAL_RUN, cep50
+
+    runs = summary[(summary.run >= 0) & (summary.condition == condition)].dropna(subset=["impact_north_km"])
+    fig, ax = plt.subplots(figsize=(6, 5))
+    style = styles(sorted(summary.controller.unique()))
+    for controller, group in runs.groupby("controller"):
+        colour = style[controller]["color"]
+        pts = group[["impact_east_km", "impact_north_km"]].to_numpy()
+        ax.plot(pts[:, 0], pts[:, 1], "o", ms=4, color=colour, label=f"{controller} ({len(pts)} runs)")
+        center = pts.mean(axis=0)
+        ax.plot(*center, "+", ms=10, color=colour)
+        if len(pts) > 1:
+            ax.add_patch(plt.Circle(center, cep50(pts), fill=False, color=colour, lw=1.0))
+        nominal = summary[(summary.controller == controller) & (summary.run == NOMINAL_RUN)
+                          ].dropna(subset=["impact_north_km"])
+        if len(nominal):
+            ax.plot(nominal.impact_east_km.iloc[0], nominal.impact_north_km.iloc[0], "x", ms=9, color=colour)
+    ax.axis("equal")
+    _decorate(ax, "east [km]", "north [km]", f"Impacts, CEP50 (+ centre), nominal (x): {label}")
     _save(fig, out / "impacts_cep.png")
     return out / "impacts_cep.png"
 
@@ -165,12 +193,13 @@ def plot_learning_curve(progress_csv: Path, png: Path) -> None:
     _save(fig, png)
 
 
-def all_figures(trajectories: Trajectories, summary: pd.DataFrame, stats: pd.DataFrame, out: Path,
+def all_figures(trajectories: Trajectories, summary: pd.DataFrame, condition: str, out: Path,
                 label: str, learning_curve_from: Sequence[Path] = (),
                 reference: pd.DataFrame | None = None) -> list[Path]:
-    """Every figure of the comparison; Fig. 8 when a training run's progress.csv is given."""
+    """Every figure of one launch and condition (``summary``: that launch's rows, with the nominal glides);
+    Fig. 8 when a training run's progress.csv is given."""
     written = [*time_histories(trajectories, out, label, reference), glide_path(trajectories, out, label, reference),
-               ground_tracks(trajectories, out, label), impact_scatter(summary, stats, out)]
+               ground_tracks(trajectories, out, label), impact_scatter(summary, condition, out, label)]
     for progress in learning_curve_from:
         plot_learning_curve(progress, out / "fig8_learning_curve.png")
         written.append(out / "fig8_learning_curve.png")

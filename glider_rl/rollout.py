@@ -53,13 +53,13 @@ def fly(env: GliderEnv, policy: Policy, seed: int | None = None,
     """One episode from ``reset(seed)``; a diverging sim ends it with its termination, never raises."""
     obs, info = env.reset(seed=seed, options=options)
     policy.reset()
-    rows = [_row(obs, info, (math.nan, math.nan), 0.0)]
+    rows = [_row(info, (math.nan, math.nan), 0.0)]
     termination, total = "truncated", 0.0
     while True:
         action = np.asarray(policy(obs), dtype=np.float32)
         obs, reward, terminated, truncated, info = env.step(action)
         total += reward
-        rows.append(_row(obs, info, np.clip(action, -1.0, 1.0), reward))
+        rows.append(_row(info, np.clip(action, -1.0, 1.0), reward))
         if terminated or truncated:
             termination = info["termination"] or "truncated"
             break
@@ -67,8 +67,9 @@ def fly(env: GliderEnv, policy: Policy, seed: int | None = None,
     return Episode(trajectory, summarise(trajectory, total, termination))
 
 
-def _row(obs: np.ndarray, info: Mapping[str, Any], action: Any, reward: float) -> list[float]:
-    return [info["time_s"], *(obs.astype(np.float64) * _STATE_SCALE[: len(obs)])[:12],
+def _row(info: Mapping[str, Any], action: Any, reward: float) -> list[float]:
+    """The trajectory row: eq. (2) as JSBSim has it (unclipped, whatever the policy observes)."""
+    return [info["time_s"], *(np.asarray(info["state"]) * _STATE_SCALE),
             *(info[k] for k in INFO_COLUMNS), float(action[0]), float(action[1]),
             info["rcf_deg"], info["lcf_deg"], reward]
 

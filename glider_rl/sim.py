@@ -12,7 +12,7 @@ import numpy as np
 from glider_rl import properties as prop
 from glider_rl.assets import AIRCRAFT_NAME, aircraft_xml, jsbsim_root
 from glider_rl.launch import LaunchCondition, get_launch
-from glider_rl.units import EARTH_E2, EARTH_RADIUS_FT
+from glider_rl.units import ft_per_rad
 
 SIM_RATE_HZ = 120.0  # Sec. 2.1 leaves it open; JSBSim's customary rate
 NEAR_GROUND_FT = 30.0  # below this, contacts are watched every frame (wing tips are within 1 ft of the cg)
@@ -32,17 +32,27 @@ class GliderSim:
     """
 
     def __init__(self, root: str | Path | None = None, aircraft: str = AIRCRAFT_NAME,
-                 rate_hz: float = SIM_RATE_HZ) -> None:
+                 rate_hz: float = SIM_RATE_HZ, output_directive: str | Path | None = None) -> None:
         root_path = Path(root) if root is not None else jsbsim_root()
         aircraft_xml(root_path, aircraft)  # raises AircraftNotFoundError naming the path
         jsbsim.FGJSBBase().debug_lvl = 0
-        self.fdm = jsbsim.FGFDMExec(str(root_path), None)
-        self.fdm.set_debug_level(0)
-        if not self.fdm.load_model(aircraft):
-            raise SimulationError(f"JSBSim could not load aircraft {aircraft!r} from {root_path}")
-        self.fdm.set_dt(1.0 / rate_hz)
         self.rate_hz = rate_hz
         self.root, self.aircraft = root_path, aircraft
+        self.output_directive = output_directive  # a JSBSim <output> file (FlightGear, sockets), kept over reloads
+        self._load()
+        self._origin = (0.0, 0.0)
+        self._ft_per_rad = (1.0, 1.0)
+        self.launch: LaunchCondition | None = None
+
+    def _load(self) -> None:
+        """A fresh ``FGFDMExec`` with the aircraft loaded, and the property nodes read every step."""
+        self.fdm = jsbsim.FGFDMExec(str(self.root), None)
+        self.fdm.set_debug_level(0)
+        if not self.fdm.load_model(self.aircraft):
+            raise SimulationError(f"JSBSim could not load aircraft {self.aircraft!r} from {self.root}")
+        self.fdm.set_dt(1.0 / self.rate_hz)
+        if self.output_directive is not None and not self.fdm.set_output_directive(str(self.output_directive)):
+            raise SimulationError(f"JSBSim refused the output directive {self.output_directive}")
         manager = self.fdm.get_property_manager()
         self._node = manager.get_node
         self._state_nodes = [self._node(p.name) for p in prop.STATE[:10]]
@@ -53,9 +63,6 @@ class GliderSim:
         self._h_agl = self._node(prop.H_AGL_FT)
         units = int(self.get(prop.CONTACT_UNITS))
         self._wow = [self._node(prop.CONTACT_WOW_FMT.format(i)) for i in range(units)]
-        self._origin = (0.0, 0.0)
-        self._metres_per_rad = (1.0, 1.0)
-        self.launch: LaunchCondition | None = None
 
     # ----------------------------------------------------------------- properties
     def get(self, name: str) -> float:
@@ -72,12 +79,14 @@ class GliderSim:
 
     # ----------------------------------------------------------------- initialisation
     def reset_models(self, seed: int) -> None:
-        """Return every JSBSim model to its initial state and reseed JSBSim's random generator.
+        """Rebuild every JSBSim model from the aircraft files and seed JSBSim's random generator.
 
-        ``run_ic`` alone keeps the turbulence filters' memory and the clock of the previous
-        flight, so a reused sim would not repeat a seeded turbulence history.
+        ``reset_to_initial_conditions`` is not enough: a reused ``FGFDMExec`` keeps some memory
+        of its previous flights (the same launch flown 5 s after another differs by 1e-10 ft),
+        so a seed would not replay bit for bit. A rebuild costs about 7 ms. Property nodes
+        taken with :meth:`node` before the reset belong to the old models: take them again.
         """
-        self.fdm.reset_to_initial_conditions(0)
+        self._load()
         self.set(prop.RANDOM_SEED, seed)
 
     def initialise(self, ic: Mapping[str, float], fins: tuple[float, float] = (0.0, 0.0)) -> np.ndarray:
@@ -109,10 +118,7 @@ class GliderSim:
     def _set_origin(self) -> None:
         lat = self._lat.get_double_value()
         self._origin = (lat, self._lon.get_double_value())
-        sin2 = math.sin(lat) ** 2
-        n_ft = EARTH_RADIUS_FT / math.sqrt(1.0 - EARTH_E2 * sin2)
-        m_ft = n_ft * (1.0 - EARTH_E2) / (1.0 - EARTH_E2 * sin2)
-        self._metres_per_rad = (m_ft, n_ft * math.cos(lat))
+        self._ft_per_rad = ft_per_rad(lat)
 
     # ----------------------------------------------------------------- stepping
     def set_fins(self, rcf: float, lcf: float) -> None:
@@ -143,8 +149,8 @@ class GliderSim:
     def state_values(self) -> list[float]:
         """The 12-state vector of eq. (2) as Python floats (the cheapest read)."""
         x = [node.get_double_value() for node in self._state_nodes]
-        x.append((self._lat.get_double_value() - self._origin[0]) * self._metres_per_rad[0])
-        x.append((self._lon.get_double_value() - self._origin[1]) * self._metres_per_rad[1])
+        x.append((self._lat.get_double_value() - self._origin[0]) * self._ft_per_rad[0])
+        x.append((self._lon.get_double_value() - self._origin[1]) * self._ft_per_rad[1])
         return x
 
     @property

@@ -191,12 +191,13 @@ def evaluate(todo: Sequence[Trial], out: Path, matrix: Matrix, jobs: int, backen
     from glider_rl import compare
 
     env_kwargs = {} if matrix.max_flight_time_s is None else {"max_flight_time_s": matrix.max_flight_time_s}
-    scenarios = compare.scenarios([compare.LEARNED], list(matrix.launches), list(matrix.conditions), matrix.runs,
+    scenarios = compare.scenarios(["ddpg"], list(matrix.launches), list(matrix.conditions), matrix.runs,
                                   matrix.seed)
     rows = []
     for trial in todo:
         run = out / "trials" / trial.name
-        summary = compare.run_all(scenarios, str(run / "best.pt"), None, jobs, env_kwargs=env_kwargs,
+        learner = ("ddpg", compare.PolicySource(str(run / "best.pt")))
+        summary = compare.run_all(scenarios, learner, None, jobs, env_kwargs=env_kwargs,
                                   limit_mode=matrix.limit, backend=backend, address=address)
         progress = pd.read_csv(run / "progress.csv")
         row: dict[str, Any] = {"trial": trial.name, "seed": trial.seed, **dict(trial.grid),

@@ -49,7 +49,7 @@ from glider_rl.ddpg import (
     features,
     load_checkpoint,
 )
-from glider_rl.env import Dispersion, GliderEnv
+from glider_rl.env import CONTROL_HZ, Dispersion, GliderEnv
 from glider_rl.hooks import pause_point
 from glider_rl.plots import plot_learning_curve
 from glider_rl.records import atomic_write, run_metadata, write_json, write_text
@@ -445,7 +445,8 @@ class Trainer:
         state = {"agent": agent, "episode": self.episode, "env_steps": self.env_steps, "best_score": self.best_score,
                  "reward_weights": self.reward_weights, "wall_s": self.wall_s,
                  "explore_rng": self.explore_rng.bit_generator.state, "course_deg": math.degrees(self.course_rad),
-                 "train_config": json.dumps(asdict(self.config))}
+                 "train_config": json.dumps(asdict(self.config)),
+                 "env": {"observation": "state", "control_hz": CONTROL_HZ}}  # what the policy was trained on
         if with_optimisers:
             state.update(rows=json.loads(json.dumps(self.rows, default=float)), feeder=self._feeder_state(),
                          buffer=_tensors(self.buffer.state_dict()) if self.save_buffer else None)

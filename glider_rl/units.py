@@ -26,6 +26,13 @@ def to_course_frame(north: float, east: float, course_rad: float) -> tuple[float
     return north * cos_c + east * sin_c, -north * sin_c + east * cos_c
 
 
+def ft_per_rad(latitude_rad: float) -> tuple[float, float]:
+    """Feet of ground per radian of latitude and of longitude there (WGS84 meridian and prime-vertical radii)."""
+    sin2 = math.sin(latitude_rad) ** 2
+    n_ft = EARTH_RADIUS_FT / math.sqrt(1.0 - EARTH_E2 * sin2)
+    return n_ft * (1.0 - EARTH_E2) / (1.0 - EARTH_E2 * sin2), n_ft * math.cos(latitude_rad)
+
+
 def energy_height_ft(h_ft: float, speed_fps: float) -> float:
     """Specific energy as a height: h + V^2 / (2 g0)."""
     return h_ft + speed_fps * speed_fps / (2.0 * G0_FT_S2)

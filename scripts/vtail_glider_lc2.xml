@@ -16,7 +16,7 @@
       <set name="simulation/terminate" value="1"/>
       <notify>
         <property caption="time_s"> simulation/sim-time-sec </property>
-        <property caption="north_km"> position/distance-from-start-lat-mt </property>
+        <property caption="north_m"> position/distance-from-start-lat-mt </property>
         <property caption="east_m"> position/distance-from-start-lon-mt </property>
       </notify>
     </event>

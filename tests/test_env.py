@@ -202,16 +202,175 @@ def test_vector_envs_match_single_env(trim_fins: tuple[float, float]) -> None:
         vec.close()
 
 
-def test_stable_baselines3_td3_learns_on_the_env() -> None:
-    from stable_baselines3 import TD3
+def test_stable_baselines3_td3_trains_on_what_the_env_returns() -> None:
+    """SB3's buffer holds the env's own transitions (same reset, same reward), and its actor learns.
 
-    env = GliderEnv(launch="LC2", reward="range", max_flight_time_s=20.0)
-    model = TD3("MlpPolicy", env, learning_starts=100, train_freq=1, seed=0, device="cpu",
-                policy_kwargs={"net_arch": [32, 32]})
+    Under VecNormalize, as the README says: on the raw observation (altitude 3.5e4 ft) the actor's
+    tanh saturates and its weights do not move at all.
+    """
+    import torch
+    from stable_baselines3 import TD3
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+
+    def make() -> GliderEnv:
+        return GliderEnv(launch="LC2", reward="range", max_flight_time_s=20.0)
+
+    model = TD3("MlpPolicy", VecNormalize(DummyVecEnv([make])), learning_starts=100, train_freq=1, seed=0,
+                device="cpu", policy_kwargs={"net_arch": [32, 32]})
+    before = [p.detach().clone() for p in model.actor.parameters()]
     model.learn(total_timesteps=300)
-    assert model.num_timesteps == 300
-    action, _ = model.predict(env.reset(seed=0)[0], deterministic=True)
-    assert action.shape == (2,) and np.all(np.abs(action) <= 1.0)
+    buffer = model.replay_buffer  # VecNormalize stores the original observations and rewards
+    replay = make()
+    obs, _ = replay.reset(seed=0)
+    np.testing.assert_array_equal(buffer.observations[0, 0], obs)
+    _, reward, *_ = replay.step(buffer.actions[0, 0])
+    assert buffer.rewards[0, 0] == pytest.approx(reward, rel=1e-6)
+    assert buffer.pos == 300
+    moved = min(float((p - q).abs().max()) for p, q in zip(model.actor.parameters(), before, strict=True))
+    assert moved > 1e-3 and all(bool(torch.isfinite(p).all()) for p in model.actor.parameters())
+
+
+VEC_ENV_SCRIPT = """
+import numpy as np
+import glider_rl
+from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.vec_env import SubprocVecEnv
+
+if __name__ == "__main__":
+    vec = make_vec_env("glider_rl/VTailGlider-v0", n_envs=2, seed=3, vec_env_cls=SubprocVecEnv,
+                       env_kwargs={"launch": "LC2", "max_flight_time_s": 5.0})
+    obs = vec.reset()
+    obs, rewards, dones, infos = vec.step(np.zeros((2, 2), dtype=np.float32))
+    frames = vec.get_images()
+    print(obs.shape, rewards.shape, int(dones.sum()), [f.shape for f in frames], round(float(obs[0, 9]), 1))
+    vec.close()
+"""
+
+
+def test_make_vec_env_with_the_id_and_subprocesses(tmp_path) -> None:
+    """A user's script: SB3 passes render_mode="rgb_array" and each subprocess renders its own frame."""
+    import subprocess
+    import sys
+
+    script = tmp_path / "vec.py"
+    script.write_text(VEC_ENV_SCRIPT)
+    done = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-2000:]
+    line = done.stdout.strip().splitlines()[-1]
+    assert line.startswith("(2, 12) (2,) 0 [(360, 960, 3), (360, 960, 3)]"), line
+    assert 34_990.0 < float(line.rsplit(" ", 1)[1]) <= 35_000.0  # a tenth of a second below the launch
+
+
+def _ground_share(frame: np.ndarray) -> float:
+    """The ground's share of the attitude view (the frame's left third): ground / (ground + sky) pixels."""
+    from glider_rl.render import GROUND_RGB, SKY_RGB
+
+    view = frame[:, : frame.shape[1] // 3].reshape(-1, 3)
+    ground = np.all(view == GROUND_RGB, axis=1).sum()
+    sky = np.all(view == SKY_RGB, axis=1).sum()
+    return ground / (ground + sky)
+
+
+def test_render_frame_shows_the_attitude() -> None:
+    """Level: the horizon halves the view; 20 deg nose down: it rises 2/3 of a half-height (ground 5/6)."""
+    from glider_rl.render import FRAME_SHAPE
+
+    level = GliderEnv(launch="LC2", render_mode="rgb_array")
+    level.reset(seed=0)
+    frame = level.render()
+    assert frame.shape == FRAME_SHAPE and frame.dtype == np.uint8
+    theta = level.sim.state()[4]
+    assert _ground_share(frame) == pytest.approx(0.5 - math.degrees(theta) / 60.0, abs=0.02)  # nose up: less ground
+    dive = GliderEnv(launch={"altitude_ft": 30_000.0, "mach": 0.7, "alpha_deg": 0.0, "gamma_deg": -20.0},
+                     render_mode="rgb_array")
+    dive.reset(seed=0)
+    assert _ground_share(dive.render()) == pytest.approx(5.0 / 6.0, abs=0.02)
+    assert GliderEnv(launch="LC2").render() is None  # no render mode: nothing, as Gymnasium expects
+    with pytest.raises(ValueError, match="render_mode 'human' is not supported"):
+        GliderEnv(render_mode="human")
+
+
+def test_record_video_writes_an_mp4(tmp_path) -> None:
+    from gymnasium.wrappers import RecordVideo
+
+    env = RecordVideo(gym.make(glider_rl.ENV_ID, launch="LC2", max_flight_time_s=1.0, render_mode="rgb_array"),
+                      str(tmp_path), episode_trigger=lambda episode: True, disable_logger=True)
+    env.reset(seed=0)
+    done = False
+    while not done:
+        *_, terminated, truncated, _ = env.step(np.zeros(2, dtype=np.float32))
+        done = terminated or truncated
+    env.close()
+    videos = list(tmp_path.glob("*.mp4"))
+    assert len(videos) == 1 and videos[0].stat().st_size > 1000
+
+
+def test_reset_replays_a_seed_bit_for_bit_after_other_flights() -> None:
+    """Dispersion and turbulence on: the reused env flies seed 3 exactly as a fresh one does."""
+    from glider_rl.lqr import make_lqr
+    from glider_rl.rollout import fly as fly_policy
+
+    policy = make_lqr("lqr", "LC1")
+    kwargs = dict(dispersion=Dispersion(), condition="turbulence", max_flight_time_s=30.0)
+    fresh = fly_policy(GliderEnv(**kwargs), policy, seed=3).trajectory
+    reused = GliderEnv(**kwargs)
+    fly_policy(reused, policy, seed=5)
+    pd_testing = pytest.importorskip("pandas").testing
+    pd_testing.assert_frame_equal(fly_policy(reused, policy, seed=3).trajectory, fresh, check_exact=True)
+
+
+def test_check_env_with_dispersion_and_a_custom_launch() -> None:
+    custom = {"altitude_ft": 20_000.0, "mach": 0.6, "alpha_deg": 3.0, "heading_deg": 90.0}
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(gym.make(glider_rl.ENV_ID, dispersion=Dispersion(), condition="turbulence").unwrapped)
+        check_env(gym.make(glider_rl.ENV_ID, launch=custom, dispersion=Dispersion(), observation="extended",
+                           render_mode="rgb_array").unwrapped)
+
+
+def test_stepping_after_the_end_raises() -> None:
+    env = GliderEnv(launch="LC2", max_flight_time_s=0.2)
+    env.reset(seed=0)
+    env.step(np.zeros(2))
+    *_, truncated, _ = env.step(np.zeros(2))
+    assert truncated
+    with pytest.raises(RuntimeError, match=r"the episode has ended \(truncated\); call reset\(\) before step\(\)"):
+        env.step(np.zeros(2))
+    env.reset(seed=0)
+    assert env.step(np.zeros(2))[3] is False
+
+
+def test_exclude_position_drops_north_and_east() -> None:
+    full, blind = GliderEnv(launch="LC2", observation="extended"), GliderEnv(launch="LC2", observation="extended",
+                                                                           exclude_position=True)
+    assert blind.observation_space.shape == (17,)
+    for env in (full, blind):
+        env.reset(seed=0)
+    for _ in range(5):
+        a, b = full.step(np.zeros(2))[0], blind.step(np.zeros(2))[0]
+    np.testing.assert_array_equal(b, np.delete(a, [10, 11]))
+    assert abs(a[10]) > 300.0  # the glider has moved north: the dropped values were not zeros
+
+
+def test_flightgear_output_streams_the_glider_position() -> None:
+    """JSBSim's own FlightGear packet (FGNetFDM, version 24, big-endian): longitude, latitude (rad), altitude (m)."""
+    import socket
+    import struct
+
+    receiver = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    receiver.bind(("127.0.0.1", 0))
+    receiver.settimeout(10.0)
+    env = GliderEnv(launch={"altitude_ft": 30_000.0, "mach": 0.7, "alpha_deg": 0.0, "latitude_deg": 45.0,
+                            "longitude_deg": 7.0}, flightgear_port=receiver.getsockname()[1])
+    env.reset(seed=0)
+    for _ in range(3):
+        env.step(np.zeros(2))
+    packet = receiver.recv(4096)
+    receiver.close()
+    version, _, lon, lat, alt = struct.unpack(">II3d", packet[:32])
+    assert version == 24
+    assert math.degrees(lon) == pytest.approx(7.0, abs=0.01) and math.degrees(lat) == pytest.approx(45.0, abs=0.01)
+    assert alt == pytest.approx(env.sim.state()[9] * 0.3048, abs=50.0)
 
 
 @pytest.mark.parametrize(("kwargs", "message"), [
@@ -222,10 +381,16 @@ def test_stable_baselines3_td3_learns_on_the_env() -> None:
     ({"reward": 5}, "reward must be a name (paper, range) or a callable"),
     ({"dispersion": "yes"}, "dispersion must be a Dispersion or None, got 'yes'"),
     ({"max_flight_time_s": 0.0}, "max_flight_time_s must be a positive number, got 0.0"),
+    ({"flightgear_port": 0}, "flightgear_port must be an integer port 1-65535, got 0"),
 ])
 def test_bad_arguments_are_refused_at_construction(kwargs, message) -> None:
     with pytest.raises(ValueError, match=re.escape(message)):
         GliderEnv(**kwargs)
+
+
+def test_an_unknown_aircraft_names_its_path() -> None:
+    with pytest.raises(FileNotFoundError, match=r"aircraft file not found: .*no_such_glider\.xml"):
+        GliderEnv(aircraft="no_such_glider")
 
 
 def test_a_reset_option_launch_outside_the_envelope_is_refused() -> None:
