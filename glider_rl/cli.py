@@ -38,11 +38,12 @@ def trim_main(argv: list[str] | None = None) -> int:
     parser.add_argument("--json", action="store_true", help="print one JSON object instead of tables")
     parser.add_argument("--lqr", nargs="?", const="lqr", choices=VARIANTS, default=None,
                         help="also design the LQR (default variant: lqr) and print eigenvalues, gains, margins")
+    _airframe_arguments(parser)
     args = parser.parse_args(argv)
     overrides = {k: v for k, v in (("altitude_ft", args.altitude_ft), ("mach", args.mach)) if v is not None}
     try:
         launch = get_launch(args.launch)
-        sim = GliderSim()
+        sim = GliderSim(args.root, args.aircraft)
         check_launch(dataclasses.replace(launch, **overrides))
         trim, model = linearise(sim, args.launch, **overrides)
         table = modes(model)
@@ -297,7 +298,8 @@ def _airframe_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _airframe(args: argparse.Namespace) -> dict[str, str]:
-    """The env keywords of --root/--aircraft, checked by loading the aircraft (AircraftNotFoundError, SimulationError)."""
+    """The env keywords of --root/--aircraft, checked by loading the aircraft (AircraftNotFoundError,
+    SimulationError)."""
     from glider_rl.assets import AIRCRAFT_NAME
 
     if args.root is None and args.aircraft == AIRCRAFT_NAME:

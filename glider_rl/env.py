@@ -177,8 +177,9 @@ class GliderEnv(gym.Env):
     ``envelope``, ``initial_fins``, ``course_deg``, ``exclude_position``, ``root`` and
     ``aircraft`` (a JSBSim root and aircraft name: your own airframe, with the two fin command
     inputs of ``properties.py``), ``flightgear_port`` (JSBSim streams FlightGear's native-fdm
-    packets there; watch with ``fgfs --fdm=null --native-fdm=socket,in,60,,PORT,udp``). ``reset(seed=...)`` also seeds JSBSim's turbulence, and
-    rebuilds JSBSim's models, so a seed replays bit for bit whatever was flown before.
+    packets there; watch with ``fgfs --fdm=null --native-fdm=socket,in,60,,PORT,udp``).
+    ``reset(seed=...)`` also seeds JSBSim's turbulence, and rebuilds JSBSim's models, so a seed
+    replays bit for bit whatever was flown before.
 
     ## Version History
 

@@ -175,7 +175,8 @@ def _env_for_spaces(path: str, observation_space: Any, action_space: Any) -> dic
                               ).observation_space
             candidates.append(f"{space.shape} ({observation}{', no position' if exclude else ''})")
             if (space.shape == getattr(observation_space, "shape", None)
-                    and np.allclose(space.low, observation_space.low) and np.allclose(space.high, observation_space.high)):
+                    and np.allclose(space.low, observation_space.low)
+                    and np.allclose(space.high, observation_space.high)):
                 return {"observation": observation, "exclude_position": exclude}
     raise PolicyError(f"policy {path} observes {observation_space}, which is none of GliderEnv's observation "
                       f"spaces: {'; '.join(candidates)}")

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 
+import pytest
+
 from glider_rl.cli import train_main, trim_main
 
 
@@ -90,3 +92,44 @@ def test_trim_refuses_a_launch_outside_the_envelope(capsys):
         "glider-trim: error: launch LC1: mach 0 is outside the aero tables' 0.2..0.95"]
     assert trim_main(["--launch", "LC1", "--altitude-ft", "-5"]) == 2
     assert "altitude_ft -5 is outside 0..60000 ft" in capsys.readouterr().err
+
+
+def test_your_own_aircraft_through_trim_lqr_and_compare(tmp_path, capsys) -> None:
+    """A 700 kg copy of the glider in its own JSBSim root: trimmed, designed for and limited as itself."""
+    import json
+    import shutil
+
+    import pandas as pd
+
+    from glider_rl.assets import jsbsim_root
+    from glider_rl.cli import compare_main, trim_main
+
+    root = tmp_path / "root"
+    shutil.copytree(jsbsim_root() / "aircraft", root / "aircraft")
+    xml = root / "aircraft" / "vtail_glider" / "vtail_glider.xml"
+    xml.write_text(xml.read_text().replace('<emptywt unit="KG"> 600.0 </emptywt>',
+                                           '<emptywt unit="KG"> 700.0 </emptywt>'))
+    trims = []
+    for extra in ([], ["--root", str(root)]):
+        assert trim_main(["--launch", "LC2", "--json", *extra]) == 0
+        trims.append(json.loads(capsys.readouterr().out))
+    assert trims[1]["alpha_deg"] > trims[0]["alpha_deg"] + 0.3  # heavier: more lift needed at the same Mach
+    tables = []
+    for name, extra in (("stock", []), ("heavy", ["--root", str(root)])):
+        out = tmp_path / name
+        assert compare_main(["--controllers", "lqr", "--launch", "LC2", "--runs", "1", "--max-flight-time-s", "30",
+                             "--limit", "nominal", "--figures", "none", "--quiet", "--out", str(out), *extra]) == 0
+        tables.append(pd.read_csv(out / "summary.csv"))
+    stock, heavy = tables
+    assert heavy.limit_km.iloc[0] != pytest.approx(stock.limit_km.iloc[0], rel=1e-3)
+    assert not (heavy.range_km.to_numpy() == stock.range_km.to_numpy()).any()
+
+
+def test_list_and_version(capsys) -> None:
+    import glider_rl
+    from glider_rl.cli import compare_main
+
+    assert compare_main(["--list"]) == 0
+    listing = capsys.readouterr().out
+    assert "LC1    35500 ft, Mach 0.85" in listing and "wind+turbulence" in listing and "lqr-optimal" in listing
+    assert glider_rl.__version__ == __import__("importlib.metadata").metadata.version("glider-rl")

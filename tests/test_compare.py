@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 
 from glider_rl.cli import compare_main
-from glider_rl.compare import SUMMARY_COLUMNS, cep50, scenario_seed
+from glider_rl.compare import JUDGEMENT_COLUMNS, SUMMARY_COLUMNS, cep50, scenario_seed
 from glider_rl.rollout import TRAJECTORY_COLUMNS
 
 SHIPPED = Path(__file__).resolve().parents[1] / "results" / "policies" / "ddpg_lc1.pt"
@@ -19,32 +19,68 @@ SHORT = ["--launch", "LC2", "--condition", "turbulence", "--runs", "2", "--max-f
 def test_csv_schemas_and_files(tmp_path, capsys):
     out = tmp_path / "cmp"
     assert compare_main(["--controllers", "lqr", "lqr-decoupled", *SHORT, "--out", str(out), "--jobs", "1"]) == 0
-    assert "| lqr | LC2 | turbulence | 2 |" in capsys.readouterr().out
+    printed = capsys.readouterr().out
+    assert "\\|" not in printed and printed.splitlines()[0].split()[:4] == ["controller", "launch", "condition", "runs"]
+    assert f"wrote {out}/" in printed
     trajectory = pd.read_csv(out / "trajectories" / "lqr_LC2_turbulence_0.csv")
     assert tuple(trajectory.columns) == TRAJECTORY_COLUMNS
     assert {"t_s", "U_fps", "phi_deg", "P_dps", "h_ft", "north_ft", "alpha_deg", "rcf_deg", "reward"} <= set(
         trajectory.columns)
     assert len(trajectory) == 201 and trajectory.t_s.iloc[-1] == pytest.approx(20.0)
     summary = pd.read_csv(out / "summary.csv")
-    assert tuple(summary.columns) == SUMMARY_COLUMNS
+    assert tuple(summary.columns) == (*SUMMARY_COLUMNS, *JUDGEMENT_COLUMNS)
     assert len(summary) == 2 * (2 + 1)  # two runs and the nominal calm glide per controller
+    assert not summary.reached_ground.any() and not summary.success.any()  # 20 s glides are truncated
     stats = pd.read_csv(out / "stats.csv")
     assert {"success_rate", "range_mean_km", "cep50_about_mean_km", "cep50_about_nominal_km"} <= set(stats.columns)
+    assert list(stats.failures) == ["truncated 2", "truncated 2"]
     for figure in ("fig2_rates.png", "fig3_euler.png", "fig4_glide_path.png", "fig5_alpha_beta.png",
                    "fig6_velocity.png", "fig7_altitude.png", "fig9_10_ground_tracks.png", "impacts_cep.png"):
-        assert (out / figure).stat().st_size > 1000, figure
+        assert (out / "figures" / "LC2_turbulence" / figure).stat().st_size > 1000, figure
     assert (out / "summary.md").read_text().startswith("| controller |")
 
 
+def test_success_needs_the_ground_and_the_course(tmp_path):
+    """lqr-decoupled drifts: it reaches the ground off course; one run gives n/a spreads, not 0."""
+    out = tmp_path / "judge"
+    argv = ["--controllers", "lqr", "lqr-decoupled", "--launch", "LC2", "--condition", "wind", "--runs", "1",
+            "--limit", "none", "--figures", "none", "--quiet", "--out", str(out), "--jobs", "2"]
+    assert compare_main(argv) == 0
+    summary = pd.read_csv(out / "summary.csv")
+    runs = summary[summary.run == 0].set_index("controller")
+    assert runs.reached_ground.all()
+    assert abs(runs.crosstrack_km["lqr-decoupled"]) > 1.0 and not runs.success["lqr-decoupled"]
+    assert abs(runs.crosstrack_km["lqr"]) < 1.0 and runs.success["lqr"]
+    stats = pd.read_csv(out / "stats.csv").set_index("controller")
+    assert stats.failures["lqr-decoupled"] == "off course 1" and pd.isna(stats.failures["lqr"])
+    assert pd.isna(stats.range_std_km).all() and pd.isna(stats.cep50_about_mean_km).all()
+    assert "n/a" in (out / "summary.md").read_text()
+    wide = tmp_path / "wide"
+    assert compare_main([*argv[:-4], "--out", str(wide), "--jobs", "2", "--course-tolerance-km", "500"]) == 0
+    assert pd.read_csv(wide / "summary.csv").set_index("controller").loc["lqr-decoupled"].success.all()
+
+
+def test_sample_std_of_the_runs(tmp_path):
+    out = tmp_path / "std"
+    assert compare_main(["--controllers", "lqr", *SHORT, "--runs", "3", "--out", str(out), "--jobs", "2",
+                         "--figures", "none"]) == 0
+    summary = pd.read_csv(out / "summary.csv")
+    ranges = summary[summary.run >= 0].range_km.to_numpy()
+    assert pd.read_csv(out / "stats.csv").range_std_km.iloc[0] == pytest.approx(np.std(ranges, ddof=1), rel=1e-9)
+
+
 def test_same_summary_for_one_and_two_jobs(tmp_path):
-    """With the shipped torch policy too: workers forked from a process that ran torch can hang."""
+    """The shipped torch policy's full LC1 glides, on one process and on two: identical to the last digit."""
     tables = []
     for jobs in ("1", "2"):
         out = tmp_path / jobs
-        argv = ["--controllers", "lqr", "ddpg", "--policy", str(SHIPPED), *SHORT, "--out", str(out), "--jobs", jobs]
+        argv = ["--controllers", "learned", "--policy", str(SHIPPED), "--launch", "LC1", "--runs", "1",
+                "--limit", "none", "--figures", "none", "--quiet", "--out", str(out), "--jobs", jobs]
         assert compare_main(argv) == 0
         tables.append((out / "summary.csv").read_text())
     assert tables[0] == tables[1]
+    summary = pd.read_csv(tmp_path / "1" / "summary.csv")
+    assert (summary.termination == "ground").all() and (summary.range_km > 100.0).all()  # full glides
 
 
 def test_common_random_numbers_across_controllers(tmp_path):
@@ -70,6 +106,16 @@ def test_bad_inputs_are_one_line_exit_2(tmp_path, capsys):
     out = str(tmp_path / "bad")
     cases = [
         (["--controllers", "ddpg", "--out", out], "needs --policy"),
+        (["--controllers", "lqr", "--policy", str(SHIPPED), "--out", out], "need 'learned' in --controllers"),
+        (["--controllers", "learned", "--policy", str(SHIPPED), "--label", "lqr", "--out", out],
+         "built-in controller's name"),
+        (["--controllers", "learned", "--policy", str(SHIPPED), "--label", "a b", "--out", out], "it names files"),
+        (["--controllers", "learned", "--policy", str(SHIPPED), "--vecnormalize", "x.pkl", "--out", out],
+         "--vecnormalize applies to a Stable-Baselines3 .zip model only"),
+        (["--controllers", "lqr", "--figures", "LC9:calm", "--out", out], "--figures 'LC9:calm' is not a cell"),
+        (["--controllers", "lqr", "--course-tolerance-km", "0", "--out", out], "--course-tolerance-km must be a"),
+        (["--controllers", "lqr", "--aircraft", "nope", "--out", out], "aircraft file not found"),
+        (["--controllers", "lqr"], "--out is required"),
         (["--controllers", "ddpg", "--policy", str(tmp_path / "none.pt"), "--out", out], "does not exist"),
         (["--controllers", "pid", "--out", out], "unknown controller 'pid'"),
         (["--controllers", "lqr", "--runs", "0", "--out", out], "--runs must be between 1 and 10000, got 0"),
@@ -94,27 +140,15 @@ def test_bad_inputs_are_one_line_exit_2(tmp_path, capsys):
                                                      ("policies_for_tests:NotAFinite", ("error",))])
 def test_failed_runs_are_recorded_not_fatal(tmp_path, policy, termination):
     out = tmp_path / "fail"
-    argv = ["--controllers", "ddpg", "lqr", "--policy", policy, *SHORT, "--out", str(out), "--jobs", "1"]
+    argv = ["--controllers", "learned", "lqr", "--policy", policy, *SHORT, "--out", str(out), "--jobs", "1"]
     assert compare_main(argv) == (1 if termination == ("error",) else 0)  # an error is in the exit status
     summary = pd.read_csv(out / "summary.csv")
-    learned = summary[summary.controller == "ddpg"]
+    label = policy.split(":")[1].lower()  # module:attr is labelled by its attr
+    learned = summary[summary.controller == label]
     assert len(learned) == 3 and all(t.split(":")[0] in termination for t in learned.termination)
+    failures = pd.read_csv(out / "stats.csv").set_index("controller").failures[label]
+    assert sum(int(n) for n in failures.split()[1::2]) == 2  # both dispersed runs counted by reason
     assert (summary[summary.controller == "lqr"].termination == "truncated").all()
-
-
-def test_stable_baselines3_zip_as_policy(tmp_path):
-    from stable_baselines3 import TD3
-
-    from glider_rl.env import GliderEnv
-
-    model = TD3("MlpPolicy", GliderEnv(launch="LC2"), learning_starts=10, seed=0, device="cpu",
-                policy_kwargs={"net_arch": [16]})
-    model.learn(20)
-    model.save(tmp_path / "td3.zip")
-    out = tmp_path / "sb3"
-    argv = ["--controllers", "ddpg", "--policy", str(tmp_path / "td3.zip"), *SHORT, "--out", str(out), "--jobs", "1"]
-    assert compare_main(argv) == 0
-    assert len(pd.read_csv(out / "summary.csv")) == 3
 
 
 def test_every_run_is_measured_against_its_own_range_limit(tmp_path):

@@ -65,7 +65,8 @@ def test_a_killed_worker_is_retried_and_the_run_finishes(tmp_path: Path) -> None
 
 
 def test_a_run_that_kills_every_worker_is_an_error_not_a_hang(tmp_path: Path) -> None:
-    argv = ["--controllers", "ddpg", "lqr", "--policy", "policies_for_tests:KillsItsProcess", *SMALL[2:],
+    argv = ["--controllers", "ddpg", "lqr", "--policy", "policies_for_tests:KillsItsProcess", "--label", "ddpg",
+            *SMALL[2:],
             "--out", str(tmp_path / "out"), "--jobs", "2"]
     proc = start(argv)
     _, err = proc.communicate(timeout=180)

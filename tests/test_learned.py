@@ -1,0 +1,105 @@
+"""Any Stable-Baselines3 model through glider-compare: the algorithm from the zip, VecNormalize, spaces checked."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pandas as pd
+import pytest
+from stable_baselines3 import A2C, DDPG, PPO, SAC, TD3
+from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+
+from glider_rl.cli import compare_main
+from glider_rl.compare import NOMINAL_RUN, scenario_seed
+from glider_rl.env import GliderEnv
+from glider_rl.learned import PolicyError, sb3_algorithm
+
+SHORT = ["--launch", "LC2", "--condition", "calm", "--runs", "1", "--max-flight-time-s", "10", "--limit", "none",
+         "--figures", "none", "--quiet", "--jobs", "1"]
+def tiny() -> dict:
+    """A fresh dict each time: SB3 writes into policy_kwargs."""
+    return {"net_arch": [16]}
+
+
+def _env(**kwargs) -> GliderEnv:
+    return GliderEnv(launch="LC2", max_flight_time_s=10.0, **kwargs)
+
+
+def _nominal_range(model, normalise=None, **env_kwargs) -> float:
+    """The nominal calm LC2 glide of ``glider-compare`` flown here by hand with ``model.predict``."""
+    env = _env(**env_kwargs)
+    obs, info = env.reset(seed=scenario_seed(0, "LC2", "calm", NOMINAL_RUN))
+    done = False
+    while not done:
+        action = model.predict(normalise.normalize_obs(obs) if normalise else obs, deterministic=True)[0]
+        obs, _, terminated, truncated, info = env.step(action)
+        done = terminated or truncated
+    return info["downrange_m"] / 1000.0
+
+
+def _compare(tmp_path, name: str, *extra: str) -> pd.DataFrame:
+    out = tmp_path / name
+    assert compare_main(["--controllers", "learned", *extra, *SHORT, "--out", str(out)]) == 0
+    return pd.read_csv(out / "summary.csv")
+
+
+@pytest.mark.parametrize("algorithm", [SAC, PPO])
+def test_sac_and_ppo_zips_fly_as_they_fly_by_hand(tmp_path, algorithm) -> None:
+    kwargs = {"n_steps": 16, "batch_size": 16} if algorithm is PPO else {"learning_starts": 10}
+    model = algorithm("MlpPolicy", _env(), seed=0, device="cpu", policy_kwargs=tiny(), **kwargs)
+    model.learn(32)
+    model.save(tmp_path / "model.zip")
+    summary = _compare(tmp_path, "out", "--policy", str(tmp_path / "model.zip"))
+    label = algorithm.__name__.lower()
+    assert set(summary.controller) == {label}
+    nominal = summary[summary.run == NOMINAL_RUN].range_km.iloc[0]
+    assert nominal == pytest.approx(_nominal_range(algorithm.load(tmp_path / "model.zip", device="cpu")), abs=1e-6)
+
+
+def test_algorithm_read_from_the_zip(tmp_path) -> None:
+    for algorithm in (TD3, DDPG, A2C):
+        path = tmp_path / f"{algorithm.__name__}.zip"
+        algorithm("MlpPolicy", _env(), device="cpu", policy_kwargs=tiny()).save(path)
+        assert sb3_algorithm(str(path)) == algorithm.__name__
+    (tmp_path / "not.zip").write_text("no")
+    with pytest.raises(PolicyError, match="is not a Stable-Baselines3 model"):
+        sb3_algorithm(str(tmp_path / "not.zip"))
+
+
+def test_vecnormalize_statistics_are_applied(tmp_path) -> None:
+    venv = VecNormalize(DummyVecEnv([_env]))
+    model = SAC("MlpPolicy", venv, learning_starts=10, seed=0, device="cpu", policy_kwargs=tiny())
+    model.learn(64)
+    model.save(tmp_path / "sac.zip")
+    venv.save(tmp_path / "vecnormalize.pkl")
+    loaded = SAC.load(tmp_path / "sac.zip", device="cpu")
+    stats = VecNormalize.load(str(tmp_path / "vecnormalize.pkl"), DummyVecEnv([_env]))
+    stats.training = False
+    with_stats = _compare(tmp_path, "with", "--policy", str(tmp_path / "sac.zip"),
+                          "--vecnormalize", str(tmp_path / "vecnormalize.pkl"))
+    without = _compare(tmp_path, "without", "--policy", str(tmp_path / "sac.zip"))
+    nominal = with_stats[with_stats.run == NOMINAL_RUN].range_km.iloc[0]
+    assert nominal == pytest.approx(_nominal_range(loaded, stats), abs=1e-6)
+    assert without[without.run == NOMINAL_RUN].range_km.iloc[0] == pytest.approx(_nominal_range(loaded), abs=1e-6)
+    assert not np.allclose(with_stats.range_km, without.range_km)
+
+
+def test_the_observation_mode_comes_from_the_model(tmp_path) -> None:
+    model = SAC("MlpPolicy", _env(observation="extended", exclude_position=True), learning_starts=10, seed=0,
+                device="cpu", policy_kwargs=tiny())
+    model.learn(16)
+    model.save(tmp_path / "extended.zip")
+    summary = _compare(tmp_path, "out", "--policy", str(tmp_path / "extended.zip"), "--label", "sac-extended")
+    assert set(summary.controller) == {"sac-extended"}
+    nominal = summary[summary.run == NOMINAL_RUN].range_km.iloc[0]
+    assert nominal == pytest.approx(_nominal_range(model, observation="extended", exclude_position=True), abs=1e-6)
+
+
+def test_a_model_for_another_env_is_refused_before_flying(tmp_path, capsys) -> None:
+    PPO("MlpPolicy", gym.make("Pendulum-v1"), n_steps=16, batch_size=16, device="cpu").save(tmp_path / "pend.zip")
+    out = tmp_path / "out"
+    assert compare_main(["--controllers", "learned", "--policy", str(tmp_path / "pend.zip"), *SHORT,
+                         "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "acts in Box(-2.0, 2.0, (1,), float32), not GliderEnv's" in err[0]
+    assert not (out / "summary.csv").exists()

@@ -1,0 +1,63 @@
+"""Flight replay and stock scripts from an installed package: ACMI read back by pyacmi, glider-jsbsim."""
+
+from __future__ import annotations
+
+import math
+
+import pandas as pd
+import pytest
+from pyacmi import Acmi
+
+from glider_rl import properties as prop
+from glider_rl.acmi import to_acmi
+from glider_rl.cli import compare_main, jsbsim_main, replay_main
+from glider_rl.env import GliderEnv
+from glider_rl.launch import LaunchCondition
+from glider_rl.lqr import make_lqr
+from glider_rl.rollout import fly
+
+
+def test_acmi_positions_and_attitudes_match_the_sim(tmp_path) -> None:
+    """Parsed by pyacmi: the last frame is where JSBSim put the glider (its own latitude and longitude)."""
+    launch = LaunchCondition("north", 30_000.0, 0.7, 2.0, heading_deg=30.0, latitude_deg=52.0, longitude_deg=4.5)
+    env = GliderEnv(launch=launch, max_flight_time_s=60.0)
+    trajectory = fly(env, make_lqr("lqr", launch), seed=0).trajectory
+    lat_deg, lon_deg = math.degrees(env.sim.get(prop.LAT_GEOD_RAD)), math.degrees(env.sim.get(prop.LONG_GC_RAD))
+    path = tmp_path / "glide.acmi"
+    path.write_text(to_acmi(trajectory, launch, "vtail_glider"))
+    acmi = Acmi()
+    acmi.load_acmi(str(path))
+    glider = acmi.objects["1"]
+    assert acmi.reference_latitude == pytest.approx(52.0) and len(acmi.timeframes) == len(trajectory)
+    end = float(trajectory.t_s.iloc[-1])
+    assert glider.latitude(end) == pytest.approx(lat_deg, abs=2e-7)  # 2 cm
+    assert glider.longitude(end) == pytest.approx(lon_deg, abs=3e-7)
+    assert glider.altitude(end) == pytest.approx(trajectory.h_ft.iloc[-1] * 0.3048, abs=0.01)
+    for t in (0.0, 30.0, end):
+        row = trajectory[trajectory.t_s.round(3) == round(t, 3)].iloc[0]
+        assert (glider.roll(t), glider.pitch(t), glider.yaw(t)) == pytest.approx(
+            (row.phi_deg, row.theta_deg, row.psi_deg), abs=1e-3)
+    assert glider.get_value("AOA", end) == pytest.approx(trajectory.alpha_deg.iloc[-1], abs=1e-4)
+
+
+def test_compare_acmi_and_glider_replay_agree(tmp_path, capsys) -> None:
+    out = tmp_path / "cmp"
+    assert compare_main(["--controllers", "lqr", "--launch", "LC2", "--runs", "1", "--max-flight-time-s", "5",
+                         "--limit", "none", "--figures", "none", "--quiet", "--acmi", "--out", str(out)]) == 0
+    written = out / "trajectories" / "lqr_LC2_calm_0.acmi"
+    assert replay_main([str(out / "trajectories" / "lqr_LC2_calm_0.csv"), "--acmi", "--out", str(tmp_path)]) == 0
+    renamed = written.read_text().replace("Name=lqr,", "Name=lqr_LC2_calm_0,")  # named by the file, not the run
+    assert (tmp_path / "lqr_LC2_calm_0.acmi").read_text() == renamed
+    (tmp_path / "bad.csv").write_text("a,b\n1,2\n")
+    capsys.readouterr()
+    assert replay_main([str(tmp_path / "bad.csv"), "--acmi"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "columns t_s, north_ft" in err[0]
+
+
+def test_glider_jsbsim_runs_a_stock_script_into_a_relative_folder(tmp_path, monkeypatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    assert jsbsim_main(["vtail_glider_lc2", "--out", "out"]) == 0
+    csv = pd.read_csv(tmp_path / "out" / "vtail_glider_lc2.csv")
+    assert csv.h_ft.iloc[-1] < 10.0 and csv.north_m.iloc[-1] > 50_000.0  # flew to the ground, far north
+    assert jsbsim_main(["no_such_script", "--out", "out"]) == 2
