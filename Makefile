@@ -17,8 +17,8 @@ $(STAMP): pyproject.toml
 demo: $(STAMP)
 	$(BIN)/glider-compare --policy results/policies/ddpg_lc1.pt \
 		--controllers ddpg lqr lqr-decoupled lqr-glide lqr-optimal \
-		--launch LC1 LC2 --condition calm turbulence --runs 3 --seed 0 --out results/demo --force --quiet
-	$(BIN)/jsbsim --root . scripts/vtail_glider_lc2.xml --outputpath results/demo > /dev/null
+		--launch LC1 LC2 --condition calm turbulence --runs 3 --seed 0 --out results/demo --force
+	$(BIN)/glider-jsbsim vtail_glider_lc2 --out results/demo > /dev/null
 	$(BIN)/python -m glider_rl.script_summary results/demo/vtail_glider_lc2.csv
 
 test: $(STAMP)

@@ -21,7 +21,7 @@ import torch
 from common import save
 
 from glider_rl.env import GliderEnv
-from glider_rl.train import TrainConfig, Trainer
+from glider_rl.train import TrainConfig, Trainer, configure_torch
 
 WARMUP = 1000  # random steps before learning
 TIMED = 3000  # learning steps timed
@@ -32,6 +32,7 @@ def ours(chunk_size: int) -> float:
     config = TrainConfig(launch="LC2", reward="range", steps=WARMUP, exploration_steps=WARMUP, chunk_size=chunk_size,
                          eval_interval=10**9, checkpoint_interval=10**9, torch_threads=THREADS)
     with tempfile.TemporaryDirectory() as out:
+        configure_torch(THREADS)
         trainer = Trainer(config, Path(out))
         trainer.run(progress=False)
         trainer.config = replace(config, steps=WARMUP + TIMED)

@@ -24,6 +24,11 @@ from glider_rl.trim import TrimError
 _TRIM_KEYS = ("alpha_deg", "theta_deg", "gamma_deg", "l_over_d", "rcf_deg", "lcf_deg", "residual")
 
 
+def _plain(doc: str | None) -> str:
+    """A docstring as --help prints it: no reStructuredText literals."""
+    return (doc or "").replace("``", "")
+
+
 def _fail(prog: str, error: Exception) -> int:
     print(f"{prog}: error: {error}", file=sys.stderr)
     return 2
@@ -31,7 +36,8 @@ def _fail(prog: str, error: Exception) -> int:
 
 def trim_main(argv: list[str] | None = None) -> int:
     """``glider-trim --launch LC2 [--json]``: the steady glide and its modal table."""
-    parser = argparse.ArgumentParser(prog="glider-trim", description=trim_main.__doc__)
+    parser = argparse.ArgumentParser(prog="glider-trim", description=_plain(trim_main.__doc__),
+                                     formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     parser.add_argument("--launch", default="LC2", help=f"launch condition: {', '.join(LAUNCH_CONDITIONS)}")
     parser.add_argument("--altitude-ft", type=float, default=None, help="trim altitude (default: the launch's)")
     parser.add_argument("--mach", type=float, default=None, help="trim Mach number (default: the launch's)")
@@ -120,7 +126,7 @@ def train_main(argv: list[str] | None = None) -> int:
     from glider_rl.records import OutputDirectoryError, RunDirectory
     from glider_rl.reward import UnknownRewardError
 
-    parser = argparse.ArgumentParser(prog="glider-train", description=train_main.__doc__,
+    parser = argparse.ArgumentParser(prog="glider-train", description=_plain(train_main.__doc__),
                                      formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     parser.add_argument("--launch", default=None, help=f"launch condition: {', '.join(LAUNCH_CONDITIONS)} (LC1)")
     parser.add_argument("--condition", default=None, help="calm, wind, turbulence, gusts or a + combination (calm)")
@@ -157,8 +163,9 @@ def train_main(argv: list[str] | None = None) -> int:
 
 
 def _train(args: argparse.Namespace, config) -> int:
-    from glider_rl.train import Trainer
+    from glider_rl.train import Trainer, configure_torch
 
+    configure_torch(config.torch_threads)
     trainer = Trainer(config, args.out, save_buffer=not args.no_save_buffer)
     if args.resume:
         trainer.resume()
@@ -216,7 +223,7 @@ def compare_main(argv: list[str] | None = None) -> int:
     from glider_rl.records import OutputDirectoryError, RunDirectory
     from glider_rl.workers import available_cores
 
-    parser = argparse.ArgumentParser(prog="glider-compare", description=compare_main.__doc__,
+    parser = argparse.ArgumentParser(prog="glider-compare", description=_plain(compare_main.__doc__),
                                      formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     parser.add_argument("--list", action="store_true", help="list the launches, conditions and controllers, and exit")
     parser.add_argument("--policy", default=None,
@@ -532,16 +539,17 @@ def optimal_main(argv: list[str] | None = None) -> int:
     from glider_rl.launch import get_launch
     from glider_rl.records import run_metadata, write_json, write_text
 
-    parser = argparse.ArgumentParser(prog="glider-optimal", description=optimal_main.__doc__)
-    parser.add_argument("--launch", default="LC1", help=f"launch condition: {', '.join(LAUNCH_CONDITIONS)} (LC1)")
-    parser.add_argument("--condition", default="calm", help="its steady wind is used: calm, wind, ... (calm)")
+    parser = argparse.ArgumentParser(prog="glider-optimal", description=_plain(optimal_main.__doc__),
+                                     formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    parser.add_argument("--launch", default="LC1", help=f"launch condition: {', '.join(LAUNCH_CONDITIONS)}")
+    parser.add_argument("--condition", default="calm", help="its steady wind is used: calm, wind, ...")
     parser.add_argument("--wind-kt", type=float, default=None, help="steady wind speed, kt (default: the condition's)")
     parser.add_argument("--wind-from-deg", type=float, default=None,
                         help="where the wind blows from, deg off the course: 0 headwind, 90 from the right, "
                              "180 tailwind (default: the condition's)")
-    parser.add_argument("--nodes", type=int, default=optimal.OptimalConfig.nodes, help="collocation intervals (80)")
+    parser.add_argument("--nodes", type=int, default=optimal.OptimalConfig.nodes, help="collocation intervals")
     parser.add_argument("--max-iterations", type=int, default=optimal.OptimalConfig.max_iterations,
-                        help="IPOPT's iteration limit (3000)")
+                        help="IPOPT's iteration limit")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--out", type=Path, default=None, help="write schedule.csv, report.json and optimal_glide.png")
     args = parser.parse_args(argv)
@@ -598,7 +606,7 @@ def sweep_main(argv: list[str] | None = None) -> int:
     from glider_rl.records import OutputDirectoryError, RunDirectory, run_metadata
     from glider_rl.workers import available_cores
 
-    parser = argparse.ArgumentParser(prog="glider-sweep", description=sweep_main.__doc__,
+    parser = argparse.ArgumentParser(prog="glider-sweep", description=_plain(sweep_main.__doc__),
                                      formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     parser.add_argument("--config", type=Path, required=True, help="JSON file of TrainConfig fields: the base recipe")
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3, 4], help="one trial per seed and point")
@@ -662,7 +670,7 @@ def replay_main(argv: list[str] | None = None) -> int:
     """``glider-replay CSV... --acmi``: trajectory CSVs as Tacview ACMI files (open them in Tacview)."""
     from glider_rl.acmi import ReplayError, write_acmi
 
-    parser = argparse.ArgumentParser(prog="glider-replay", description=replay_main.__doc__,
+    parser = argparse.ArgumentParser(prog="glider-replay", description=_plain(replay_main.__doc__),
                                      formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     parser.add_argument("csv", nargs="+", type=Path, help="trajectory CSVs written by glider-compare")
     parser.add_argument("--acmi", action="store_true", required=True, help="write <csv stem>.acmi (Tacview)")
@@ -700,7 +708,7 @@ def jsbsim_main(argv: list[str] | None = None) -> int:
     """
     from glider_rl.assets import jsbsim_root, run_script, stock_scripts
 
-    parser = argparse.ArgumentParser(prog="glider-jsbsim", description=jsbsim_main.__doc__,
+    parser = argparse.ArgumentParser(prog="glider-jsbsim", description=_plain(jsbsim_main.__doc__),
                                      formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     parser.add_argument("script", nargs="?", default=None,
                         help=f"a stock script name or file: {', '.join(stock_scripts())}")

@@ -28,7 +28,7 @@ class UnknownConditionError(ValueError):
 class Wind:
     """Steady, uniform wind. ``from_deg`` is where it blows from, relative to the course."""
 
-    speed_fps: float = 20.0 * KT_TO_FPS  # a 20 kt crosswind (10.3 m/s): REFERENCES.md leaves it open
+    speed_fps: float = 20.0 * KT_TO_FPS  # a 20 kt crosswind (10.3 m/s): a choice, see AERO.md
     from_deg: float = 90.0  # from the right of the course
 
 

@@ -55,7 +55,10 @@ class DDPGConfig:
     policy_delay: int = 2  # TD3 only
     n_step: int = 1  # option: n-step returns
     action_scale: float = 1.0  # option: env action = action_scale * actor output (1: the full fin travel)
-    bc_weight: float = 0.0  # option: TD3+BC's behaviour-cloning term in the actor loss (Fujimoto & Gu 2021)
+    # option: a behaviour-cloning term (TD3+BC, Fujimoto & Gu 2021). The actor loss is
+    # -Q/mean|Q| + bc_weight * MSE(pi(s), a): bc_weight is 1/alpha of TD3+BC's
+    # -alpha Q/mean|Q| + MSE, so TD3+BC's alpha = 2.5 is bc_weight = 0.4 (and bc_weight 2.5 is alpha 0.4).
+    bc_weight: float = 0.0
 
 
 def features(obs: np.ndarray, course_rad: float) -> np.ndarray:
@@ -160,10 +163,14 @@ class DDPG:
     def __init__(self, obs_dim: int, act_dim: int, config: DDPGConfig | None = None, seed: int = 0) -> None:
         self.config = cfg = config or DDPGConfig()
         self.obs_dim, self.act_dim = obs_dim, act_dim
-        torch.manual_seed(seed)
         self.rng = np.random.default_rng(seed)  # exploration noise and minibatch sampling
-        self.actor = Actor(obs_dim, act_dim, cfg)
-        self.critics = nn.ModuleList([Critic(obs_dim, act_dim, cfg) for _ in range(2 if cfg.td3 else 1)])
+        # The agent's own torch generator (TD3's target noise), saved in checkpoints; the networks are
+        # initialised from ``seed`` without touching torch's global generator, which belongs to the caller.
+        self.generator = torch.Generator().manual_seed(seed)
+        with torch.random.fork_rng(devices=[]):
+            torch.manual_seed(seed)
+            self.actor = Actor(obs_dim, act_dim, cfg)
+            self.critics = nn.ModuleList([Critic(obs_dim, act_dim, cfg) for _ in range(2 if cfg.td3 else 1)])
         self.actor_target, self.critics_target = copy.deepcopy(self.actor), copy.deepcopy(self.critics)
         for net in (self.actor_target, self.critics_target):
             net.eval()  # targets only ever evaluate: their statistics come from the online nets
@@ -222,8 +229,8 @@ class DDPG:
         with torch.no_grad():
             next_action = self.actor_target(batch.next_obs)
             if cfg.td3:
-                noise = (torch.randn_like(next_action) * cfg.target_noise).clamp(-cfg.target_noise_clip,
-                                                                                cfg.target_noise_clip)
+                noise = (torch.randn(next_action.shape, generator=self.generator) * cfg.target_noise).clamp(
+                    -cfg.target_noise_clip, cfg.target_noise_clip)
                 next_action = (next_action + noise).clamp(-1.0, 1.0)
             next_q = torch.min(torch.stack([q(batch.next_obs, next_action) for q in self.critics_target]), dim=0)[0]
             y = batch.reward + batch.discount * next_q
@@ -234,7 +241,10 @@ class DDPG:
         self.critic_opt.step()
         self.updates += 1
         losses = {"critic_loss": float(critic_loss.detach())}
-        if train_actor and (not cfg.td3 or self.updates % cfg.policy_delay == 0):
+        delayed = not cfg.td3 or self.updates % cfg.policy_delay == 0
+        if not train_actor and delayed:  # critic warm-up: the targets follow the critics, or they stay random
+            polyak_update(*self._pairs[1][:2], cfg.tau, *self._pairs[1][2:])
+        if train_actor and delayed:
             _set_training(self._actor_norms, True)
             _set_training(self._critic_norms, False)  # the actor's loss reads Q without moving its statistics
             for p in self._critic_params:  # dQ/da only: no critic weight gradients to compute
@@ -263,14 +273,14 @@ class DDPG:
             "actor": self.actor.state_dict(), "critics": self.critics.state_dict(),
             "actor_target": self.actor_target.state_dict(), "critics_target": self.critics_target.state_dict(),
             "actor_opt": self.actor_opt.state_dict(), "critic_opt": self.critic_opt.state_dict(),
-            "rng": self.rng.bit_generator.state, "torch_rng": torch.get_rng_state(), "updates": self.updates,
+            "rng": self.rng.bit_generator.state, "torch_rng": self.generator.get_state(), "updates": self.updates,
         }
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
         for name in ("actor", "critics", "actor_target", "critics_target", "actor_opt", "critic_opt"):
             getattr(self, name).load_state_dict(state[name])
         self.rng.bit_generator.state = state["rng"]
-        torch.set_rng_state(state["torch_rng"])
+        self.generator.set_state(state["torch_rng"])
         self.updates = int(state["updates"])
 
 

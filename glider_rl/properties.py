@@ -17,7 +17,6 @@ class Prop:
 
 
 # Simulation control
-SIM_DT_SEC = "simulation/dt"
 SIM_TIME_SEC = "simulation/sim-time-sec"
 RANDOM_SEED = "simulation/randomseed"
 
@@ -47,7 +46,6 @@ PITCH_CMD_NORM = "fcs/pitch-cmd-norm"
 YAW_CMD_NORM = "fcs/yaw-cmd-norm"
 RCF_POS_RAD = "fcs/rcf-pos-rad"
 LCF_POS_RAD = "fcs/lcf-pos-rad"
-SAS_ENGAGED = "sas/engaged"
 
 # Aerodynamic and derived quantities
 ALPHA_RAD = "aero/alpha-rad"
@@ -55,7 +53,6 @@ BETA_RAD = "aero/beta-rad"
 MACH = "velocities/mach"
 QBAR_PSF = "aero/qbar-psf"
 VTRUE_FPS = "velocities/vt-fps"
-GAMMA_RAD = "flight-path/gamma-rad"
 H_AGL_FT = "position/h-agl-ft"
 CONTACT_UNITS = "gear/num-units"
 CONTACT_WOW_FMT = "contact/unit[{}]/WOW"  # a structure contact touching the ground
@@ -116,9 +113,6 @@ WIND_EAST_FPS = "atmosphere/wind-east-fps"
 TURB_TYPE = "atmosphere/turb-type"  # 0 none, 3 Milspec (Dryden), 4 Tustin (Dryden)
 TURB_W20_FPS = "atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps"
 TURB_SEVERITY = "atmosphere/turbulence/milspec/severity"  # probability-of-exceedance index 0..7
-TURB_NORTH_FPS = "atmosphere/turb-north-fps"
-TURB_EAST_FPS = "atmosphere/turb-east-fps"
-TURB_DOWN_FPS = "atmosphere/turb-down-fps"
 GUST_STARTUP_SEC = "atmosphere/cosine-gust/startup-duration-sec"
 GUST_STEADY_SEC = "atmosphere/cosine-gust/steady-duration-sec"
 GUST_END_SEC = "atmosphere/cosine-gust/end-duration-sec"
@@ -128,7 +122,6 @@ GUST_X_FPS = "atmosphere/cosine-gust/X-velocity-ft_sec"  # direction vector, nor
 GUST_Y_FPS = "atmosphere/cosine-gust/Y-velocity-ft_sec"
 GUST_Z_FPS = "atmosphere/cosine-gust/Z-velocity-ft_sec"
 GUST_START = "atmosphere/cosine-gust/start"
-TOTAL_WIND_NORTH_FPS = "atmosphere/total-wind-north-fps"  # steady + turbulence + gust
 TOTAL_WIND_EAST_FPS = "atmosphere/total-wind-east-fps"
 STATIC_PRESSURE_PSF = "atmosphere/P-psf"  # JSBSim's standard atmosphere
 DENSITY_SLUGS_FT3 = "atmosphere/rho-slugs_ft3"

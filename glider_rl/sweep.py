@@ -105,11 +105,13 @@ def trial_config(base: dict[str, Any], trial: Trial) -> dict[str, Any]:
 # ---------------------------------------------------------------------------- training
 def train_trial(config: dict[str, Any], run_dir: str) -> dict[str, Any]:
     """One trial, resumed from its ``last.pt`` when it has one; returns what it reached."""
-    from glider_rl.train import TrainConfig, Trainer
+    from glider_rl.train import TrainConfig, Trainer, configure_torch
 
     out = Path(run_dir)
     out.mkdir(parents=True, exist_ok=True)
-    trainer = Trainer(TrainConfig.from_dict(config), out)
+    train_config = TrainConfig.from_dict(config)
+    configure_torch(train_config.torch_threads)
+    trainer = Trainer(train_config, out)
     if (out / "last.pt").is_file():
         trainer.resume()
     if not trainer.finished():

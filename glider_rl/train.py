@@ -183,14 +183,22 @@ class _Stoppable:
         return self.policy(obs)
 
 
+def configure_torch(threads: int) -> None:
+    """The process-wide torch settings of a training process: its thread count and deterministic kernels.
+
+    Called by the entry points (glider-train, a sweep trial, the benchmark), not by :class:`Trainer`:
+    they are the calling process's state, which a library must not change behind its back.
+    """
+    torch.set_num_threads(threads)
+    torch.use_deterministic_algorithms(True)
+
+
 class Trainer:
     """Owns the env, the agent, the buffer and the run directory."""
 
     def __init__(self, config: TrainConfig, out: Path, save_buffer: bool = True) -> None:
         config.validate()
         self.config, self.out, self.save_buffer = config, out, save_buffer
-        torch.set_num_threads(config.torch_threads)
-        torch.use_deterministic_algorithms(True)
         self.env = self._make_env()
         self.eval_env = self._make_env(dispersion=False)
         self.course_rad = self.env.launch.heading_deg * math.pi / 180.0
@@ -324,6 +332,7 @@ class Trainer:
             obs, reward, terminated, truncated, info = self.env.step(action * self._action_scale)
             x_next = features(obs, self.course_rad)
             self.env_steps += 1
+            truncated = truncated or self.env_steps == self.config.steps  # a step budget ends on its step, not later
             total += reward
             self._store(x, action, reward, x_next, terminated, truncated, info)
             x = x_next

@@ -41,18 +41,18 @@ def test_csv_schemas_and_files(tmp_path, capsys):
 
 
 def test_success_needs_the_ground_and_the_course(tmp_path):
-    """lqr-decoupled drifts: it reaches the ground off course; one run gives n/a spreads, not 0."""
+    """In the crosswind lqr-decoupled reaches the ground off course, lqr-integral on it; one run gives n/a spreads."""
     out = tmp_path / "judge"
-    argv = ["--controllers", "lqr", "lqr-decoupled", "--launch", "LC2", "--condition", "wind", "--runs", "1",
+    argv = ["--controllers", "lqr-integral", "lqr-decoupled", "--launch", "LC2", "--condition", "wind", "--runs", "1",
             "--limit", "none", "--figures", "none", "--quiet", "--out", str(out), "--jobs", "2"]
     assert compare_main(argv) == 0
     summary = pd.read_csv(out / "summary.csv")
     runs = summary[summary.run == 0].set_index("controller")
     assert runs.reached_ground.all()
     assert abs(runs.crosstrack_km["lqr-decoupled"]) > 1.0 and not runs.success["lqr-decoupled"]
-    assert abs(runs.crosstrack_km["lqr"]) < 1.0 and runs.success["lqr"]
+    assert abs(runs.crosstrack_km["lqr-integral"]) < 1.0 and runs.success["lqr-integral"]
     stats = pd.read_csv(out / "stats.csv").set_index("controller")
-    assert stats.failures["lqr-decoupled"] == "off course 1" and pd.isna(stats.failures["lqr"])
+    assert stats.failures["lqr-decoupled"] == "off course 1" and pd.isna(stats.failures["lqr-integral"])
     assert pd.isna(stats.range_std_km).all() and pd.isna(stats.cep50_about_mean_km).all()
     assert "n/a" in (out / "summary.md").read_text()
     wide = tmp_path / "wide"

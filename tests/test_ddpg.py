@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import math
 
 import numpy as np
@@ -96,14 +97,75 @@ def test_bad_checkpoints_raise_checkpoint_error(tmp_path) -> None:
         DDPGPolicy.load(other)
 
 
-def test_shipped_policy_is_small_and_flies_its_first_step() -> None:
+def test_shipped_policy_is_small_and_glides_to_the_ground() -> None:
+    """The shipped actor, flown through the env for a whole LC1 glide: it reaches the ground on course."""
     from pathlib import Path
 
     from glider_rl.env import GliderEnv
+    from glider_rl.rollout import fly
 
     shipped = Path(__file__).resolve().parents[1] / "results" / "policies" / "ddpg_lc1.pt"
     assert shipped.stat().st_size < 5 * 2**20
-    policy = DDPGPolicy.load(shipped)
-    obs, _ = GliderEnv(launch="LC1").reset(seed=0)
-    action = policy(obs)
-    assert action.shape == (2,) and np.all(np.abs(action) <= policy.action_scale)
+    summary = fly(GliderEnv(launch="LC1"), DDPGPolicy.load(shipped), seed=0).summary
+    assert summary.termination == "ground" and abs(summary.crosstrack_km) < 1.0
+    assert summary.range_km > 120.0  # lqr flies 129.5 km here; the policy's collapse would end far short
+
+
+def _batch(seed: int = 0):
+    return filled_buffer(seed=seed).sample(64, np.random.default_rng(seed))
+
+
+def test_critic_warm_up_moves_the_target_critics_by_tau() -> None:
+    agent = DDPG(11, 2, DDPGConfig(hidden=(32, 32), input_norm="none"), seed=0)
+    target_before = [p.detach().clone() for p in agent.critics_target.parameters()]
+    actor_target_before = [p.detach().clone() for p in agent.actor_target.parameters()]
+    agent.update(_batch(), train_actor=False)
+    for online, target, before in zip(agent.critics.parameters(), agent.critics_target.parameters(), target_before,
+                                      strict=True):
+        torch.testing.assert_close(target, 0.995 * before + 0.005 * online, rtol=1e-6, atol=1e-7)
+    for p, before in zip(agent.actor_target.parameters(), actor_target_before, strict=True):
+        torch.testing.assert_close(p, before, rtol=0, atol=0)  # the actor is not trained: its target stays
+
+
+def test_the_agent_leaves_torch_global_random_state_alone() -> None:
+    torch.manual_seed(123)
+    expected = torch.rand(3)
+    torch.manual_seed(123)
+    a = DDPG(11, 2, DDPGConfig(hidden=(32, 32), td3=True), seed=7)
+    a.update(_batch(), train_actor=True)
+    assert torch.equal(torch.rand(3), expected)
+    b = DDPG(11, 2, DDPGConfig(hidden=(32, 32), td3=True), seed=7)
+    for p, q in zip(DDPG(11, 2, DDPGConfig(hidden=(32, 32), td3=True), seed=7).actor.parameters(),
+                    b.actor.parameters(), strict=True):
+        assert torch.equal(p, q)  # the seed alone sets the networks
+
+
+def test_the_agent_generator_is_checkpointed() -> None:
+    config = DDPGConfig(hidden=(32, 32), td3=True)
+    a = DDPG(11, 2, config, seed=1)
+    a.update(_batch(0))
+    b = DDPG(11, 2, config, seed=99)
+    saved = io.BytesIO()
+    torch.save(a.state_dict(), saved)  # through bytes, as a checkpoint: a live state dict shares Adam's step tensors
+    saved.seek(0)
+    b.load_state_dict(torch.load(saved, weights_only=True))
+    a.update(_batch(1))
+    b.update(_batch(1))
+    for p, q in zip(a.critics.parameters(), b.critics.parameters(), strict=True):
+        assert torch.equal(p, q)  # the same target noise drawn after the load
+
+
+def test_bc_weight_is_one_over_td3_bc_alpha() -> None:
+    """Ours: -Q/mean|Q| + w MSE. TD3+BC: -alpha Q/mean|Q| + MSE. With alpha = 1/w they differ by the factor w."""
+    weight = 2.5
+    batch = _batch()
+    agent = DDPG(11, 2, DDPGConfig(hidden=(32, 32), input_norm="none", bc_weight=weight), seed=0)
+    action = agent.actor(batch.obs)
+    q = agent.critics[0](batch.obs, action)
+    ours = -q.mean() / q.abs().mean() + weight * torch.nn.functional.mse_loss(action, batch.action)
+    alpha = 1.0 / weight
+    td3_bc = -alpha * q.mean() / q.abs().mean() + torch.nn.functional.mse_loss(action, batch.action)
+    torch.testing.assert_close(ours, weight * td3_bc)
+    before = [p.detach().clone() for p in agent.actor.parameters()]
+    agent.update(batch)  # the update takes the step of that loss (a finite, non-zero move)
+    assert any(not torch.equal(p, q) for p, q in zip(agent.actor.parameters(), before, strict=True))

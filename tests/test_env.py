@@ -388,6 +388,18 @@ def test_bad_arguments_are_refused_at_construction(kwargs, message) -> None:
         GliderEnv(**kwargs)
 
 
+@pytest.mark.parametrize("reward", ["paper", "range"])
+def test_a_nonfinite_end_returns_no_nan(reward: str) -> None:
+    """A NaN wind makes JSBSim's state NaN: the step ends as nonfinite with a finite observation and reward."""
+    env = GliderEnv(launch="LC2", observation="extended", reward=reward)
+    first, _ = env.reset(seed=0)
+    env.sim.set(prop.WIND_NORTH_FPS, math.nan)
+    obs, value, terminated, _, info = env.step(np.zeros(2))
+    assert terminated and info["termination"] == "nonfinite" and math.isnan(info["state"][0])
+    assert np.isfinite(obs).all() and math.isfinite(value)
+    assert obs[0] == first[0] and obs[9] == first[9]  # NaN states keep the last finite value
+
+
 def test_an_unknown_aircraft_names_its_path() -> None:
     with pytest.raises(FileNotFoundError, match=r"aircraft file not found: .*no_such_glider\.xml"):
         GliderEnv(aircraft="no_such_glider")

@@ -98,3 +98,18 @@ def test_lqr_demonstrations_pretrain_the_actor(tmp_path: Path) -> None:
     assert trainer.agent.updates == 300  # the critic warm-up, and no RL step before the first chunk
     with pytest.raises(ValueError, match="unknown exploration 'expert'"):
         Trainer(replace(TINY, exploration="expert"), tmp_path / "x")
+
+
+def test_a_step_budget_ends_on_its_step(tmp_path: Path) -> None:
+    """45 steps asked: the episode in flight is truncated at step 45 (bootstrapped), not flown to its end."""
+    trainer = train(tmp_path, replace(TINY, episodes=None, steps=45, exploration_steps=20))
+    assert trainer.env_steps == 45
+    progress = pd.read_csv(tmp_path / "progress.csv")
+    assert progress[progress.kind == "train"].env_steps.max() == 45
+
+
+def test_the_trainer_leaves_torch_process_settings_alone(tmp_path: Path) -> None:
+    threads = torch.get_num_threads()
+    torch.use_deterministic_algorithms(False)
+    train(tmp_path, replace(TINY, torch_threads=threads + 1))
+    assert torch.get_num_threads() == threads and not torch.are_deterministic_algorithms_enabled()
