@@ -5,12 +5,15 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+import tomllib
 import zipfile
 from pathlib import Path
 
 import pytest
 
 from glider_rl.assets import AircraftNotFoundError, aircraft_xml, jsbsim_root
+from glider_rl.sim import GliderSim
+from glider_rl.trim import trim_glide
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -40,11 +43,20 @@ def test_wheel_carries_the_jsbsim_root_and_flies_from_it(tmp_path):
                    "glider_rl/jsbsim_root/aircraft/vtail_glider/lc2.xml",
                    "glider_rl/jsbsim_root/scripts/vtail_glider_lc2.xml"):
         assert member in names
-    code = ("from glider_rl.assets import jsbsim_root; from glider_rl.trim import trim_glide; "
-            "from glider_rl.sim import GliderSim; print(jsbsim_root()); "
-            "print(trim_glide(GliderSim(), 'LC2').alpha_deg)")
+    code = ("import sys, glider_rl; from glider_rl.assets import jsbsim_root; from glider_rl.trim import trim_glide; "
+            "from glider_rl.sim import GliderSim; from glider_rl.cli import jsbsim_main; "
+            "from glider_rl.learned import PolicySource, load; print(jsbsim_root()); "
+            "print(trim_glide(GliderSim(), 'LC2').alpha_deg); print(glider_rl.__version__); "
+            "print(load(PolicySource('ddpg_lc1'), 0.0).label); "
+            "sys.exit(jsbsim_main(['vtail_glider_lc2', '--out', 'script_out']))")
     env = {**os.environ, "PYTHONPATH": str(site)}
-    out = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env, check=True,
-                         capture_output=True, text=True, timeout=120).stdout.split()
+    done = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True,
+                          timeout=300)
+    assert done.returncode == 0, done.stderr[-2000:]
+    out = done.stdout.split("\n")
     assert Path(out[0]) == site / "glider_rl" / "jsbsim_root"
-    assert 2.0 < float(out[1]) < 9.0
+    assert float(out[1]) == pytest.approx(trim_glide(GliderSim(), "LC2").alpha_deg, abs=1e-9)  # the same aircraft
+    assert out[2] == tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["version"]
+    assert out[3] == "ddpg"  # the shipped policy, by name, from the wheel
+    script_csv = tmp_path / "script_out" / "vtail_glider_lc2.csv"  # where the user asked, not in site-packages
+    assert script_csv.stat().st_size > 100_000 and not list(site.rglob("vtail_glider_lc2.csv"))

@@ -61,3 +61,28 @@ def test_glider_jsbsim_runs_a_stock_script_into_a_relative_folder(tmp_path, monk
     csv = pd.read_csv(tmp_path / "out" / "vtail_glider_lc2.csv")
     assert csv.h_ft.iloc[-1] < 10.0 and csv.north_m.iloc[-1] > 50_000.0  # flew to the ground, far north
     assert jsbsim_main(["no_such_script", "--out", "out"]) == 2
+
+
+def test_glider_jsbsim_streams_to_flightgear(tmp_path) -> None:
+    """data_output/flightgear.xml: the stock script's FlightGear packets (FGNetFDM v24) reach UDP 5550."""
+    import socket
+    import struct
+    import subprocess
+    import sys
+
+    receiver = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    try:
+        receiver.bind(("127.0.0.1", 5550))
+    except OSError:
+        pytest.skip("UDP port 5550 is taken on this machine")
+    receiver.settimeout(60.0)
+    code = "import sys; from glider_rl.cli import jsbsim_main; sys.exit(jsbsim_main(sys.argv[1:]))"
+    proc = subprocess.Popen([sys.executable, "-c", code, "vtail_glider_lc2", "--flightgear", "--out", str(tmp_path)],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    try:
+        version, _, _, _, altitude_m = struct.unpack(">II3d", receiver.recv(4096)[:32])
+    finally:
+        receiver.close()
+        proc.communicate(timeout=120)
+    assert proc.returncode == 0 and version == 24
+    assert 0.0 < altitude_m <= 35_000.0 * 0.3048 + 1.0
