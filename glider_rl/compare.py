@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from glider_rl.conditions import get_conditions
+from glider_rl.conditions import Conditions, get_conditions
 from glider_rl.env import Dispersion, GliderEnv
 from glider_rl.hooks import pause_point
 from glider_rl.launch import LaunchCondition, get_launch
@@ -36,14 +36,15 @@ from glider_rl.policy import Policy
 from glider_rl.records import write_text
 from glider_rl.rollout import fly
 from glider_rl.sim import GliderSim
+from glider_rl.units import KT_TO_FPS
 from glider_rl.workers import parent_alive, run_tasks
 
 LEARNED = ("learned", "ddpg")  # names in --controllers for the --policy (rows use its label)
 CONTROLLERS = (*LEARNED, *VARIANTS)
 SUMMARY_COLUMNS = ("controller", "launch", "condition", "run", "seed", "range_km", "crosstrack_km", "flight_time_s",
                    "impact_north_km", "impact_east_km", "mean_alpha_deg", "max_abs_beta_deg", "rms_p_dps",
-                   "rms_r_dps", "fin_effort", "launch_h_ft", "launch_mach", "limit_km", "range_pct_of_limit",
-                   "termination")
+                   "rms_r_dps", "fin_effort", "launch_h_ft", "launch_mach", "wind_kt", "wind_from_deg", "limit_km",
+                   "range_pct_of_limit", "termination")
 _FLIGHT_COLUMNS = SUMMARY_COLUMNS[5:15]  # from rollout.Summary
 LIMITS = ("run", "nominal", "none")
 MAX_RUNS = 10_000  # per launch and condition: the scenario list is built up front
@@ -146,10 +147,11 @@ def _planned_from_launch(env: GliderEnv, scenario: Scenario) -> Policy:
     nominal = get_launch(scenario.launch)
     launched = replace(env.active_launch, heading_deg=nominal.heading_deg, alpha_deg=nominal.alpha_deg)
     return make_lqr("lqr-optimal", launched, sim=env.sim, course_deg=nominal.heading_deg,
-                    wind=SteadyWind.of(scenario.condition))
+                    wind=SteadyWind.of(env.active_conditions))
 
 
-def range_limit(launch: LaunchCondition, condition: str, sim: GliderSim | None = None) -> OptimalGlide | None:
+def range_limit(launch: LaunchCondition, condition: str | Conditions,
+                sim: GliderSim | None = None) -> OptimalGlide | None:
     """The cached maximum-range glide of ``sim``'s aircraft (default: the bundled one) from a launch state
     in a condition's steady wind; None if IPOPT fails."""
     try:
@@ -216,11 +218,13 @@ def fly_scenario(args: tuple[Scenario, Learner, str | None, bool, dict[str, Any]
     summary = episode.summary.as_dict()
     launched = env.active_launch
     row.update({c: summary[c] for c in _FLIGHT_COLUMNS})
+    wind = env.active_conditions.wind
+    row.update(wind_kt=wind.speed_fps / KT_TO_FPS if wind else 0.0, wind_from_deg=wind.from_deg if wind else 0.0)
     row.update(launch_h_ft=launched.altitude_ft, launch_mach=launched.mach, limit_km=math.nan,
                range_pct_of_limit=math.nan, termination=summary["termination"])
     if limit_mode != "none":
-        optimum = range_limit(launched if limit_mode == "run" else get_launch(scenario.launch), scenario.condition,
-                              env.sim)
+        optimum = range_limit(launched if limit_mode == "run" else get_launch(scenario.launch),
+                              env.active_conditions, env.sim)
         if optimum is not None:
             row.update(limit_km=optimum.range_km, range_pct_of_limit=100.0 * summary["range_km"] / optimum.range_km)
     return row

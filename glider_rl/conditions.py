@@ -12,7 +12,9 @@ Names combine with ``+``: ``"wind+turbulence"``, ``"turbulence+gusts"``.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+
+import numpy as np
 
 from glider_rl import properties as prop
 from glider_rl.sim import GliderSim
@@ -26,10 +28,23 @@ class UnknownConditionError(ValueError):
 
 @dataclass(frozen=True)
 class Wind:
-    """Steady, uniform wind. ``from_deg`` is where it blows from, relative to the course."""
+    """Steady, uniform wind. ``from_deg`` is where it blows from, relative to the course.
+
+    With ``max_speed_fps`` set, each episode draws its own steady wind from the env's seed:
+    the speed uniform in [0, max_speed_fps], the direction uniform over the compass
+    (``speed_fps`` and ``from_deg`` are then unused); ``info`` and ``glider-compare`` report it.
+    """
 
     speed_fps: float = 20.0 * KT_TO_FPS  # a 20 kt crosswind (10.3 m/s): a choice, see AERO.md
     from_deg: float = 90.0  # from the right of the course
+    max_speed_fps: float | None = None  # None: this wind; a number: drawn per episode (random-wind: 30 kt)
+
+    def drawn(self, rng: np.random.Generator) -> Wind:
+        """The wind of one episode: itself, or a draw when it is random."""
+        if self.max_speed_fps is None:
+            return self
+        speed, direction = rng.uniform(0.0, self.max_speed_fps), rng.uniform(0.0, 360.0)
+        return Wind(float(speed), float(direction))
 
 
 @dataclass(frozen=True)
@@ -67,6 +82,12 @@ class Conditions:
     wind: Wind | None = None
     turbulence: Turbulence | None = None
     gust: Gust | None = None
+
+    def drawn(self, rng: np.random.Generator) -> Conditions:
+        """The conditions of one episode (a random wind drawn; everything else as it is)."""
+        if self.wind is None or self.wind.max_speed_fps is None:
+            return self
+        return replace(self, wind=self.wind.drawn(rng))
 
     def set_turbulence(self, sim: GliderSim) -> None:
         """Select JSBSim's turbulence model; after ``GliderSim.reset_models``, which rebuilds and seeds JSBSim."""
@@ -109,6 +130,7 @@ def _toward(speed: float, from_deg: float, course_rad: float) -> tuple[float, fl
 PRESETS: dict[str, Conditions] = {
     "calm": Conditions("calm"),
     "wind": Conditions("wind", wind=Wind()),
+    "random-wind": Conditions("random-wind", wind=Wind(max_speed_fps=30.0 * KT_TO_FPS)),  # 0-30 kt, any direction
     "turbulence": Conditions("turbulence", turbulence=Turbulence()),
     "gusts": Conditions("gusts", gust=Gust()),
 }

@@ -20,7 +20,7 @@ from glider_rl.launch import LaunchCondition, check_launch, get_launch
 from glider_rl.reward import Flight, Reward, make_reward
 from glider_rl.render import FlightPicture, Snapshot
 from glider_rl.sim import SIM_RATE_HZ, GliderSim
-from glider_rl.units import FT_TO_M, RAD_TO_DEG
+from glider_rl.units import FT_TO_M, KT_TO_FPS, RAD_TO_DEG
 
 __all__ = ["Dispersion", "EnvConfig", "Envelope", "GliderEnv"]
 
@@ -172,7 +172,7 @@ class GliderEnv(gym.Env):
 
     ``gymnasium.make("glider_rl/VTailGlider-v0", **kwargs)`` or ``GliderEnv(config, **kwargs)``
     with the fields of :class:`EnvConfig`: ``launch`` ("LC1", "LC2" or a LaunchCondition),
-    ``condition`` ("calm", "wind", "turbulence", "gusts", combined with "+", or a
+    ``condition`` ("calm", "wind", "random-wind", "turbulence", "gusts", combined with "+", or a
     ``Conditions``), ``reward`` ("paper", "range" or a callable), ``observation``,
     ``control_hz`` (a divisor of 120), ``max_flight_time_s``, ``dispersion``,
     ``envelope``, ``initial_fins``, ``course_deg``, ``exclude_position``, ``root`` and
@@ -247,6 +247,7 @@ class GliderEnv(gym.Env):
         jsbsim_seed = int(self.np_random.integers(0, 2**31 - 1))
         if self.config.dispersion is not None:
             launch = self._disperse(launch, self.config.dispersion)
+        conditions = conditions.drawn(self.np_random)  # after the draws above: other scenarios stay as they were
         self.active_launch, self.active_conditions = launch, conditions
         self.sim.reset_models(jsbsim_seed)
         self._bind_nodes()
@@ -260,6 +261,8 @@ class GliderEnv(gym.Env):
         self._flight = self._read_flight(x)
         info = self._info(x, self._flight, None, 0.0, {})
         info["jsbsim_seed"] = jsbsim_seed
+        wind = conditions.wind
+        info["wind_kt"], info["wind_from_deg"] = (wind.speed_fps / KT_TO_FPS, wind.from_deg) if wind else (0.0, 0.0)
         self._ended = None
         self._picture.clear()
         self._remember(info)

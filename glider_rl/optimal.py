@@ -67,6 +67,9 @@ class SteadyWind:
     def of(cls, conditions: str | Conditions) -> SteadyWind:
         """The steady part of a condition; turbulence and gusts have zero mean and are left out."""
         wind = get_conditions(conditions).wind
+        if wind is not None and wind.max_speed_fps is not None:
+            raise ValueError(f"{get_conditions(conditions).name} draws its wind per run: give the wind itself "
+                             "(--wind-kt, --wind-from-deg) or the run's drawn conditions")
         return cls() if wind is None else cls.from_speed(wind.speed_fps, wind.from_deg)
 
 

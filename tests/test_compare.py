@@ -178,3 +178,24 @@ def test_every_run_is_measured_against_its_own_range_limit(tmp_path):
     assert compare_main(["--controllers", "lqr", *SHORT, "--out", str(none), "--jobs", "1", "--limit", "none"]) == 0
     assert pd.read_csv(none / "summary.csv").limit_km.isna().all()
     assert "| n/a |" in (none / "summary.md").read_text()
+
+
+def test_random_wind_per_run_shared_by_controllers_and_in_the_limit(tmp_path):
+    from dataclasses import replace
+
+    from glider_rl.launch import get_launch
+    from glider_rl.optimal import SteadyWind, limit
+    from glider_rl.units import KT_TO_FPS
+
+    out = tmp_path / "rw"
+    assert compare_main(["--controllers", "lqr", "lqr-integral", "--launch", "LC2", "--condition", "random-wind",
+                         "--runs", "2", "--max-flight-time-s", "20", "--figures", "none", "--quiet", "--jobs", "2",
+                         "--out", str(out)]) == 0
+    summary = pd.read_csv(out / "summary.csv")
+    runs = summary[summary.run >= 0]
+    winds = runs.pivot_table(index="run", columns="controller", values="wind_kt")
+    assert (winds["lqr"] == winds["lqr-integral"]).all() and winds["lqr"].nunique() == 2  # common, per run
+    for row in runs.itertuples():
+        launched = replace(get_launch("LC2"), altitude_ft=row.launch_h_ft, mach=row.launch_mach)
+        wind = SteadyWind.from_speed(row.wind_kt * KT_TO_FPS, row.wind_from_deg)
+        assert row.limit_km == pytest.approx(limit(launched, wind).range_km, rel=1e-9)

@@ -19,7 +19,7 @@ def test_presets_and_combinations() -> None:
 
 
 def test_unknown_condition_lists_valid_names() -> None:
-    with pytest.raises(UnknownConditionError, match=r"unknown condition 'storm'.*valid: calm, wind, turbulence, gusts"):
+    with pytest.raises(UnknownConditionError, match=r"unknown condition 'storm'.*valid: calm, wind, random-wind, turbulence, gusts"):
         get_conditions("wind+storm")
 
 
@@ -36,3 +36,31 @@ def test_turbulence_writes_milspec_properties(sim: GliderSim) -> None:
     assert sim.get(prop.TURB_TYPE) == 3
     assert sim.get(prop.TURB_SEVERITY) == 4
     assert sim.get(prop.TURB_W20_FPS) == pytest.approx(30.0 * 1.68781)
+
+
+def test_random_wind_is_drawn_per_episode_from_the_seed() -> None:
+    import math
+
+    from glider_rl import properties as prop
+    from glider_rl.env import GliderEnv
+    from glider_rl.units import KT_TO_FPS
+
+    env = GliderEnv(launch="LC2", condition="random-wind+turbulence")
+    draws = {}
+    for seed in (0, 1, 0):
+        _, info = env.reset(seed=seed)
+        north, east = env.sim.get(prop.WIND_NORTH_FPS), env.sim.get(prop.WIND_EAST_FPS)
+        assert math.hypot(north, east) == pytest.approx(info["wind_kt"] * KT_TO_FPS, rel=1e-12)
+        toward = math.radians(info["wind_from_deg"]) + math.pi  # the course is north: it blows toward from + 180
+        assert (north, east) == pytest.approx((math.hypot(north, east) * math.cos(toward),
+                                               math.hypot(north, east) * math.sin(toward)), abs=1e-9)
+        assert 0.0 <= info["wind_kt"] <= 30.0 and env.active_conditions.turbulence is not None
+        draws.setdefault(seed, []).append((info["wind_kt"], info["wind_from_deg"]))
+    assert draws[0][0] == draws[0][1] and draws[0][0] != draws[1][0]
+
+
+def test_a_random_wind_has_no_single_steady_wind() -> None:
+    from glider_rl.optimal import SteadyWind
+
+    with pytest.raises(ValueError, match="random-wind draws its wind per run"):
+        SteadyWind.of("random-wind")
