@@ -7,6 +7,9 @@ the same number of steps after the same warm-up, so only the learning loop diffe
 feeds the data in chunks (Sec. 2.3; the default 1000 transitions, then 1000 updates), which
 keeps the networks in cache between updates; ``chunk_size=1`` is also timed to show how much
 of the gain that is.
+
+The three are timed in interleaved rounds (ours, ours unchunked, SB3; then again), and each
+side's best round is kept, so machine noise does not land on one side.
 """
 
 from __future__ import annotations
@@ -57,12 +60,21 @@ def sb3() -> float:
     return TIMED / (time.perf_counter() - start)
 
 
+ROUNDS = 3
+
+
 def main() -> None:
-    ours_sps, unchunked_sps, sb3_sps = ours(1000), ours(1), sb3()
-    save("bench_train", {"ours_steps_per_s": ours_sps, "ours_chunk_size_1_steps_per_s": unchunked_sps,
-                         "sb3_steps_per_s": sb3_sps, "ratio_ours_over_sb3": ours_sps / sb3_sps,
-                         "ratio_ours_chunk_size_1_over_sb3": unchunked_sps / sb3_sps, "timed_steps": TIMED,
-                         "torch_threads": THREADS, "updates_per_step": 1, "batch_size": 64})
+    rounds: dict[str, list[float]] = {"ours": [], "ours_chunk_size_1": [], "sb3": []}
+    for _ in range(ROUNDS):
+        rounds["ours"].append(ours(1000))
+        rounds["ours_chunk_size_1"].append(ours(1))
+        rounds["sb3"].append(sb3())
+    best = {name: max(values) for name, values in rounds.items()}
+    save("bench_train", {"ours_steps_per_s": best["ours"], "ours_chunk_size_1_steps_per_s": best["ours_chunk_size_1"],
+                         "sb3_steps_per_s": best["sb3"], "ratio_ours_over_sb3": best["ours"] / best["sb3"],
+                         "ratio_ours_chunk_size_1_over_sb3": best["ours_chunk_size_1"] / best["sb3"],
+                         "rounds_steps_per_s": rounds, "timed_steps": TIMED, "torch_threads": THREADS,
+                         "updates_per_step": 1, "batch_size": 64})
 
 
 if __name__ == "__main__":

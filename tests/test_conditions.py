@@ -19,7 +19,8 @@ def test_presets_and_combinations() -> None:
 
 
 def test_unknown_condition_lists_valid_names() -> None:
-    with pytest.raises(UnknownConditionError, match=r"unknown condition 'storm'.*valid: calm, wind, random-wind, turbulence, gusts"):
+    valid = "valid: calm, wind, random-wind, turbulence, gusts"
+    with pytest.raises(UnknownConditionError, match=rf"unknown condition 'storm'.*{valid}"):
         get_conditions("wind+storm")
 
 
