@@ -14,7 +14,10 @@ def test_json_report_has_the_trim_and_modes(capsys):
     report = json.loads(capsys.readouterr().out)
     for key in ("alpha_deg", "theta_deg", "gamma_deg", "l_over_d", "rcf_deg", "lcf_deg", "residual"):
         assert key in report
-    assert 2.0 < report["alpha_deg"] < 9.0
+    from glider_rl.sim import GliderSim
+    from glider_rl.trim import trim_glide
+
+    assert report["alpha_deg"] == pytest.approx(trim_glide(GliderSim(), "LC2").alpha_deg, abs=1e-12)
     assert {m["name"] for m in report["modes"]} >= {"short period", "phugoid", "Dutch roll", "roll", "spiral"}
     assert all({"name", "real", "imag"} <= set(m) for m in report["modes"])
 

@@ -6,6 +6,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from glide_energy import energy_range_km
 import scipy.linalg
 
 from glider_rl.env import GliderEnv
@@ -51,7 +52,9 @@ def test_lqr_glides_to_the_ground_on_course(launch: str) -> None:
     s, t = episode.summary, episode.trajectory.iloc[1:]
     assert s.termination == "ground"
     assert abs(s.crosstrack_km) < 1.0
-    assert 60.0 < s.range_km < 130.0
+    t_all = episode.trajectory
+    speed = np.sqrt(t_all.U_fps**2 + t_all.V_fps**2 + t_all.W_fps**2)
+    assert s.range_km == pytest.approx(energy_range_km(load_polar(), t_all.h_ft, t_all.mach, speed), rel=0.02)
     h = [p.trim.altitude_ft for p in controller.points]
     trim_alpha = np.interp(t.h_ft, h, [p.trim.alpha_deg for p in controller.points])
     assert np.mean(np.abs(t.alpha_deg - trim_alpha) < 1.0) > 0.9

@@ -9,6 +9,9 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
+from glide_energy import energy_range_km
+
+from glider_rl.polar import load_polar
 
 ROOT = Path(__file__).resolve().parents[1]
 JSBSIM = shutil.which("jsbsim", path=str(Path(sys.executable).parent))
@@ -24,7 +27,8 @@ def test_stock_jsbsim_glides_to_the_ground(tmp_path, launch):
     assert "Touchdown" in done.stdout
     df = pd.read_csv(tmp_path / f"vtail_glider_{launch}.csv")
     assert df["h_ft"].iloc[-1] < 50.0  # stopped at touchdown, not at the end time
-    assert 60.0 < df["north_m"].iloc[-1] / 1000.0 < 130.0
+    # the range the polar predicts for the altitudes and Mach numbers flown (energy method): within 1 %
+    assert df["north_m"].iloc[-1] / 1000.0 == pytest.approx(energy_range_km(load_polar(), df.h_ft, df.mach), rel=0.01)
     steady = df[df["Time"] > 60.0]
     assert steady["alpha_deg"].median() == pytest.approx(4.0, abs=0.2)  # the SAS alpha hold
     assert steady["phi_deg"].abs().max() < 2.0  # wings held level

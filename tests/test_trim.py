@@ -7,6 +7,7 @@ import math
 import pytest
 
 from glider_rl import properties as prop
+from glider_rl.polar import load_polar
 from glider_rl.trim import TrimError, trim_glide
 
 
@@ -14,7 +15,8 @@ from glider_rl.trim import TrimError, trim_glide
 def test_trimmed_glide_exists_with_sensible_alpha_and_l_over_d(sim, launch):
     trim = trim_glide(sim, launch)
     assert trim.residual < 1e-6
-    assert 2.0 < trim.alpha_deg < 9.0
+    steady = load_polar(sim).steady_glide(trim.altitude_ft, trim.mach)  # the polar's secant fin search, interpolated
+    assert trim.alpha_deg == pytest.approx(steady.alpha_deg, abs=0.01)
     assert 6.0 < trim.l_over_d < 12.0
     # Steady glide: L/D = cot(-gamma) up to the lateral Coriolis term.
     assert trim.l_over_d == pytest.approx(1.0 / math.tan(-math.radians(trim.gamma_deg)), rel=1e-3)
