@@ -243,7 +243,8 @@ def compare_main(argv: list[str] | None = None) -> int:
     parser.add_argument("--controllers", nargs="+", default=list(VARIANTS),
                         help=f"any of {', '.join(compare.CONTROLLERS)} ('learned' or 'ddpg' is the --policy)")
     parser.add_argument("--launch", nargs="+", default=["LC1", "LC2"], help="launch conditions")
-    parser.add_argument("--condition", nargs="+", default=["calm"], help="calm, wind, turbulence, gusts or a + mix")
+    parser.add_argument("--condition", nargs="+", default=["calm"],
+                        help="calm, wind, random-wind (0-30 kt drawn per run), turbulence, gusts or a + mix")
     parser.add_argument("--runs", type=int, default=5,
                         help=f"dispersed runs per launch and condition (at most {compare.MAX_RUNS})")
     parser.add_argument("--seed", type=int, default=0, help="base seed of the scenarios (non-negative)")

@@ -103,3 +103,31 @@ def test_a_model_for_another_env_is_refused_before_flying(tmp_path, capsys) -> N
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "acts in Box(-2.0, 2.0, (1,), float32), not GliderEnv's" in err[0]
     assert not (out / "summary.csv").exists()
+
+
+def test_a_class_in_the_current_directory_is_instantiated(tmp_path, monkeypatch) -> None:
+    """``--policy mypolicy:Neutral``, as the README shows: the user's module beside them, the class instantiated."""
+    (tmp_path / "mypolicy_here.py").write_text(
+        "import numpy as np\n\n"
+        "class Neutral:\n"
+        "    made = 0\n\n"
+        "    def __init__(self):\n"
+        "        Neutral.made += 1\n\n"
+        "    def reset(self):\n"
+        "        pass\n\n"
+        "    def __call__(self, obs):\n"
+        "        return np.zeros(2, dtype=np.float32)\n")
+    monkeypatch.chdir(tmp_path)
+    out = tmp_path / "out"
+    assert compare_main(["--controllers", "learned", "--policy", "mypolicy_here:Neutral", *SHORT,
+                         "--out", str(out)]) == 0
+    summary = pd.read_csv(out / "summary.csv")
+    assert set(summary.controller) == {"neutral"}
+    by_hand = _env()
+    by_hand.reset(seed=scenario_seed(0, "LC2", "calm", NOMINAL_RUN))
+    done, info = False, {}
+    while not done:
+        *_, terminated, truncated, info = by_hand.step(np.zeros(2))
+        done = terminated or truncated
+    nominal = summary[summary.run == NOMINAL_RUN].range_km.iloc[0]
+    assert nominal == pytest.approx(info["downrange_m"] / 1000.0, abs=1e-9)
