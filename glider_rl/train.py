@@ -59,6 +59,7 @@ from glider_rl.rollout import fly
 PROGRESS_COLUMNS = ("kind", "episode", "env_steps", "return", "range_km", "crosstrack_km", "flight_time_s",
                     "termination", "wall_s")
 EXPLORATIONS = ("random", "lqr")
+DEMONSTRATORS = ("lqr", "lqr-integral", "lqr-glide")  # LQR variants that fly from a launch alone (no plan)
 EVAL_SEED = 1_000_000  # evaluation episodes use seeds EVAL_SEED + i, never drawn in training
 
 
@@ -75,6 +76,7 @@ class TrainConfig:
     exploration_steps: int = 10_000  # Sec. 3: random actions before learning; paper gives no count
     exploration: str = "random"  # Sec. 3: "random"; option "lqr": the LQR's glides (plus demo_noise) as demonstrations
     demo_noise: float = 0.02  # Gaussian noise on the LQR's fin commands (env units) during "lqr" exploration
+    demonstrator: str = "lqr"  # "lqr" exploration: which LQR variant demonstrates (DEMONSTRATORS)
     demo_alpha_deg: tuple[float, ...] = ()  # "lqr" exploration: one LQR per alpha, in turn (empty: launch trim)
     pretrain_steps: int = 0  # option: behaviour-cloning steps of the actor, then as many critic-only steps
     chunk_size: int = 1_000  # Sec. 2.3: "data ... fed to the neural nets in chunks"; size not given
@@ -99,6 +101,8 @@ class TrainConfig:
             raise ValueError(f"unknown best_metric {self.best_metric!r}; valid: return, range_km")
         if self.exploration not in EXPLORATIONS:
             raise ValueError(f"unknown exploration {self.exploration!r}; valid: {', '.join(EXPLORATIONS)}")
+        if self.demonstrator not in DEMONSTRATORS:
+            raise ValueError(f"unknown demonstrator {self.demonstrator!r}; valid: {', '.join(DEMONSTRATORS)}")
         for name in ("exploration_steps", "chunk_size", "eval_interval", "checkpoint_interval", "torch_threads"):
             if getattr(self, name) < (0 if name == "exploration_steps" else 1):
                 raise ValueError(f"{name} must be positive, got {getattr(self, name)}")
@@ -352,7 +356,7 @@ class Trainer:
         alphas = self.config.demo_alpha_deg or (None,)
         alpha = alphas[self.episode % len(alphas)]
         if alpha not in self._demonstrators:
-            self._demonstrators[alpha] = make_lqr("lqr", self.env.launch, LQRConfig(alpha_deg=alpha),
+            self._demonstrators[alpha] = make_lqr(self.config.demonstrator, self.env.launch, LQRConfig(alpha_deg=alpha),
                                                   course_deg=math.degrees(self.course_rad))
         fins = self._demonstrators[alpha](obs) + self.explore_rng.normal(0.0, self.config.demo_noise, size=2)
         return np.clip(fins / self._action_scale, -1.0, 1.0).astype(np.float32)

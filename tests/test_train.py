@@ -16,7 +16,8 @@ import pytest
 import torch
 
 from glider_rl.ddpg import DDPGConfig, DDPGPolicy, load_checkpoint
-from glider_rl.train import TrainConfig, Trainer
+from glider_rl.env import GliderEnv
+from glider_rl.train import TrainConfig, Trainer, episode_seed
 
 TINY = TrainConfig(launch="LC2", reward="range", episodes=2, exploration_steps=40, chunk_size=16,
                    eval_interval=1, checkpoint_interval=1, agent=DDPGConfig(buffer_size=5000))
@@ -63,7 +64,9 @@ def test_paper_reward_is_calibrated_from_exploration(tmp_path: Path) -> None:
 
 @pytest.mark.parametrize(("bad", "message"), [(dict(episodes=-1), "the budget must be positive, got -1"),
                                               (dict(episodes=None), "give exactly one budget"),
-                                              (dict(chunk_size=0), "chunk_size must be positive, got 0")])
+                                              (dict(chunk_size=0), "chunk_size must be positive, got 0"),
+                                              (dict(demonstrator="lqr-optimal"),
+                                               "unknown demonstrator 'lqr-optimal'; valid: lqr, lqr-integral")])
 def test_bad_budgets_raise(tmp_path: Path, bad: dict, message: str) -> None:
     with pytest.raises(ValueError, match=message):
         Trainer(replace(TINY, **bad), tmp_path)
@@ -113,3 +116,16 @@ def test_the_trainer_leaves_torch_process_settings_alone(tmp_path: Path) -> None
     torch.use_deterministic_algorithms(False)
     train(tmp_path, replace(TINY, torch_threads=threads + 1))
     assert torch.get_num_threads() == threads and not torch.are_deterministic_algorithms_enabled()
+
+
+def test_the_demonstrator_flies_the_exploration(tmp_path: Path) -> None:
+    """exploration "lqr" with demonstrator lqr-glide: the stored fins are that controller's (no noise)."""
+    from glider_rl.lqr import make_lqr
+
+    config = replace(TINY, episodes=1, exploration="lqr", demonstrator="lqr-glide", demo_noise=0.0,
+                     exploration_steps=30, max_flight_time_s=3.0)
+    trainer = train(tmp_path, config)
+    glide = make_lqr("lqr-glide", "LC2")
+    obs, _ = GliderEnv(launch="LC2", reward="range", max_flight_time_s=3.0).reset(
+        seed=episode_seed(config.seed, 0))
+    np.testing.assert_allclose(trainer.buffer.action[0], np.clip(glide(obs), -1.0, 1.0), atol=1e-6)
