@@ -28,6 +28,13 @@ from torch import nn
 from glider_rl.buffer import Batch
 
 FEATURE_NAMES = ("U", "V", "W", "phi", "theta", "psi_error", "P", "Q", "R", "h", "crossrange")
+# from the env's "extended" observation: what makes a steady wind observable (sideslip, track against heading)
+EXTENDED_FEATURE_NAMES = (*FEATURE_NAMES, "alpha", "beta", "mach", "course_error")
+
+
+def feature_names(observation: str) -> tuple[str, ...]:
+    """The network inputs for an env observation mode ("state" or "extended")."""
+    return EXTENDED_FEATURE_NAMES if observation == "extended" else FEATURE_NAMES
 INPUT_NORMS = ("batchnorm", "running", "none")
 
 
@@ -62,7 +69,8 @@ class DDPGConfig:
 
 
 def features(obs: np.ndarray, course_rad: float) -> np.ndarray:
-    """The network input from the env's 12-state observation (eq. 2), float32, shape (..., 11).
+    """The network input from the env's observation, float32: shape (..., 11) from the 12-state of eq. (2),
+    (..., 15) from the 19 of ``observation="extended"`` (alpha, beta, Mach and the course error appended).
 
     psi becomes the heading error to the course (wrapped, so north is not split between 0
     and 2 pi), and P_N, P_E become the cross-range; the downrange is left out so the policy
@@ -71,8 +79,10 @@ def features(obs: np.ndarray, course_rad: float) -> np.ndarray:
     x = np.asarray(obs, dtype=np.float32)
     psi_error = (x[..., 5] - course_rad + math.pi) % (2.0 * math.pi) - math.pi
     crossrange = -x[..., 10] * math.sin(course_rad) + x[..., 11] * math.cos(course_rad)
-    return np.concatenate([x[..., :5], psi_error[..., None], x[..., 6:10], crossrange[..., None]],
-                          axis=-1).astype(np.float32)
+    parts = [x[..., :5], psi_error[..., None], x[..., 6:10], crossrange[..., None]]
+    if x.shape[-1] == 19:  # extended: alpha, beta, Mach (12-14) and the course error (16)
+        parts += [x[..., 12:15], x[..., 16:17]]
+    return np.concatenate(parts, axis=-1).astype(np.float32)
 
 
 class RunningNorm(nn.Module):
@@ -317,7 +327,7 @@ class DDPGPolicy:
         self.actor = actor.eval()
         self.course_rad = math.radians(course_deg)
         self.action_scale = action_scale
-        self._obs_t = torch.zeros(1, len(FEATURE_NAMES))
+        self._obs_t = torch.zeros(1, actor.net[0].in_features)
 
     @classmethod
     def load(cls, path: str | Path, course_deg: float = 0.0) -> DDPGPolicy:
@@ -329,9 +339,10 @@ class DDPGPolicy:
             actor.load_state_dict(agent["actor"])
         except (KeyError, RuntimeError, TypeError, ValueError) as error:
             raise CheckpointError(f"checkpoint {path} does not match this DDPG: {_first_line(error)}") from None
-        if actor.net[0].in_features != len(FEATURE_NAMES):
-            raise CheckpointError(f"checkpoint {path} expects {actor.net[0].in_features} inputs, "
-                                  f"not the {len(FEATURE_NAMES)} features {FEATURE_NAMES}")
+        if actor.net[0].in_features not in (len(FEATURE_NAMES), len(EXTENDED_FEATURE_NAMES)):
+            raise CheckpointError(f"checkpoint {path} expects {actor.net[0].in_features} inputs, not the "
+                                  f"{len(FEATURE_NAMES)} features {FEATURE_NAMES} (or the "
+                                  f"{len(EXTENDED_FEATURE_NAMES)} with the extended observation)")
         return cls(actor, course_deg, config.action_scale)
 
     def reset(self) -> None:

@@ -41,7 +41,7 @@ import torch
 from glider_rl.buffer import NStep, ReplayBuffer, Transition
 from glider_rl.ddpg import (
     DDPG,
-    FEATURE_NAMES,
+    feature_names,
     CheckpointError,
     DDPGConfig,
     DDPGPolicy,
@@ -49,7 +49,7 @@ from glider_rl.ddpg import (
     features,
     load_checkpoint,
 )
-from glider_rl.env import CONTROL_HZ, Dispersion, GliderEnv
+from glider_rl.env import CONTROL_HZ, OBSERVATIONS, Dispersion, GliderEnv
 from glider_rl.hooks import pause_point
 from glider_rl.plots import plot_learning_curve
 from glider_rl.records import atomic_write, run_metadata, write_json, write_text
@@ -60,6 +60,7 @@ PROGRESS_COLUMNS = ("kind", "episode", "env_steps", "return", "range_km", "cross
                     "termination", "wall_s")
 EXPLORATIONS = ("random", "lqr")
 DEMONSTRATORS = ("lqr", "lqr-integral", "lqr-glide")  # LQR variants that fly from a launch alone (no plan)
+COURSE_TOLERANCE_KM = 1.0  # as glider-compare's success: abs(cross-track) at the end under this
 EVAL_SEED = 1_000_000  # evaluation episodes use seeds EVAL_SEED + i, never drawn in training
 
 
@@ -70,6 +71,7 @@ class TrainConfig:
     launch: str = "LC1"
     condition: str = "calm"
     reward: str = "paper"  # eqs. (7)-(8)
+    observation: str = "state"  # eq. (2); "extended": alpha, beta, Mach and the course error join the features
     episodes: int | None = None
     steps: int | None = None
     seed: int = 0
@@ -84,7 +86,7 @@ class TrainConfig:
     calibration_share: float = 0.01  # each eq. (7) term's share of the mean reward after calibration
     eval_interval: int = 10  # episodes between evaluations (Sec. 2.3: "the best model was saved")
     eval_episodes: int = 1
-    best_metric: str = "return"  # what makes best.pt: evaluation "return" or "range_km"
+    best_metric: str = "return"  # best.pt by evaluation "return", or "range_km" of evaluations that all succeed
     checkpoint_interval: int = 10  # episodes between last.pt writes
     max_flight_time_s: float = 1500.0
     dispersion: bool = False  # launch dispersions (env.Dispersion) in training episodes
@@ -101,6 +103,8 @@ class TrainConfig:
             raise ValueError(f"unknown best_metric {self.best_metric!r}; valid: return, range_km")
         if self.exploration not in EXPLORATIONS:
             raise ValueError(f"unknown exploration {self.exploration!r}; valid: {', '.join(EXPLORATIONS)}")
+        if self.observation not in OBSERVATIONS:
+            raise ValueError(f"unknown observation {self.observation!r}; valid: {', '.join(OBSERVATIONS)}")
         if self.demonstrator not in DEMONSTRATORS:
             raise ValueError(f"unknown demonstrator {self.demonstrator!r}; valid: {', '.join(DEMONSTRATORS)}")
         for name in ("exploration_steps", "chunk_size", "eval_interval", "checkpoint_interval", "torch_threads"):
@@ -206,8 +210,9 @@ class Trainer:
         self.env = self._make_env()
         self.eval_env = self._make_env(dispersion=False)
         self.course_rad = self.env.launch.heading_deg * math.pi / 180.0
-        self.agent = DDPG(len(FEATURE_NAMES), 2, config.agent, seed=config.seed)
-        self.buffer = ReplayBuffer(config.agent.buffer_size, len(FEATURE_NAMES), 2)
+        inputs = len(feature_names(config.observation))
+        self.agent = DDPG(inputs, 2, config.agent, seed=config.seed)
+        self.buffer = ReplayBuffer(config.agent.buffer_size, inputs, 2)
         self.nstep = NStep(config.agent.n_step, config.agent.gamma)
         self.explore_rng = np.random.default_rng([config.seed, 1])  # random actions of the exploration phase
         self.episode = 0
@@ -227,7 +232,7 @@ class Trainer:
     def _make_env(self, dispersion: bool | None = None) -> GliderEnv:
         cfg = self.config
         disperse = cfg.dispersion if dispersion is None else dispersion
-        return GliderEnv(launch=cfg.launch, condition=cfg.condition, reward=cfg.reward,
+        return GliderEnv(launch=cfg.launch, condition=cfg.condition, reward=cfg.reward, observation=cfg.observation,
                          max_flight_time_s=cfg.max_flight_time_s, dispersion=Dispersion() if disperse else None)
 
     # ----------------------------------------------------------------- the loop
@@ -439,8 +444,9 @@ class Trainer:
                "termination": "/".join(sorted({x.termination for x in s})), "wall_s": self.wall_s}
         self.rows.append(row)
         score = row[self.config.best_metric]
-        if self.config.best_metric == "range_km" and row["termination"] != "ground":
-            score = -math.inf  # a range only counts when the glide reached the ground
+        off_course = any(abs(x.crosstrack_km) >= COURSE_TOLERANCE_KM for x in s)
+        if self.config.best_metric == "range_km" and (row["termination"] != "ground" or off_course):
+            score = -math.inf  # a range only counts when every glide succeeded: on the ground, on course
         if score > self.best_score:
             self.best_score = score
             self._save_checkpoint(self.out / "best.pt", with_optimisers=False)
@@ -459,7 +465,7 @@ class Trainer:
                  "reward_weights": self.reward_weights, "wall_s": self.wall_s,
                  "explore_rng": self.explore_rng.bit_generator.state, "course_deg": math.degrees(self.course_rad),
                  "train_config": json.dumps(asdict(self.config)),
-                 "env": {"observation": "state", "control_hz": CONTROL_HZ}}  # what the policy was trained on
+                 "env": {"observation": self.config.observation, "control_hz": CONTROL_HZ}}  # what it was trained on
         if with_optimisers:
             state.update(rows=json.loads(json.dumps(self.rows, default=float)), feeder=self._feeder_state(),
                          buffer=_tensors(self.buffer.state_dict()) if self.save_buffer else None)
@@ -512,7 +518,8 @@ class Trainer:
                   "resumed run starts from an empty buffer and will not equal an uninterrupted one", file=sys.stderr)
 
     def write_config(self) -> None:
-        write_json(self.out / "config.json", {"train": asdict(self.config), "features": FEATURE_NAMES,
+        names = feature_names(self.config.observation)
+        write_json(self.out / "config.json", {"train": asdict(self.config), "features": names,
                                                "reward_weights": self.reward_weights, **run_metadata(self.config.seed)})
 
 

@@ -129,3 +129,21 @@ def test_the_demonstrator_flies_the_exploration(tmp_path: Path) -> None:
     obs, _ = GliderEnv(launch="LC2", reward="range", max_flight_time_s=3.0).reset(
         seed=episode_seed(config.seed, 0))
     np.testing.assert_allclose(trainer.buffer.action[0], np.clip(glide(obs), -1.0, 1.0), atol=1e-6)
+
+
+def test_extended_observation_trains_and_flies_in_compare(tmp_path: Path) -> None:
+    """The 15 extended features in the buffer and the checkpoint; glider-compare builds the matching env."""
+    from glider_rl.cli import compare_main
+    from glider_rl.ddpg import EXTENDED_FEATURE_NAMES, features
+
+    trainer = train(tmp_path / "run", replace(TINY, observation="extended", condition="random-wind"))
+    assert trainer.buffer.obs.shape[1] == len(EXTENDED_FEATURE_NAMES) == 15
+    env = GliderEnv(launch="LC2", observation="extended", condition="random-wind")
+    obs, _ = env.reset(seed=episode_seed(TINY.seed, 0))
+    np.testing.assert_array_equal(trainer.buffer.obs[0], features(obs, 0.0))
+    assert load_checkpoint(tmp_path / "run" / "best.pt")["env"]["observation"] == "extended"
+    out = tmp_path / "cmp"
+    assert compare_main(["--controllers", "learned", "--policy", str(tmp_path / "run" / "best.pt"), "--launch", "LC2",
+                         "--runs", "1", "--max-flight-time-s", "5", "--limit", "none", "--figures", "none",
+                         "--quiet", "--out", str(out)]) == 0
+    assert set(pd.read_csv(out / "summary.csv").controller) == {"ddpg"}
