@@ -122,7 +122,7 @@ def test_out_of_range_action_is_clipped(trim_fins: tuple[float, float]) -> None:
 def test_unknown_names_raise_with_valid_list() -> None:
     with pytest.raises(ValueError, match="unknown launch condition 'LC3'; valid: LC1, LC2"):
         GliderEnv(launch="LC3")
-    with pytest.raises(ValueError, match=r"unknown condition 'fog'.*valid: calm, wind, turbulence, gusts"):
+    with pytest.raises(ValueError, match=r"unknown condition 'fog'.*valid: calm, wind, random-wind, turbulence, gusts"):
         GliderEnv(condition="fog")
     with pytest.raises(ValueError, match="unknown reward 'x'; valid: paper, range"):
         GliderEnv(reward="x")
