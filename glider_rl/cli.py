@@ -129,7 +129,8 @@ def train_main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="glider-train", description=_plain(train_main.__doc__),
                                      formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     parser.add_argument("--launch", default=None, help=f"launch condition: {', '.join(LAUNCH_CONDITIONS)} (LC1)")
-    parser.add_argument("--condition", default=None, help="calm, wind, random-wind, turbulence, gusts or a + combination (calm)")
+    parser.add_argument("--condition", default=None,
+                        help="calm, wind, random-wind, turbulence, gusts or a + combination (calm)")
     parser.add_argument("--reward", default=None, help="paper (eqs. 7-8) or range (paper)")
     budget = parser.add_mutually_exclusive_group()
     budget.add_argument("--episodes", type=int, default=None, help="training budget in episodes")
