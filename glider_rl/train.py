@@ -61,6 +61,7 @@ PROGRESS_COLUMNS = ("kind", "episode", "env_steps", "return", "range_km", "cross
 EXPLORATIONS = ("random", "lqr")
 DEMONSTRATORS = ("lqr", "lqr-integral", "lqr-glide")  # LQR variants that fly from a launch alone (no plan)
 COURSE_TOLERANCE_KM = 1.0  # as glider-compare's success: abs(cross-track) at the end under this
+_RANGE_RANKS = 1_000.0  # km: more than any glide's range, so one more success outranks any range
 EVAL_SEED = 1_000_000  # evaluation episodes use seeds EVAL_SEED + i, never drawn in training
 
 
@@ -86,7 +87,7 @@ class TrainConfig:
     calibration_share: float = 0.01  # each eq. (7) term's share of the mean reward after calibration
     eval_interval: int = 10  # episodes between evaluations (Sec. 2.3: "the best model was saved")
     eval_episodes: int = 1
-    best_metric: str = "return"  # best.pt by evaluation "return", or "range_km" of evaluations that all succeed
+    best_metric: str = "return"  # best.pt by evaluation "return", or "range_km": most successes, then range
     checkpoint_interval: int = 10  # episodes between last.pt writes
     max_flight_time_s: float = 1500.0
     dispersion: bool = False  # launch dispersions (env.Dispersion) in training episodes
@@ -444,9 +445,9 @@ class Trainer:
                "termination": "/".join(sorted({x.termination for x in s})), "wall_s": self.wall_s}
         self.rows.append(row)
         score = row[self.config.best_metric]
-        off_course = any(abs(x.crosstrack_km) >= COURSE_TOLERANCE_KM for x in s)
-        if self.config.best_metric == "range_km" and (row["termination"] != "ground" or off_course):
-            score = -math.inf  # a range only counts when every glide succeeded: on the ground, on course
+        if self.config.best_metric == "range_km":  # the most successful evaluation, then the longest
+            successes = sum(x.termination == "ground" and abs(x.crosstrack_km) < COURSE_TOLERANCE_KM for x in s)
+            score = successes * _RANGE_RANKS + row["range_km"]
         if score > self.best_score:
             self.best_score = score
             self._save_checkpoint(self.out / "best.pt", with_optimisers=False)

@@ -147,3 +147,11 @@ def test_extended_observation_trains_and_flies_in_compare(tmp_path: Path) -> Non
                          "--runs", "1", "--max-flight-time-s", "5", "--limit", "none", "--figures", "none",
                          "--quiet", "--out", str(out)]) == 0
     assert set(pd.read_csv(out / "summary.csv").controller) == {"ddpg"}
+
+
+def test_range_metric_ranks_successes_first_and_always_keeps_a_best(tmp_path: Path) -> None:
+    """No evaluation of an untrained agent succeeds: best.pt is still written (the fewest failures, then range)."""
+    trainer = train(tmp_path, replace(TINY, best_metric="range_km"))
+    evals = pd.read_csv(tmp_path / "progress.csv").query("kind == 'eval'")
+    assert (tmp_path / "best.pt").is_file() and (evals.termination != "ground").all()
+    assert trainer.best_score == pytest.approx(evals.range_km.max())
