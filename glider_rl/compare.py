@@ -34,7 +34,7 @@ from glider_rl.polar import load_polar
 from glider_rl.learned import Learned, PolicySource, check_label, load
 from glider_rl.policy import Policy
 from glider_rl.records import write_text
-from glider_rl.rollout import fly
+from glider_rl.rollout import COURSE_TOLERANCE_KM, fly
 from glider_rl.sim import GliderSim
 from glider_rl.units import KT_TO_FPS
 from glider_rl.workers import parent_alive, run_tasks
@@ -282,7 +282,6 @@ def cep50(points: np.ndarray, center: np.ndarray | None = None) -> float:
     return float(np.median(np.linalg.norm(pts - c, axis=1)))
 
 
-COURSE_TOLERANCE_KM = 1.0  # "on course": |cross-track| at impact under this (the success criterion of issue 11)
 JUDGEMENT_COLUMNS = ("reached_ground", "on_course", "success")
 
 
@@ -334,7 +333,7 @@ def statistics(summary: pd.DataFrame, course_tolerance_km: float = COURSE_TOLERA
     return pd.DataFrame(rows)
 
 
-_TABLE = (  # (header, stats column or a function of the row, format)
+_TABLE = (  # (header, stats column, format); None: the range's "mean ± std" cell
     ("controller", "controller", "{}"), ("launch", "launch", "{}"), ("condition", "condition", "{}"),
     ("runs", "runs", "{}"), ("success", "success_rate", "{:.0%}"),
     ("range km (mean ± std)", None, None), ("% of limit", "range_pct_of_limit_mean", "{:.1f}"),

@@ -332,7 +332,12 @@ class DDPGPolicy:
     @classmethod
     def load(cls, path: str | Path, course_deg: float = 0.0) -> DDPGPolicy:
         """The actor of ``path`` (``best.pt`` / ``last.pt`` / a shipped policy)."""
-        agent = load_checkpoint(path)["agent"]
+        return cls.from_checkpoint(load_checkpoint(path), path, course_deg)
+
+    @classmethod
+    def from_checkpoint(cls, state: dict[str, Any], path: str | Path, course_deg: float = 0.0) -> DDPGPolicy:
+        """The actor of a checkpoint already read by :func:`load_checkpoint` (``path`` names it in errors)."""
+        agent = state["agent"]
         try:
             config = config_from_dict(agent["config"])
             actor = Actor(int(agent["obs_dim"]), int(agent["act_dim"]), config)

@@ -95,8 +95,9 @@ def _check_env_options(options: dict[str, Any]) -> None:
 def _checkpoint(spec: str, course_deg: float) -> Learned:
     from glider_rl.ddpg import DDPGPolicy, load_checkpoint
 
-    policy = DDPGPolicy.load(spec, course_deg)
-    env = dict(load_checkpoint(spec).get("env", {"observation": "state", "control_hz": CONTROL_HZ}))
+    state = load_checkpoint(spec)  # read once: the actor and the env it was trained on
+    policy = DDPGPolicy.from_checkpoint(state, spec, course_deg)
+    env = dict(state.get("env", {"observation": "state", "control_hz": CONTROL_HZ}))
     return Learned(policy, "ddpg", env)  # the agent of glider_rl.ddpg, TD3 options or not
 
 

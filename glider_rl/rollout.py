@@ -21,6 +21,9 @@ INFO_COLUMNS = ("downrange_m", "crossrange_m", "alpha_deg", "beta_deg", "mach")
 TRAJECTORY_COLUMNS = ("t_s", *STATE_COLUMNS, *INFO_COLUMNS, "rcf_cmd", "lcf_cmd", "rcf_deg", "lcf_deg", "reward")
 
 
+COURSE_TOLERANCE_KM = 1.0  # "on course": abs(cross-track) at the end under this (glider-compare's success)
+
+
 @dataclass(frozen=True)
 class Summary:
     """One glide in SI where users read it: what summary.csv holds per run."""
@@ -40,6 +43,10 @@ class Summary:
 
     def as_dict(self) -> dict[str, Any]:
         return asdict(self)
+
+    def succeeded(self, course_tolerance_km: float = COURSE_TOLERANCE_KM) -> bool:
+        """Reached the ground inside the envelope, on course."""
+        return self.termination == "ground" and abs(self.crosstrack_km) < course_tolerance_km
 
 
 @dataclass(frozen=True)

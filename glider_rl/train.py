@@ -60,7 +60,6 @@ PROGRESS_COLUMNS = ("kind", "episode", "env_steps", "return", "range_km", "cross
                     "termination", "wall_s")
 EXPLORATIONS = ("random", "lqr")
 DEMONSTRATORS = ("lqr", "lqr-integral", "lqr-glide")  # LQR variants that fly from a launch alone (no plan)
-COURSE_TOLERANCE_KM = 1.0  # as glider-compare's success: abs(cross-track) at the end under this
 _RANGE_RANKS = 1_000.0  # km: more than any glide's range, so one more success outranks any range
 EVAL_SEED = 1_000_000  # evaluation episodes use seeds EVAL_SEED + i, never drawn in training
 
@@ -446,7 +445,7 @@ class Trainer:
         self.rows.append(row)
         score = row[self.config.best_metric]
         if self.config.best_metric == "range_km":  # the most successful evaluation, then the longest
-            successes = sum(x.termination == "ground" and abs(x.crosstrack_km) < COURSE_TOLERANCE_KM for x in s)
+            successes = sum(x.succeeded() for x in s)
             score = successes * _RANGE_RANKS + row["range_km"]
         if score > self.best_score:
             self.best_score = score

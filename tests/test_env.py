@@ -8,6 +8,7 @@ import warnings
 
 import gymnasium as gym
 import numpy as np
+import pandas as pd
 import pytest
 from gymnasium.utils.env_checker import check_env
 
@@ -315,8 +316,7 @@ def test_reset_replays_a_seed_bit_for_bit_after_other_flights() -> None:
     fresh = fly_policy(GliderEnv(**kwargs), policy, seed=3).trajectory
     reused = GliderEnv(**kwargs)
     fly_policy(reused, policy, seed=5)
-    pd_testing = pytest.importorskip("pandas").testing
-    pd_testing.assert_frame_equal(fly_policy(reused, policy, seed=3).trajectory, fresh, check_exact=True)
+    pd.testing.assert_frame_equal(fly_policy(reused, policy, seed=3).trajectory, fresh, check_exact=True)
 
 
 def test_check_env_with_dispersion_and_a_custom_launch() -> None:
