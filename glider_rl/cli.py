@@ -202,10 +202,13 @@ def _train_config(args: argparse.Namespace):
     else:
         base = TrainConfig(episodes=None, steps=None)
     overrides = {k: getattr(args, k) for k in ("launch", "condition", "reward", "seed") if getattr(args, k) is not None}
+    if args.launch is not None:  # one launch asked for replaces a config's several
+        overrides["launches"] = ()
     if args.episodes is not None or args.steps is not None:  # a budget given replaces the other kind
         overrides.update(episodes=args.episodes, steps=args.steps)
     config = dataclasses.replace(base, **overrides)
-    get_launch(config.launch), get_conditions(config.condition), make_reward(config.reward)  # name errors first
+    [get_launch(name) for name in config.training_launches()]  # name errors first
+    get_conditions(config.condition), make_reward(config.reward)
     config.validate()
     return config
 

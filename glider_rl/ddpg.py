@@ -26,10 +26,12 @@ import torch
 from torch import nn
 
 from glider_rl.buffer import Batch
+from glider_rl.units import energy_height_ft
 
 FEATURE_NAMES = ("U", "V", "W", "phi", "theta", "psi_error", "P", "Q", "R", "h", "crossrange")
-# from the env's "extended" observation: what makes a steady wind observable (sideslip, track against heading)
-EXTENDED_FEATURE_NAMES = (*FEATURE_NAMES, "alpha", "beta", "mach", "course_error")
+# from the env's "extended" observation: what makes a steady wind observable (sideslip, track against heading),
+# and the energy height h + V^2 / 2 g0 (what a total-energy variometer reads; the optimal glide is scheduled on it)
+EXTENDED_FEATURE_NAMES = (*FEATURE_NAMES, "alpha", "beta", "mach", "course_error", "energy_height")
 
 
 def feature_names(observation: str) -> tuple[str, ...]:
@@ -70,7 +72,8 @@ class DDPGConfig:
 
 def features(obs: np.ndarray, course_rad: float) -> np.ndarray:
     """The network input from the env's observation, float32: shape (..., 11) from the 12-state of eq. (2),
-    (..., 15) from the 19 of ``observation="extended"`` (alpha, beta, Mach and the course error appended).
+    (..., 16) from the 19 of ``observation="extended"`` (alpha, beta, Mach, the course error and the energy
+    height ``h + (U^2 + V^2 + W^2) / 2 g0`` in ft appended).
 
     psi becomes the heading error to the course (wrapped, so north is not split between 0
     and 2 pi), and P_N, P_E become the cross-range; the downrange is left out so the policy
@@ -81,7 +84,9 @@ def features(obs: np.ndarray, course_rad: float) -> np.ndarray:
     crossrange = -x[..., 10] * math.sin(course_rad) + x[..., 11] * math.cos(course_rad)
     parts = [x[..., :5], psi_error[..., None], x[..., 6:10], crossrange[..., None]]
     if x.shape[-1] == 19:  # extended: alpha, beta, Mach (12-14) and the course error (16)
-        parts += [x[..., 12:15], x[..., 16:17]]
+        speed_sq = np.asarray(obs, dtype=np.float64)[..., :3] ** 2
+        energy = energy_height_ft(np.asarray(obs, dtype=np.float64)[..., 9], np.sqrt(speed_sq.sum(axis=-1)))
+        parts += [x[..., 12:15], x[..., 16:17], np.asarray(energy, dtype=np.float32)[..., None]]
     return np.concatenate(parts, axis=-1).astype(np.float32)
 
 
@@ -221,9 +226,9 @@ class DDPG:
 
     # ----------------------------------------------------------------- learning
     def pretrain_actor(self, batch: Batch) -> float:
-        """One behaviour-cloning step: the actor regresses the buffer's actions (demonstrations)."""
+        """One behaviour-cloning step: the actor regresses the batch's advice (the demonstrator's actions)."""
         self.actor.train()
-        loss = nn.functional.mse_loss(self.actor(batch.obs), batch.action)
+        loss = nn.functional.mse_loss(self.actor(batch.obs), batch.advice)
         self.actor_opt.zero_grad(set_to_none=True)
         loss.backward()
         self.actor_opt.step()
@@ -234,6 +239,8 @@ class DDPG:
         """One gradient step of the critic(s), and of the actor every ``policy_delay`` steps (TD3).
 
         ``train_actor=False`` evaluates the current actor only (critic warm-up after pretraining).
+        The cloning term (``bc_weight``) regresses ``batch.advice``: the batch's own actions
+        (TD3+BC), or a demonstrator's at the same states.
         """
         cfg = self.config
         with torch.no_grad():
@@ -263,7 +270,7 @@ class DDPG:
             q = self.critics[0](batch.obs, action)
             if cfg.bc_weight > 0.0:  # TD3+BC: Q normalised by its scale, plus the cloning term
                 actor_loss = -q.mean() / q.abs().mean().detach() + cfg.bc_weight * nn.functional.mse_loss(
-                    action, batch.action)
+                    action, batch.advice)
             else:
                 actor_loss = -q.mean()
             self.actor_opt.zero_grad(set_to_none=True)

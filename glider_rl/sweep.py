@@ -6,8 +6,8 @@ Every trial is one ``glider-train`` run directory, ``<out>/trials/<trial>/``, an
 been stopped. Tune schedules the trials, one CPU each. When all are done, every trial's
 ``best.pt`` flies the same comparison matrix (``compare.run_all``, common random numbers), and
 
-* ``sweep.csv``: one row per trial (seed, grid values, wall time, success and mean range per
-  launch x condition, % of the range limit);
+* ``sweep.csv``: one row per trial (seed, grid values, wall time and the time to its best.pt, success and
+  mean range per launch x condition, % of the range limit);
 * ``sweep.md``: per grid point, across seeds, the median and IQM of the mean range with
   bootstrap 95 % intervals (``scipy.stats.bootstrap``), and the success rate;
 * ``learning_curves.png``: every trial's evaluation range against env steps.
@@ -204,7 +204,8 @@ def evaluate(todo: Sequence[Trial], out: Path, matrix: Matrix, jobs: int, backen
         progress = pd.read_csv(run / "progress.csv")
         row: dict[str, Any] = {"trial": trial.name, "seed": trial.seed, **dict(trial.grid),
                                "wall_s": float(progress.wall_s.max()) if len(progress) else math.nan,
-                               "env_steps": int(progress.env_steps.max()) if len(progress) else 0}
+                               "env_steps": int(progress.env_steps.max()) if len(progress) else 0,
+                               "time_to_best_s": _time_to_best(progress)}
         for cell in compare.statistics(summary).itertuples():
             key = f"{cell.launch}_{cell.condition}"
             row[f"success_{key}"] = cell.success_rate
@@ -266,6 +267,13 @@ def learning_curves(todo: Sequence[Trial], out: Path, png: Path) -> Path:
     atomic_write(png, lambda f: fig.savefig(f, format="png", dpi=90))
     plt.close(fig)
     return png
+
+
+def _time_to_best(progress: pd.DataFrame) -> float:
+    """Wall time until the evaluation that wrote the final best.pt (time-to-policy); NaN without the column."""
+    if "best" not in progress.columns or not progress.best.astype(bool).any():
+        return math.nan
+    return float(progress[progress.best.astype(bool)].wall_s.iloc[-1])
 
 
 def write_results(table: pd.DataFrame, todo: Sequence[Trial], out: Path, metadata: dict[str, Any]) -> str:

@@ -38,7 +38,7 @@ import numpy as np
 import pandas as pd
 import torch
 
-from glider_rl.buffer import NStep, ReplayBuffer, Transition
+from glider_rl.buffer import Feeder, NStep, ReplayBuffer, Step, stack_rows
 from glider_rl.ddpg import (
     DDPG,
     feature_names,
@@ -51,15 +51,19 @@ from glider_rl.ddpg import (
 )
 from glider_rl.env import CONTROL_HZ, OBSERVATIONS, Dispersion, GliderEnv
 from glider_rl.hooks import pause_point
+from glider_rl.launch import get_launch
 from glider_rl.plots import plot_learning_curve
 from glider_rl.records import atomic_write, run_metadata, write_json, write_text
 from glider_rl.reward import PAPER_PENALTY_TERMS, PaperReward, calibrate_paper_weights
-from glider_rl.rollout import fly
+from glider_rl.rollout import COURSE_TOLERANCE_KM, fly
 
+# successes: of the episode (0 or 1) or of the evaluation's episodes; best: the evaluation that wrote best.pt
 PROGRESS_COLUMNS = ("kind", "episode", "env_steps", "return", "range_km", "crosstrack_km", "flight_time_s",
-                    "termination", "wall_s")
+                    "termination", "successes", "best", "wall_s")
 EXPLORATIONS = ("random", "lqr")
-DEMONSTRATORS = ("lqr", "lqr-integral", "lqr-glide")  # LQR variants that fly from a launch alone (no plan)
+# LQR variants that demonstrate; "lqr-optimal" tracks the range limit of the nominal launch in calm air (one plan
+# per launch, solved once and cached), whatever the episode's dispersion and wind
+DEMONSTRATORS = ("lqr", "lqr-integral", "lqr-glide", "lqr-optimal")
 _RANGE_RANKS = 1_000.0  # km: more than any glide's range, so one more success outranks any range
 EVAL_SEED = 1_000_000  # evaluation episodes use seeds EVAL_SEED + i, never drawn in training
 
@@ -69,9 +73,10 @@ class TrainConfig:
     """One training run. Budget: ``episodes`` or ``steps`` (env steps), whichever is given."""
 
     launch: str = "LC1"
+    launches: tuple[str, ...] = ()  # option: several launches, episode i (training and evaluation) from launches[i % n]
     condition: str = "calm"
     reward: str = "paper"  # eqs. (7)-(8)
-    observation: str = "state"  # eq. (2); "extended": alpha, beta, Mach and the course error join the features
+    observation: str = "state"  # eq. (2); "extended": alpha, beta, Mach, course error and energy height join it
     episodes: int | None = None
     steps: int | None = None
     seed: int = 0
@@ -80,7 +85,15 @@ class TrainConfig:
     demo_noise: float = 0.02  # Gaussian noise on the LQR's fin commands (env units) during "lqr" exploration
     demonstrator: str = "lqr"  # "lqr" exploration: which LQR variant demonstrates (DEMONSTRATORS)
     demo_alpha_deg: tuple[float, ...] = ()  # "lqr" exploration: one LQR per alpha, in turn (empty: launch trim)
+    # demonstrator "lqr-optimal": the floor of its reference altitude (LQRConfig.flare_clearance_ft), so the float
+    # that ends the optimal glide is demonstrated at a height a cloned policy can hold without touching the ground
+    demo_flare_clearance_ft: float = 5.0
     pretrain_steps: int = 0  # option: behaviour-cloning steps of the actor, then as many critic-only steps
+    pretrain_batch_size: int | None = None  # the cloning steps' minibatch (None: agent.batch_size)
+    pretrain_lr: float | None = None  # the cloning steps' learning rate, cosine-annealed to 0 (None: agent.actor_lr)
+    # option: after exploration too, the demonstrator labels every state the agent visits with its own action, and the
+    # cloning term (agent.bc_weight) regresses those labels (DAgger, Ross et al. 2011), not the agent's own actions
+    demonstrator_labels: bool = False
     chunk_size: int = 1_000  # Sec. 2.3: "data ... fed to the neural nets in chunks"; size not given
     updates_per_step: float = 1.0
     calibration_share: float = 0.01  # each eq. (7) term's share of the mean reward after calibration
@@ -105,11 +118,21 @@ class TrainConfig:
             raise ValueError(f"unknown exploration {self.exploration!r}; valid: {', '.join(EXPLORATIONS)}")
         if self.observation not in OBSERVATIONS:
             raise ValueError(f"unknown observation {self.observation!r}; valid: {', '.join(OBSERVATIONS)}")
+        headings = {get_launch(name).heading_deg for name in self.training_launches()}
+        if len(headings) > 1:
+            names = ", ".join(self.launches)
+            raise ValueError(f"launches {names} have different headings; one policy flies one course")
         if self.demonstrator not in DEMONSTRATORS:
             raise ValueError(f"unknown demonstrator {self.demonstrator!r}; valid: {', '.join(DEMONSTRATORS)}")
+        if self.demonstrator_labels and self.exploration != "lqr":
+            raise ValueError("demonstrator_labels needs exploration 'lqr' (the demonstrator it names)")
         for name in ("exploration_steps", "chunk_size", "eval_interval", "checkpoint_interval", "torch_threads"):
             if getattr(self, name) < (0 if name == "exploration_steps" else 1):
                 raise ValueError(f"{name} must be positive, got {getattr(self, name)}")
+
+    def training_launches(self) -> tuple[str, ...]:
+        """The launches episodes are flown from, in turn."""
+        return self.launches or (self.launch,)
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> TrainConfig:
@@ -207,13 +230,14 @@ class Trainer:
     def __init__(self, config: TrainConfig, out: Path, save_buffer: bool = True) -> None:
         config.validate()
         self.config, self.out, self.save_buffer = config, out, save_buffer
-        self.env = self._make_env()
-        self.eval_env = self._make_env(dispersion=False)
-        self.course_rad = self.env.launch.heading_deg * math.pi / 180.0
+        self.envs = [self._make_env(launch) for launch in config.training_launches()]
+        self.eval_envs = [self._make_env(launch, dispersion=False) for launch in config.training_launches()]
+        self.course_rad = self.envs[0].launch.heading_deg * math.pi / 180.0
         inputs = len(feature_names(config.observation))
         self.agent = DDPG(inputs, 2, config.agent, seed=config.seed)
         self.buffer = ReplayBuffer(config.agent.buffer_size, inputs, 2)
-        self.nstep = NStep(config.agent.n_step, config.agent.gamma)
+        self.feeder = Feeder(self.buffer, NStep(config.agent.n_step, config.agent.gamma), config.chunk_size,
+                             config.updates_per_step)
         self.explore_rng = np.random.default_rng([config.seed, 1])  # random actions of the exploration phase
         self.episode = 0
         self.env_steps = 0
@@ -221,18 +245,16 @@ class Trainer:
         self.reward_weights: list[float] | None = None  # eq. (7) weights after calibration
         self.rows: list[dict[str, Any]] = []
         self.wall_s = 0.0
-        self._pending: list[tuple] = []  # exploration data held back until calibration
-        self._chunk: list[Transition] = []
-        self._update_debt = 0.0
+        self._pending: list[tuple[Step, dict[str, float]]] = []  # exploration steps, their reward terms: to calibrate
         self._stop = False
         self._snapshot: dict[str, Any] | None = None
         self._action_scale = np.float32(config.agent.action_scale)
-        self._demonstrators: dict[float | None, Any] = {}
+        self._demonstrators: dict[tuple[str, float | None], Any] = {}
 
-    def _make_env(self, dispersion: bool | None = None) -> GliderEnv:
+    def _make_env(self, launch: str, dispersion: bool | None = None) -> GliderEnv:
         cfg = self.config
         disperse = cfg.dispersion if dispersion is None else dispersion
-        return GliderEnv(launch=cfg.launch, condition=cfg.condition, reward=cfg.reward, observation=cfg.observation,
+        return GliderEnv(launch=launch, condition=cfg.condition, reward=cfg.reward, observation=cfg.observation,
                          max_flight_time_s=cfg.max_flight_time_s, dispersion=Dispersion() if disperse else None)
 
     # ----------------------------------------------------------------- the loop
@@ -311,31 +333,43 @@ class Trainer:
         return {"agent": copy.deepcopy(self.agent.state_dict()), "episode": self.episode,
                 "env_steps": self.env_steps, "best_score": self.best_score,
                 "reward_weights": copy.copy(self.reward_weights),
-                "reward_fns": (self.env.reward_fn, self.eval_env.reward_fn),
+                "reward_fns": [env.reward_fn for env in self._all_envs()],
                 "explore_rng": copy.deepcopy(self.explore_rng.bit_generator.state), "rows": len(self.rows),
-                "chunk": list(self._chunk), "nstep": self.nstep.state_dict(), "debt": self._update_debt,
-                "pending": list(self._pending)}
+                "feeder": self.feeder.state_dict(), "pending": list(self._pending)}
 
     def _restore(self, snap: dict[str, Any]) -> None:
         self.agent.load_state_dict(snap["agent"])
         self.episode, self.env_steps, self.best_score = snap["episode"], snap["env_steps"], snap["best_score"]
         self.reward_weights = snap["reward_weights"]
-        self.env.reward_fn, self.eval_env.reward_fn = snap["reward_fns"]
+        for env, reward_fn in zip(self._all_envs(), snap["reward_fns"], strict=True):
+            env.reward_fn = reward_fn
         self.explore_rng.bit_generator.state = snap["explore_rng"]
         del self.rows[snap["rows"]:]
-        self._chunk, self._update_debt, self._pending = list(snap["chunk"]), snap["debt"], list(snap["pending"])
-        self.nstep.load_state_dict(snap["nstep"])
+        self.feeder.load_state_dict(snap["feeder"])
+        self._pending = list(snap["pending"])
         self.buffer.rollback()
+
+    def _all_envs(self) -> list[GliderEnv]:
+        return [*self.envs, *self.eval_envs]
+
+    @property
+    def env(self) -> GliderEnv:
+        """The env of the episode in progress (or next)."""
+        return self.envs[self.episode % len(self.envs)]
 
     def _train_episode(self) -> dict[str, Any]:
         obs, _ = self.env.reset(seed=episode_seed(self.config.seed, self.episode))
+        for demonstrator in self._demonstrators.values():
+            demonstrator.reset()  # its cross-range integral starts each glide at zero, resumed or not
         x = features(obs, self.course_rad)
         total, info = 0.0, {}
         while True:
             self._check_stop()
-            if self.env_steps < self.config.exploration_steps:
+            exploring = self.env_steps < self.config.exploration_steps
+            advice = self._demonstrate(obs) if exploring or self.config.demonstrator_labels else None
+            if exploring:
                 pause_point("train.explore")
-                action = self._explore(obs)
+                action = self._explore(advice)
             else:
                 action = self.agent.act(x, explore=True)
             obs, reward, terminated, truncated, info = self.env.step(action * self._action_scale)
@@ -343,37 +377,47 @@ class Trainer:
             self.env_steps += 1
             truncated = truncated or self.env_steps == self.config.steps  # a step budget ends on its step, not later
             total += reward
-            self._store(x, action, reward, x_next, terminated, truncated, info)
+            step = Step(x, action, reward, x_next, terminated, truncated, action if advice is None else advice)
+            self._store(step, info["reward_terms"])
             x = x_next
             if terminated or truncated:
                 break
         self.episode += 1
+        termination, crosstrack_km = info["termination"] or "truncated", info["crossrange_m"] / 1000.0
         return {"kind": "train", "episode": self.episode, "env_steps": self.env_steps, "return": total,
-                "range_km": info["downrange_m"] / 1000.0, "crosstrack_km": info["crossrange_m"] / 1000.0,
-                "flight_time_s": info["time_s"], "termination": info["termination"] or "truncated"}
+                "range_km": info["downrange_m"] / 1000.0, "crosstrack_km": crosstrack_km,
+                "flight_time_s": info["time_s"], "termination": termination,
+                "successes": int(termination == "ground" and abs(crosstrack_km) < COURSE_TOLERANCE_KM), "best": False}
 
-    def _explore(self, obs: np.ndarray) -> np.ndarray:
-        """An exploration-phase action in the actor's units: uniform random, or the LQR's plus noise."""
+    def _explore(self, advice: np.ndarray | None) -> np.ndarray:
+        """An exploration-phase action in the actor's units: uniform random, or the demonstrator's plus noise."""
         if self.config.exploration == "random":
             return self.explore_rng.uniform(-1.0, 1.0, size=2).astype(np.float32)
+        noise = self.explore_rng.normal(0.0, self.config.demo_noise, size=2) / self._action_scale
+        return np.clip(advice + noise, -1.0, 1.0).astype(np.float32)
+
+    def _demonstrate(self, obs: np.ndarray) -> np.ndarray | None:
+        """The demonstrator's noise-free action at ``obs`` in the actor's units (None with random exploration)."""
+        if self.config.exploration == "random":
+            return None
         from glider_rl.lqr import LQRConfig, make_lqr
 
         alphas = self.config.demo_alpha_deg or (None,)
-        alpha = alphas[self.episode % len(alphas)]
-        if alpha not in self._demonstrators:
-            self._demonstrators[alpha] = make_lqr(self.config.demonstrator, self.env.launch, LQRConfig(alpha_deg=alpha),
-                                                  course_deg=math.degrees(self.course_rad))
-        fins = self._demonstrators[alpha](obs) + self.explore_rng.normal(0.0, self.config.demo_noise, size=2)
-        return np.clip(fins / self._action_scale, -1.0, 1.0).astype(np.float32)
+        key = (self.env.launch.name, alphas[self.episode % len(alphas)])
+        if key not in self._demonstrators:
+            self._demonstrators[key] = make_lqr(self.config.demonstrator, self.env.launch, LQRConfig(
+                alpha_deg=key[1], flare_clearance_ft=self.config.demo_flare_clearance_ft),
+                                                course_deg=math.degrees(self.course_rad))
+        return np.clip(self._demonstrators[key](obs) / self._action_scale, -1.0, 1.0).astype(np.float32)
 
     # ----------------------------------------------------------------- data and learning
-    def _store(self, x, action, reward, x_next, terminated, truncated, info) -> None:
+    def _store(self, step: Step, reward_terms: dict[str, float]) -> None:
         if self.env_steps <= self.config.exploration_steps and self.reward_weights is None:
-            self._pending.append((x, action, reward, x_next, terminated, truncated, info["reward_terms"]))
+            self._pending.append((step, reward_terms))
             if self.env_steps == self.config.exploration_steps:
                 self._finish_exploration()
             return
-        self._feed(x, action, reward, x_next, terminated, truncated)
+        self._feed(step)
 
     def _finish_exploration(self) -> None:
         """Calibrate the paper's weights on the exploration data (Sec. 2.4), then release it."""
@@ -381,51 +425,57 @@ class Trainer:
         if isinstance(self.env.reward_fn, PaperReward) and pending:
             reward_fn = self.env.reward_fn
             weights = np.asarray(reward_fn.config.weights)
-            raw = np.array([[t[6][k] for k in PAPER_PENALTY_TERMS] for t in pending]) / weights
-            r = np.array([t[6]["r"] for t in pending])
+            raw = np.array([[terms[k] for k in PAPER_PENALTY_TERMS] for _, terms in pending]) / weights
+            r = np.array([terms["r"] for _, terms in pending])
             calibrated = calibrate_paper_weights(raw, r, self.config.calibration_share, reward_fn.config)
             self._set_reward_weights(list(calibrated.weights))
-            pending = [(*t[:2], float(t[6]["r"] - raw[i] @ np.asarray(calibrated.weights)), *t[3:6])
-                       for i, t in enumerate(pending)]
+            pending = [(step._replace(reward=float(terms["r"] - raw[i] @ np.asarray(calibrated.weights))), terms)
+                       for i, (step, terms) in enumerate(pending)]
         else:
             self.reward_weights = []
-        for t in pending:
-            self._feed(*t[:6], learn=False)
+        for step, _ in pending:
+            self._feed(step, learn=False)
         self._pretrain()
 
     def _pretrain(self) -> None:
         """Clone the exploration data into the actor, then let the critic learn that actor's values."""
         if self.config.pretrain_steps <= 0 or self.buffer.size == 0:
             return
-        batch_size, rng = self.config.agent.batch_size, self.agent.rng
-        for _ in range(self.config.pretrain_steps):
+        cfg, rng = self.config, self.agent.rng
+        batch_size, clone_batch = cfg.agent.batch_size, cfg.pretrain_batch_size or cfg.agent.batch_size
+        optimiser, schedule = self.agent.actor_opt, None
+        if cfg.pretrain_lr is not None:  # cosine from pretrain_lr to 0; an interruption restores the optimiser
+            for group in optimiser.param_groups:
+                group["lr"] = cfg.pretrain_lr
+            schedule = torch.optim.lr_scheduler.CosineAnnealingLR(optimiser, T_max=cfg.pretrain_steps)
+        for _ in range(cfg.pretrain_steps):
             self._check_stop()
             pause_point("train.pretrain")
-            self.agent.pretrain_actor(self.buffer.sample(batch_size, rng))
-        for _ in range(self.config.pretrain_steps):
+            self.agent.pretrain_actor(self.buffer.sample(clone_batch, rng))
+            if schedule is not None:
+                schedule.step()
+        for group in optimiser.param_groups:  # learning goes on at the agent's own rate
+            group["lr"] = cfg.agent.actor_lr
+        for _ in range(cfg.pretrain_steps):
             self._check_stop()
             self.agent.update(self.buffer.sample(batch_size, rng), train_actor=False)
 
     def _set_reward_weights(self, weights: list[float]) -> None:
         self.reward_weights = weights
         if weights:
-            for env in (self.env, self.eval_env):
+            for env in self._all_envs():
                 env.reward_fn = PaperReward(replace(env.reward_fn.config, weights=tuple(weights)))
 
-    def _feed(self, x, action, reward, x_next, terminated, truncated, learn: bool = True) -> None:
-        self._chunk.extend(self.nstep.push(x, action, reward, x_next, terminated, truncated))
-        if len(self._chunk) >= self.config.chunk_size:
-            chunk, self._chunk = self._chunk, []
+    def _feed(self, step: Step, learn: bool = True) -> None:
+        chunk = self.feeder.push(step)
+        if chunk:
             self.agent.observe(np.array([t.obs for t in chunk]))
-            self.buffer.add_many(chunk)
             if learn and self.env_steps >= self.config.exploration_steps:
-                self._learn(len(chunk))
+                self._learn(self.feeder.earn(len(chunk)))
 
-    def _learn(self, transitions: int) -> None:
-        self._update_debt += transitions * self.config.updates_per_step
-        n, self._update_debt = int(self._update_debt), self._update_debt - int(self._update_debt)
+    def _learn(self, updates: int) -> None:
         batch_size, rng = self.config.agent.batch_size, self.agent.rng
-        for _ in range(n):
+        for _ in range(updates):
             self._check_stop()
             pause_point("train.learn")
             self.agent.update(self.buffer.sample(batch_size, rng))
@@ -434,21 +484,22 @@ class Trainer:
     def _evaluate(self) -> None:
         actor = DDPGPolicy(self.agent.actor, math.degrees(self.course_rad), self.config.agent.action_scale)
         policy = _Stoppable(actor, self._check_stop)
-        episodes = [fly(self.eval_env, policy, seed=EVAL_SEED + i) for i in range(self.config.eval_episodes)]
+        envs = self.eval_envs
+        episodes = [fly(envs[i % len(envs)], policy, seed=EVAL_SEED + i) for i in range(self.config.eval_episodes)]
         s = [e.summary for e in episodes]
         row = {"kind": "eval", "episode": self.episode, "env_steps": self.env_steps,
                "return": float(np.mean([x.episode_return for x in s])),
                "range_km": float(np.mean([x.range_km for x in s])),
                "crosstrack_km": float(np.mean([x.crosstrack_km for x in s])),
                "flight_time_s": float(np.mean([x.flight_time_s for x in s])),
-               "termination": "/".join(sorted({x.termination for x in s})), "wall_s": self.wall_s}
+               "termination": "/".join(sorted({x.termination for x in s})),
+               "successes": sum(x.succeeded() for x in s), "best": False, "wall_s": self.wall_s}
         self.rows.append(row)
         score = row[self.config.best_metric]
         if self.config.best_metric == "range_km":  # the most successful evaluation, then the longest
-            successes = sum(x.succeeded() for x in s)
-            score = successes * _RANGE_RANKS + row["range_km"]
+            score = row["successes"] * _RANGE_RANKS + row["range_km"]
         if score > self.best_score:
-            self.best_score = score
+            self.best_score, row["best"] = score, True
             self._save_checkpoint(self.out / "best.pt", with_optimisers=False)
 
     def save(self) -> None:
@@ -472,35 +523,26 @@ class Trainer:
         atomic_write(path, lambda f: torch.save(state, f))
 
     def _feeder_state(self) -> dict[str, Any]:
-        """The partly filled chunk, the n-step window, the updates owed and the data awaiting calibration."""
-        pending = self._pending
-        return {"chunk": _tensors({name: _stack([getattr(t, name) for t in self._chunk])
-                                   for name in ("obs", "action", "reward", "next_obs", "discount")}),
-                "nstep": [(torch.from_numpy(np.array(o)), torch.from_numpy(np.array(a)), float(r))
-                          for o, a, r in self.nstep.state_dict()],
-                "debt": float(self._update_debt),
-                "pending": {"arrays": _tensors({"x": _stack([t[0] for t in pending]),
-                                                "action": _stack([t[1] for t in pending]),
-                                                "x_next": _stack([t[3] for t in pending])}),
-                            "reward": [float(t[2]) for t in pending], "terminated": [bool(t[4]) for t in pending],
-                            "truncated": [bool(t[5]) for t in pending],
-                            "terms": [{k: float(v) for k, v in t[6].items()} for t in pending]}}
+        """The feeder's state (the n-step window, the partly filled chunk, the updates owed) and the exploration
+        steps awaiting calibration, as tensors."""
+        feeder, steps = self.feeder.state_dict(), [step for step, _ in self._pending]
+        return {"chunk": _tensors(feeder["chunk"]), "window": _tensors(feeder["window"]), "debt": feeder["debt"],
+                "pending": {"steps": _tensors({name: stack_rows([getattr(s, name) for s in steps])
+                                               for name in Step._fields}),
+                            "terms": [{k: float(v) for k, v in terms.items()} for _, terms in self._pending]}}
 
     def _load_feeder(self, feeder: dict[str, Any]) -> None:
-        c = {k: v.numpy() for k, v in feeder["chunk"].items()}
-        self._chunk = [Transition(c["obs"][i], c["action"][i], float(c["reward"][i]), c["next_obs"][i],
-                                  float(c["discount"][i])) for i in range(len(c["obs"]))]
-        self.nstep.load_state_dict([(o.numpy(), a.numpy(), r) for o, a, r in feeder["nstep"]])
-        self._update_debt = float(feeder["debt"])
-        p = feeder["pending"]
-        arrays = {k: v.numpy() for k, v in p["arrays"].items()}
-        self._pending = [(arrays["x"][i], arrays["action"][i], p["reward"][i], arrays["x_next"][i],
-                          p["terminated"][i], p["truncated"][i], p["terms"][i]) for i in range(len(p["reward"]))]
+        self.feeder.load_state_dict({"chunk": _arrays(feeder["chunk"]), "window": _arrays(feeder["window"]),
+                                     "debt": feeder["debt"]})
+        p, terms = _arrays(feeder["pending"]["steps"]), feeder["pending"]["terms"]
+        self._pending = [(Step(p["obs"][i], p["action"][i], float(p["reward"][i]), p["next_obs"][i],
+                               bool(p["terminated"][i]), bool(p["truncated"][i]), p["advice"][i]), terms[i])
+                         for i in range(len(terms))]
 
     def resume(self) -> None:
         """Continue from ``last.pt``: the run exactly as it was at that episode boundary."""
         state = load_checkpoint(self.out / "last.pt")
-        if "rows" not in state:
+        if "rows" not in state or "window" not in state["feeder"]:
             raise CheckpointError(f"{self.out / 'last.pt'} is from an older glider-train; it cannot be resumed")
         self.agent.load_state_dict(state["agent"])
         self.episode, self.env_steps = int(state["episode"]), int(state["env_steps"])
@@ -523,12 +565,11 @@ class Trainer:
                                                "reward_weights": self.reward_weights, **run_metadata(self.config.seed)})
 
 
-def _stack(values: list[Any]) -> np.ndarray:
-    """Rows stacked with their own dtype (so a resumed run feeds the same bits), or an empty array."""
-    return np.array(values) if values else np.zeros(0)
-
-
 def _tensors(arrays: dict[str, Any]) -> dict[str, Any]:
     """numpy arrays as tensors (what ``torch.load(weights_only=True)`` reads back); other values as they are."""
     return {k: torch.from_numpy(np.ascontiguousarray(v)) if isinstance(v, np.ndarray) else v
             for k, v in arrays.items()}
+
+
+def _arrays(tensors: dict[str, torch.Tensor]) -> dict[str, np.ndarray]:
+    return {k: v.numpy() for k, v in tensors.items()}

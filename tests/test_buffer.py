@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from glider_rl.buffer import NStep, ReplayBuffer, Transition
+from glider_rl.buffer import Feeder, NStep, ReplayBuffer, Step, Transition
 
 
 def t(i: float) -> Transition:
@@ -27,6 +27,17 @@ def test_samples_only_filled_slots() -> None:
     assert batch.obs.shape == (1000, 3) and batch.discount.shape == (1000, 1)
     with pytest.raises(ValueError, match="empty replay buffer"):
         ReplayBuffer(4, 3, 2).sample(1, np.random.default_rng(0))
+
+
+def test_advice_defaults_to_the_action_and_survives_rollback() -> None:
+    buffer = ReplayBuffer(3, 3, 2)
+    buffer.add_many([t(1), t(2)._replace(advice=np.full(2, -7.0, np.float32))])
+    np.testing.assert_array_equal(buffer.advice[:2], [[1, 1], [-7, -7]])
+    buffer.mark()
+    buffer.add_many([t(3), t(4)])  # the second overwrites slot 0
+    buffer.rollback()
+    np.testing.assert_array_equal(buffer.advice[:2], [[1, 1], [-7, -7]])
+    assert (buffer.size, buffer.position) == (2, 2)
 
 
 def test_state_dict_round_trip() -> None:
@@ -52,3 +63,33 @@ def test_n_step_returns_by_hand() -> None:
     assert all(r.discount == 0.0 for r in rest)
     (one,) = NStep(1, 0.9).push(s[0], a, 1.0, s[1], False, True)  # truncated: bootstrapped
     assert one.discount == pytest.approx(0.9)
+
+
+def step(i: int) -> Step:
+    a = np.full(2, i, np.float32)
+    return Step(np.full(3, i, np.float32), a, float(i), np.full(3, i + 1, np.float32), False, i % 7 == 6, -a)
+
+
+def test_the_feeder_lands_whole_chunks_and_earns_fractional_updates() -> None:
+    feeder = Feeder(ReplayBuffer(100, 3, 2), NStep(2, 0.5), chunk_size=4, updates_per_step=0.375)
+    landed = [feeder.push(step(i)) for i in range(9)]
+    assert [len(c) for c in landed] == [0, 0, 0, 0, 4, 0, 0, 0, 4]  # 2-step returns wait a step; step 6 truncates
+    assert feeder.buffer.size == 8 and [feeder.earn(4) for _ in range(5)] == [1, 2, 1, 2, 1]  # 1.5 a chunk
+    np.testing.assert_array_equal(feeder.buffer.advice[:2], [[0, 0], [-1, -1]])
+
+
+def test_a_feeder_restored_mid_chunk_feeds_the_same_bits() -> None:
+    whole = Feeder(ReplayBuffer(100, 3, 2), NStep(3, 0.9), chunk_size=5, updates_per_step=0.7)
+    half = Feeder(ReplayBuffer(100, 3, 2), NStep(3, 0.9), chunk_size=5, updates_per_step=0.7)
+    for i in range(8):
+        whole.push(step(i)), half.push(step(i))
+    whole.earn(3), half.earn(3)
+    state = half.state_dict()
+    resumed = Feeder(ReplayBuffer(100, 3, 2), NStep(3, 0.9), chunk_size=5, updates_per_step=0.7)
+    resumed.buffer.load_state_dict(half.buffer.state_dict())
+    resumed.load_state_dict(state)
+    for i in range(8, 20):
+        whole.push(step(i)), resumed.push(step(i))
+    assert whole.earn(5) == resumed.earn(5)
+    for name, column in whole.buffer.state_dict().items():
+        np.testing.assert_array_equal(resumed.buffer.state_dict()[name], column, err_msg=name)

@@ -84,6 +84,17 @@ def test_features_wrap_heading_and_rotate_position() -> None:
     assert features(obs, math.pi / 2)[10] == pytest.approx(-1000.0, rel=1e-6)
 
 
+def test_extended_features_end_with_the_energy_height() -> None:
+    """alpha, beta, Mach, the course error, then h + V^2 / 2 g0 (ft): 600 ft/s at 10,000 ft is 15,594.4 ft."""
+    obs = np.zeros(19, np.float32)
+    obs[0], obs[1], obs[2], obs[9] = 480.0, 0.0, 360.0, 10_000.0  # |V| = 600 ft/s
+    obs[12], obs[13], obs[14], obs[16] = 0.1, 0.02, 0.6, -0.05
+    x = features(obs, 0.0)
+    assert x.shape == (16,)
+    np.testing.assert_allclose(x[11:15], [0.1, 0.02, 0.6, -0.05], rtol=1e-6)
+    assert x[15] == pytest.approx(10_000.0 + 600.0**2 / (2 * 32.174), rel=1e-6)
+
+
 def test_bad_checkpoints_raise_checkpoint_error(tmp_path) -> None:
     with pytest.raises(CheckpointError, match="does not exist"):
         DDPGPolicy.load(tmp_path / "missing.pt")
@@ -97,18 +108,21 @@ def test_bad_checkpoints_raise_checkpoint_error(tmp_path) -> None:
         DDPGPolicy.load(other)
 
 
-def test_shipped_policy_is_small_and_glides_to_the_ground() -> None:
-    """The shipped actor, flown through the env for a whole LC1 glide: it reaches the ground on course."""
+@pytest.mark.parametrize(("name", "observation", "floor_km"),
+                         [("ddpg", "extended", 140.0), ("ddpg_lc1", "state", 120.0)])
+def test_shipped_policy_is_small_and_glides_to_the_ground(name: str, observation: str, floor_km: float) -> None:
+    """A shipped actor, flown through the env for a whole LC1 glide: it reaches the ground on course, and far
+    (lqr flies 129.5 km and lqr-glide 142.6 km here; a collapsed policy would end far short)."""
     from pathlib import Path
 
     from glider_rl.env import GliderEnv
     from glider_rl.rollout import fly
 
-    shipped = Path(__file__).resolve().parents[1] / "results" / "policies" / "ddpg_lc1.pt"
+    shipped = Path(__file__).resolve().parents[1] / "results" / "policies" / f"{name}.pt"
     assert shipped.stat().st_size < 5 * 2**20
-    summary = fly(GliderEnv(launch="LC1"), DDPGPolicy.load(shipped), seed=0).summary
+    summary = fly(GliderEnv(launch="LC1", observation=observation), DDPGPolicy.load(shipped), seed=0).summary
     assert summary.termination == "ground" and abs(summary.crosstrack_km) < 1.0
-    assert summary.range_km > 120.0  # lqr flies 129.5 km here; the policy's collapse would end far short
+    assert summary.range_km > floor_km
 
 
 def _batch(seed: int = 0):
@@ -162,10 +176,22 @@ def test_bc_weight_is_one_over_td3_bc_alpha() -> None:
     agent = DDPG(11, 2, DDPGConfig(hidden=(32, 32), input_norm="none", bc_weight=weight), seed=0)
     action = agent.actor(batch.obs)
     q = agent.critics[0](batch.obs, action)
-    ours = -q.mean() / q.abs().mean() + weight * torch.nn.functional.mse_loss(action, batch.action)
+    ours = -q.mean() / q.abs().mean() + weight * torch.nn.functional.mse_loss(action, batch.advice)
     alpha = 1.0 / weight
-    td3_bc = -alpha * q.mean() / q.abs().mean() + torch.nn.functional.mse_loss(action, batch.action)
+    td3_bc = -alpha * q.mean() / q.abs().mean() + torch.nn.functional.mse_loss(action, batch.advice)
     torch.testing.assert_close(ours, weight * td3_bc)
     before = [p.detach().clone() for p in agent.actor.parameters()]
     agent.update(batch)  # the update takes the step of that loss (a finite, non-zero move)
     assert any(not torch.equal(p, q) for p, q in zip(agent.actor.parameters(), before, strict=True))
+
+
+def test_the_cloning_term_regresses_the_advice_not_the_action() -> None:
+    """A demonstrator's advice in the batch pulls the actor to it, not to the (noisy, own) actions taken."""
+    batch = _batch()
+    batch = batch._replace(action=torch.full_like(batch.action, 0.5), advice=torch.full_like(batch.action, -0.5))
+    agent = DDPG(11, 2, DDPGConfig(hidden=(32, 32), input_norm="none", bc_weight=1e3, actor_lr=1e-2, td3=False),
+                 seed=0)
+    for _ in range(300):
+        agent.update(batch)
+    with torch.no_grad():
+        assert agent.actor(batch.obs).mean().item() == pytest.approx(-0.5, abs=0.05)

@@ -28,11 +28,29 @@ SMALL = ["--controllers", "lqr", "--launch", "LC2", "--condition", "calm", "--ru
 
 
 def start(argv: list[str], pause_at: str | None = None, hook_dir: Path | None = None) -> subprocess.Popen:
-    env = {**os.environ, "PYTHONPATH": str(TESTS)}
+    env = {**os.environ, "PYTHONPATH": str(TESTS), "PYTHONFAULTHANDLER": "1"}  # SIGABRT dumps every thread
     if pause_at is not None:
         env[ENV_VAR] = f"{pause_at}:{hook_dir}"
     return subprocess.Popen([COMPARE, *argv], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             start_new_session=True)
+
+
+def communicate(proc: subprocess.Popen, timeout: float) -> tuple[str, str]:
+    """``proc.communicate``; on a hang, fail with where each of its threads was stuck (faulthandler on SIGABRT)."""
+    try:
+        return proc.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        exited = proc.poll()  # None: the process itself hangs; a code: something it started holds its pipes open
+        session = subprocess.run(["ps", "-o", "pid,ppid,stat,etime,args", "-s", str(proc.pid)], capture_output=True,
+                                 text=True).stdout
+        if exited is None:
+            os.kill(proc.pid, signal.SIGABRT)
+        try:
+            _, err = proc.communicate(timeout=10)
+        except subprocess.TimeoutExpired:
+            err = "(its pipes are still open)"
+        pytest.fail(f"{proc.args[0]} not done {timeout} s on (exit status {exited}); its session:\n{session}\n"
+                    f"its stderr (with every thread's stack if it hung):\n{err}")
 
 
 def wait_for(path: Path, timeout: float = 60.0) -> str:
@@ -58,7 +76,7 @@ def test_a_killed_worker_is_retried_and_the_run_finishes(tmp_path: Path) -> None
     proc = start([*SMALL, "--out", str(tmp_path / "out"), "--jobs", "2"], "compare.fly", hook)
     worker = int(wait_for(hook / "paused"))
     os.kill(worker, signal.SIGKILL)
-    _, err = proc.communicate(timeout=120)
+    _, err = communicate(proc, timeout=120)
     assert proc.returncode == 0, err
     summary = pd.read_csv(tmp_path / "out" / "summary.csv")
     assert len(summary) == 3 and (summary.termination == "truncated").all()
@@ -69,7 +87,7 @@ def test_a_run_that_kills_every_worker_is_an_error_not_a_hang(tmp_path: Path) ->
             *SMALL[2:],
             "--out", str(tmp_path / "out"), "--jobs", "2"]
     proc = start(argv)
-    _, err = proc.communicate(timeout=180)
+    _, err = communicate(proc, timeout=180)
     assert proc.returncode == 1, err
     summary = pd.read_csv(tmp_path / "out" / "summary.csv")
     learned, lqr = summary[summary.controller == "ddpg"], summary[summary.controller == "lqr"]
@@ -104,7 +122,7 @@ def test_ctrl_c_stops_within_seconds_with_one_line(tmp_path: Path) -> None:
     worker = int(wait_for(hook / "paused"))
     sent = time.monotonic()
     os.killpg(proc.pid, signal.SIGINT)  # the terminal's Ctrl-C goes to the whole process group
-    _, err = proc.communicate(timeout=30)
+    _, err = communicate(proc, timeout=30)
     assert time.monotonic() - sent < 3.0
     assert proc.returncode == 130
     lines = err.strip().splitlines()
@@ -122,7 +140,7 @@ def test_a_second_run_into_a_busy_out_is_refused(tmp_path: Path, capsys) -> None
     err = capsys.readouterr().err.strip().splitlines()
     assert err == [f"glider-compare: error: --out {out} is in use by another run (pid {first.pid})"]
     (hook / "release").touch()
-    _, first_err = first.communicate(timeout=120)
+    _, first_err = communicate(first, timeout=120)
     assert first.returncode == 0, first_err
     assert len(pd.read_csv(out / "summary.csv")) == 3
 
@@ -181,13 +199,16 @@ def test_jobs_beyond_the_cores_are_capped_once(tmp_path: Path, capsys) -> None:
 
 # ----------------------------------------------------------------------------- glider-train
 TRAIN = str(Path(sys.executable).parent / "glider-train")
+# The buffer wraps (rollback must restore old rows); the integral LQR demonstrates and labels every state (its
+# integral must restart each glide), with 3-step returns (the open window is part of the checkpoint)
 TINY_RUN = {"launch": "LC2", "reward": "range", "steps": 300, "exploration_steps": 60, "chunk_size": 16,
             "eval_interval": 2, "checkpoint_interval": 1, "pretrain_steps": 30, "max_flight_time_s": 10.0,
-            "agent": {"buffer_size": 200, "hidden": [32, 32]}}  # the buffer wraps: rollback must restore old rows
+            "exploration": "lqr", "demonstrator": "lqr-integral", "demonstrator_labels": True,
+            "agent": {"buffer_size": 200, "hidden": [32, 32], "n_step": 3, "bc_weight": 2.5, "td3": True}}
 
 
 def train_run(argv: list[str], pause_at: str | None = None, hook_dir: Path | None = None) -> subprocess.Popen:
-    env = dict(os.environ)
+    env = {**os.environ, "PYTHONFAULTHANDLER": "1"}
     if pause_at is not None:
         env[ENV_VAR] = f"{pause_at}:{hook_dir}"
     return subprocess.Popen([TRAIN, *argv, "--quiet"], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
@@ -215,7 +236,7 @@ def uninterrupted(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]
     config.write_text(json.dumps(TINY_RUN))
     out = base / "whole"
     proc = train_run(["--config", str(config), "--out", str(out)])
-    _, err = proc.communicate(timeout=300)
+    _, err = communicate(proc, timeout=300)
     assert proc.returncode == 0, err
     return config, out
 
@@ -233,14 +254,14 @@ def test_train_resumes_to_the_uninterrupted_result(tmp_path: Path, uninterrupted
     wait_for(hook / "paused")
     os.kill(proc.pid, sig)
     (hook / "release").touch()
-    _, err = proc.communicate(timeout=120)
+    _, err = communicate(proc, timeout=120)
     if sig == signal.SIGINT:
         assert proc.returncode == 130 and "Traceback" not in err, err
         assert err.strip().splitlines()[-1].startswith("glider-train: interrupted after")
     else:
         assert proc.returncode == -signal.SIGKILL
     resumed = train_run(["--out", str(out), "--resume"])
-    _, err = resumed.communicate(timeout=300)
+    _, err = communicate(resumed, timeout=300)
     assert resumed.returncode == 0, err
     progress, state = finished_state(out)
     expected_progress, expected = finished_state(whole)
@@ -262,12 +283,12 @@ def test_a_second_ctrl_c_is_clean_and_a_finished_run_is_not_extended(tmp_path: P
     os.kill(proc.pid, signal.SIGINT)
     os.kill(proc.pid, signal.SIGINT)
     (hook / "release").touch()
-    _, err = proc.communicate(timeout=120)
+    _, err = communicate(proc, timeout=120)
     assert proc.returncode == 130 and "Traceback" not in err, err
     assert train_run(["--out", str(out), "--resume"]).wait(timeout=300) == 0
     rows = pd.read_csv(out / "progress.csv")
     again = train_run(["--out", str(out), "--resume"])
-    stdout, _ = again.communicate(timeout=120)
+    stdout, _ = communicate(again, timeout=120)
     assert again.returncode == 0 and "already finished" in stdout
     pd.testing.assert_frame_equal(pd.read_csv(out / "progress.csv"), rows)  # no duplicate evaluation row
 
@@ -321,18 +342,20 @@ def test_a_stopped_sweep_resumes_to_the_uninterrupted_trials(tmp_path: Path, uni
     argv = [str(Path(sys.executable).parent / "glider-sweep"), "--config", str(config), "--seeds", "0", "1",
             "--out", str(out), "--eval-launch", "LC2", "--eval-condition", "calm", "--eval-runs", "1",
             "--eval-max-flight-time-s", "20"]
-    proc = subprocess.Popen(argv, env={**os.environ, ENV_VAR: f"train.learn:{hook}"}, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+    env = {**os.environ, "PYTHONFAULTHANDLER": "1", ENV_VAR: f"train.learn:{hook}"}
+    proc = subprocess.Popen(argv, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     wait_for(hook / "paused", timeout=120)
     os.kill(proc.pid, signal.SIGINT)
     (hook / "release").touch()
-    _, err = proc.communicate(timeout=180)
+    _, err = communicate(proc, timeout=180)
     assert proc.returncode == 130, err
     assert "continue with --resume" in err and not (out / "sweep.csv").exists()
     resumed = subprocess.run([*argv, "--resume"], capture_output=True, text=True, timeout=300)
     assert resumed.returncode == 0, resumed.stderr
     table = pd.read_csv(out / "sweep.csv")
     assert table.trial.tolist() == ["seed0", "seed1"] and (table.env_steps >= TINY_RUN["steps"]).all()
+    progress0 = pd.read_csv(out / "trials" / "seed0" / "progress.csv")
+    assert table.time_to_best_s[0] == progress0[progress0.best].wall_s.iloc[-1] <= table.wall_s[0]
     assert (out / "sweep.md").read_text().startswith("| grid point | seeds | median range km")
     assert (out / "learning_curves.png").stat().st_size > 10_000
     # seed 0 is the uninterrupted fixture's run: the stopped and restored trial ends exactly there

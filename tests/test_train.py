@@ -35,7 +35,8 @@ def test_run_writes_every_file_and_resumes(tmp_path: Path) -> None:
         assert (tmp_path / name).stat().st_size > 0, name
     progress = pd.read_csv(tmp_path / "progress.csv")
     assert list(progress.columns) == ["kind", "episode", "env_steps", "return", "range_km", "crosstrack_km",
-                                      "flight_time_s", "termination", "wall_s"]
+                                      "flight_time_s", "termination", "successes", "best", "wall_s"]
+    assert progress.best.tolist() == [False, False, True]  # the only evaluation wrote best.pt
     assert (progress.kind == "train").sum() == 2 and (progress.kind == "eval").sum() == 1  # the final one, once
     assert isinstance(DDPGPolicy.load(tmp_path / "best.pt"), DDPGPolicy)
     resumed = Trainer(replace(TINY, episodes=4), tmp_path)
@@ -65,8 +66,11 @@ def test_paper_reward_is_calibrated_from_exploration(tmp_path: Path) -> None:
 @pytest.mark.parametrize(("bad", "message"), [(dict(episodes=-1), "the budget must be positive, got -1"),
                                               (dict(episodes=None), "give exactly one budget"),
                                               (dict(chunk_size=0), "chunk_size must be positive, got 0"),
-                                              (dict(demonstrator="lqr-optimal"),
-                                               "unknown demonstrator 'lqr-optimal'; valid: lqr, lqr-integral")])
+                                              (dict(demonstrator="lqr-best"),
+                                               "unknown demonstrator 'lqr-best'; valid: lqr, lqr-integral"),
+                                              (dict(demonstrator_labels=True),
+                                               "demonstrator_labels needs exploration 'lqr'"),
+                                              (dict(launches=("LC1", "LC9")), "unknown launch condition 'LC9'")])
 def test_bad_budgets_raise(tmp_path: Path, bad: dict, message: str) -> None:
     with pytest.raises(ValueError, match=message):
         Trainer(replace(TINY, **bad), tmp_path)
@@ -96,11 +100,33 @@ def test_lqr_demonstrations_pretrain_the_actor(tmp_path: Path) -> None:
     batch = trainer.buffer.sample(256, np.random.default_rng(0))
     trainer.agent.actor.eval()
     with torch.no_grad():
-        error = torch.mean((trainer.agent.actor(batch.obs) - batch.action) ** 2).item()
-    assert error < 0.2 * torch.var(batch.action).item() + 1e-3  # it learned the demonstrator's fins
+        error = torch.mean((trainer.agent.actor(batch.obs) - batch.advice) ** 2).item()
+    assert error < 0.2 * torch.var(batch.advice).item() + 1e-3  # it learned the demonstrator's fins
     assert trainer.agent.updates == 300  # the critic warm-up, and no RL step before the first chunk
     with pytest.raises(ValueError, match="unknown exploration 'expert'"):
         Trainer(replace(TINY, exploration="expert"), tmp_path / "x")
+
+
+def test_pretraining_has_its_own_batch_and_annealed_rate(tmp_path: Path, monkeypatch) -> None:
+    """pretrain_batch_size and pretrain_lr: the cloning steps sample that many, at a rate falling from pretrain_lr
+    to 0 (cosine); the critic warm-up and learning use the agent's batch, and the actor goes on at actor_lr."""
+    from glider_rl.buffer import ReplayBuffer
+
+    sizes, rates = [], []
+    sample = ReplayBuffer.sample
+    monkeypatch.setattr(ReplayBuffer, "sample", lambda self, n, rng: sizes.append(n) or sample(self, n, rng))
+    from glider_rl.ddpg import DDPG
+
+    pretrain = DDPG.pretrain_actor
+    monkeypatch.setattr(DDPG, "pretrain_actor",
+                        lambda self, batch: rates.append(self.actor_opt.param_groups[0]["lr"]) or pretrain(self, batch))
+    config = replace(TINY, episodes=1, exploration="lqr", exploration_steps=100, pretrain_steps=50,
+                     pretrain_batch_size=128, pretrain_lr=1e-2, max_flight_time_s=12.0,
+                     agent=DDPGConfig(buffer_size=5000, actor_lr=3e-4))
+    trainer = train(tmp_path, config)
+    assert sizes[:50] == [128] * 50 and set(sizes[50:]) == {64}
+    assert rates[0] == pytest.approx(1e-2) and rates[25] == pytest.approx(5e-3) and rates[-1] < 1e-4
+    assert trainer.agent.actor_opt.param_groups[0]["lr"] == pytest.approx(3e-4)
 
 
 def test_a_step_budget_ends_on_its_step(tmp_path: Path) -> None:
@@ -131,13 +157,68 @@ def test_the_demonstrator_flies_the_exploration(tmp_path: Path) -> None:
     np.testing.assert_allclose(trainer.buffer.action[0], np.clip(glide(obs), -1.0, 1.0), atol=1e-6)
 
 
+def test_launches_are_taken_in_turn_with_each_launchs_optimal_demonstrator(tmp_path: Path, monkeypatch) -> None:
+    """launches LC1, LC2: episode i flies from launches[i % 2], the demonstrations are lqr-optimal's for that launch
+    (its plan of the nominal launch), and the evaluation covers both launches."""
+    from glider_rl.lqr import make_lqr
+
+    config = replace(TINY, launches=("LC1", "LC2"), episodes=2, exploration="lqr", demonstrator="lqr-optimal",
+                     demo_noise=0.0, exploration_steps=40, max_flight_time_s=2.0, eval_episodes=2)
+    trainer = train(tmp_path, config)
+    for episode, launch in enumerate(("LC1", "LC2")):
+        env = GliderEnv(launch=launch, reward="range", max_flight_time_s=2.0)
+        obs, _ = env.reset(seed=episode_seed(config.seed, episode))
+        first = episode * 20  # 20 steps of 0.1 s per 2 s episode
+        np.testing.assert_array_equal(trainer.buffer.obs[first], features_of(obs))
+        np.testing.assert_allclose(trainer.buffer.action[first], np.clip(make_lqr("lqr-optimal", launch)(obs),
+                                                                        -1.0, 1.0), atol=1e-6)
+    assert [env.launch.name for env in trainer.eval_envs] == ["LC1", "LC2"]
+    from glider_rl.launch import LAUNCH_CONDITIONS, LaunchCondition
+
+    east = LaunchCondition("EAST", altitude_ft=35_500.0, mach=0.85, alpha_deg=0.0, heading_deg=90.0)
+    monkeypatch.setitem(LAUNCH_CONDITIONS, "EAST", east)
+    with pytest.raises(ValueError, match="launches LC1, EAST have different headings; one policy flies one course"):
+        Trainer(replace(TINY, launches=("LC1", "EAST")), tmp_path / "x")
+
+
+def test_the_demonstrator_labels_every_state_the_agent_visits(tmp_path: Path) -> None:
+    """demonstrator_labels: after exploration the agent flies, and each transition's advice is the demonstrator's
+    noise-free action at that state (DAgger), its integral reset at each glide; exploration transitions carry it
+    too, beside the noisy action taken."""
+    from glider_rl.lqr import make_lqr
+
+    config = replace(TINY, episodes=None, steps=160, exploration="lqr", demonstrator="lqr-glide", exploration_steps=40,
+                     demo_noise=0.05, max_flight_time_s=8.0, demonstrator_labels=True, chunk_size=8)
+    trainer = train(tmp_path, config)
+    env = GliderEnv(launch="LC2", reward="range", max_flight_time_s=8.0)
+    actions, advice = trainer.buffer.action[:160], trainer.buffer.advice[:160]
+    episode, ended = 0, True
+    for i in range(160):  # the buffer's states, rebuilt by flying its actions: advice = a fresh LQR's there
+        if ended:
+            glide = make_lqr("lqr-glide", "LC2")
+            obs, _ = env.reset(seed=episode_seed(config.seed, episode))
+            episode += 1
+        np.testing.assert_allclose(advice[i], np.clip(glide(obs), -1.0, 1.0), atol=1e-6, err_msg=f"step {i}")
+        obs, _, terminated, truncated, _ = env.step(actions[i])
+        ended = terminated or truncated
+    assert episode >= 2
+    assert np.abs(actions[:40] - advice[:40]).max() > 0.02  # the noise taken, not cloned
+    assert np.abs(actions[40:] - advice[40:]).max() > 0.01  # the agent's own actions, labelled
+
+
+def features_of(obs: np.ndarray) -> np.ndarray:
+    from glider_rl.ddpg import features
+
+    return features(obs, 0.0)
+
+
 def test_extended_observation_trains_and_flies_in_compare(tmp_path: Path) -> None:
-    """The 15 extended features in the buffer and the checkpoint; glider-compare builds the matching env."""
+    """The 16 extended features in the buffer and the checkpoint; glider-compare builds the matching env."""
     from glider_rl.cli import compare_main
     from glider_rl.ddpg import EXTENDED_FEATURE_NAMES, features
 
     trainer = train(tmp_path / "run", replace(TINY, observation="extended", condition="random-wind"))
-    assert trainer.buffer.obs.shape[1] == len(EXTENDED_FEATURE_NAMES) == 15
+    assert trainer.buffer.obs.shape[1] == len(EXTENDED_FEATURE_NAMES) == 16
     env = GliderEnv(launch="LC2", observation="extended", condition="random-wind")
     obs, _ = env.reset(seed=episode_seed(TINY.seed, 0))
     np.testing.assert_array_equal(trainer.buffer.obs[0], features(obs, 0.0))
@@ -155,3 +236,4 @@ def test_range_metric_ranks_successes_first_and_always_keeps_a_best(tmp_path: Pa
     evals = pd.read_csv(tmp_path / "progress.csv").query("kind == 'eval'")
     assert (tmp_path / "best.pt").is_file() and (evals.termination != "ground").all()
     assert trainer.best_score == pytest.approx(evals.range_km.max())
+    assert (evals.successes == 0).all() and evals.best.sum() >= 1
