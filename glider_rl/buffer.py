@@ -160,8 +160,6 @@ class Feeder:
     :meth:`state_dict`, part of a checkpoint, so that a resumed run feeds the same bits.
     """
 
-    _CHUNK = ("obs", "action", "reward", "next_obs", "discount", "advice")
-
     def __init__(self, buffer: ReplayBuffer, nstep: NStep, chunk_size: int, updates_per_step: float) -> None:
         self.buffer, self.nstep = buffer, nstep
         self.chunk_size, self.updates_per_step = chunk_size, updates_per_step
@@ -187,7 +185,7 @@ class Feeder:
     def state_dict(self) -> dict[str, Any]:
         """numpy arrays (stacked with their own dtypes) and the fraction owed; copies, not views."""
         window = self.nstep.state_dict()
-        return {"chunk": {name: stack_rows([getattr(t, name) for t in self._chunk]) for name in self._CHUNK},
+        return {"chunk": {name: stack_rows([getattr(t, name) for t in self._chunk]) for name in Transition._fields},
                 "window": {name: stack_rows([w[i] for w in window])
                            for i, name in enumerate(("obs", "action", "reward", "advice"))},
                 "debt": float(self._debt)}

@@ -207,7 +207,8 @@ def _train_config(args: argparse.Namespace):
     if args.episodes is not None or args.steps is not None:  # a budget given replaces the other kind
         overrides.update(episodes=args.episodes, steps=args.steps)
     config = dataclasses.replace(base, **overrides)
-    [get_launch(name) for name in config.training_launches()]  # name errors first
+    for name in config.training_launches():  # name errors first
+        get_launch(name)
     get_conditions(config.condition), make_reward(config.reward)
     config.validate()
     return config

@@ -83,9 +83,9 @@ def features(obs: np.ndarray, course_rad: float) -> np.ndarray:
     psi_error = (x[..., 5] - course_rad + math.pi) % (2.0 * math.pi) - math.pi
     crossrange = -x[..., 10] * math.sin(course_rad) + x[..., 11] * math.cos(course_rad)
     parts = [x[..., :5], psi_error[..., None], x[..., 6:10], crossrange[..., None]]
-    if x.shape[-1] == 19:  # extended: alpha, beta, Mach (12-14) and the course error (16)
-        speed_sq = np.asarray(obs, dtype=np.float64)[..., :3] ** 2
-        energy = energy_height_ft(np.asarray(obs, dtype=np.float64)[..., 9], np.sqrt(speed_sq.sum(axis=-1)))
+    if x.shape[-1] == 19:  # extended: alpha, beta, Mach (12-14), the course error (16), then the energy height
+        full = np.asarray(obs, dtype=np.float64)  # the energy from the unrounded state
+        energy = energy_height_ft(full[..., 9], np.sqrt((full[..., :3] ** 2).sum(axis=-1)))
         parts += [x[..., 12:15], x[..., 16:17], np.asarray(energy, dtype=np.float32)[..., None]]
     return np.concatenate(parts, axis=-1).astype(np.float32)
 

@@ -271,9 +271,8 @@ def learning_curves(todo: Sequence[Trial], out: Path, png: Path) -> Path:
 
 def _time_to_best(progress: pd.DataFrame) -> float:
     """Wall time until the evaluation that wrote the final best.pt (time-to-policy); NaN without the column."""
-    if "best" not in progress.columns or not progress.best.astype(bool).any():
-        return math.nan
-    return float(progress[progress.best.astype(bool)].wall_s.iloc[-1])
+    best = progress[progress.best.astype(bool)] if "best" in progress.columns else progress.iloc[:0]
+    return float(best.wall_s.iloc[-1]) if len(best) else math.nan
 
 
 def write_results(table: pd.DataFrame, todo: Sequence[Trial], out: Path, metadata: dict[str, Any]) -> str:

@@ -124,6 +124,11 @@ class TrainConfig:
             raise ValueError(f"launches {names} have different headings; one policy flies one course")
         if self.demonstrator not in DEMONSTRATORS:
             raise ValueError(f"unknown demonstrator {self.demonstrator!r}; valid: {', '.join(DEMONSTRATORS)}")
+        for name in ("pretrain_batch_size", "pretrain_lr"):
+            if getattr(self, name) is not None and getattr(self, name) <= 0:
+                raise ValueError(f"{name} must be positive (or null for the agent's own), got {getattr(self, name)}")
+        if self.demo_flare_clearance_ft < 0.0:
+            raise ValueError(f"demo_flare_clearance_ft must be >= 0, got {self.demo_flare_clearance_ft}")
         if self.demonstrator_labels and self.exploration != "lqr":
             raise ValueError("demonstrator_labels needs exploration 'lqr' (the demonstrator it names)")
         for name in ("exploration_steps", "chunk_size", "eval_interval", "checkpoint_interval", "torch_threads"):
@@ -400,11 +405,11 @@ class Trainer:
         """The demonstrator's noise-free action at ``obs`` in the actor's units (None with random exploration)."""
         if self.config.exploration == "random":
             return None
-        from glider_rl.lqr import LQRConfig, make_lqr
-
         alphas = self.config.demo_alpha_deg or (None,)
         key = (self.env.launch.name, alphas[self.episode % len(alphas)])
         if key not in self._demonstrators:
+            from glider_rl.lqr import LQRConfig, make_lqr
+
             self._demonstrators[key] = make_lqr(self.config.demonstrator, self.env.launch, LQRConfig(
                 alpha_deg=key[1], flare_clearance_ft=self.config.demo_flare_clearance_ft),
                                                 course_deg=math.degrees(self.course_rad))
@@ -553,8 +558,7 @@ class Trainer:
         self.rows = list(state["rows"])
         self._load_feeder(state["feeder"])
         if state["buffer"] is not None:
-            self.buffer.load_state_dict({k: v.numpy() if isinstance(v, torch.Tensor) else v
-                                         for k, v in state["buffer"].items()})
+            self.buffer.load_state_dict(_arrays(state["buffer"]))
         else:
             print(f"glider-train: warning: {self.out / 'last.pt'} holds no replay buffer (--no-save-buffer): the "
                   "resumed run starts from an empty buffer and will not equal an uninterrupted one", file=sys.stderr)
@@ -571,5 +575,6 @@ def _tensors(arrays: dict[str, Any]) -> dict[str, Any]:
             for k, v in arrays.items()}
 
 
-def _arrays(tensors: dict[str, torch.Tensor]) -> dict[str, np.ndarray]:
-    return {k: v.numpy() for k, v in tensors.items()}
+def _arrays(tensors: dict[str, Any]) -> dict[str, Any]:
+    """The inverse of :func:`_tensors`: tensors as numpy arrays, other values as they are."""
+    return {k: v.numpy() if isinstance(v, torch.Tensor) else v for k, v in tensors.items()}

@@ -68,6 +68,12 @@ def test_paper_reward_is_calibrated_from_exploration(tmp_path: Path) -> None:
                                               (dict(chunk_size=0), "chunk_size must be positive, got 0"),
                                               (dict(demonstrator="lqr-best"),
                                                "unknown demonstrator 'lqr-best'; valid: lqr, lqr-integral"),
+                                              (dict(pretrain_batch_size=0),
+                                               "pretrain_batch_size must be positive .or null for the agent's "
+                                               "own., got 0"),
+                                              (dict(pretrain_lr=-1.0), "pretrain_lr must be positive"),
+                                              (dict(demo_flare_clearance_ft=-5.0),
+                                               "demo_flare_clearance_ft must be >= 0, got -5.0"),
                                               (dict(demonstrator_labels=True),
                                                "demonstrator_labels needs exploration 'lqr'"),
                                               (dict(launches=("LC1", "LC9")), "unknown launch condition 'LC9'")])
