@@ -10,6 +10,12 @@ of the gain that is.
 
 The three are timed in interleaved rounds (ours, ours unchunked, SB3; then again), and each
 side's best round is kept, so machine noise does not land on one side.
+
+Each round also splits our step into its two halves: collection (the actor's action, the env
+step, the features) and one update. Overlapping them (an actor process filling the buffer while
+the learner updates) can at best hide the shorter half: ``overlap_bound`` is
+``(collect + update) / max(collect, update)``, the most such a mode could gain at one update per
+step.
 """
 
 from __future__ import annotations
@@ -45,6 +51,31 @@ def ours(chunk_size: int) -> float:
         return (trainer.env_steps - WARMUP) / (time.perf_counter() - start)
 
 
+def breakdown() -> tuple[float, float]:
+    """Seconds per collected step (act, env step, features) and per update, after the warm-up, 1 thread."""
+    from glider_rl.ddpg import features
+
+    config = TrainConfig(launch="LC2", reward="range", steps=WARMUP, exploration_steps=WARMUP, eval_interval=10**9,
+                         checkpoint_interval=10**9, torch_threads=THREADS)
+    with tempfile.TemporaryDirectory() as out:
+        configure_torch(THREADS)
+        trainer = Trainer(config, Path(out))
+        trainer.run(progress=False)
+        env, agent, course = trainer.env, trainer.agent, trainer.course_rad
+        obs, _ = env.reset(seed=0)
+        start = time.perf_counter()
+        for _ in range(TIMED):
+            action = agent.act(features(obs, course), explore=True)
+            obs, _, terminated, truncated, _ = env.step(action)
+            if terminated or truncated:
+                obs, _ = env.reset()
+        collect = (time.perf_counter() - start) / TIMED
+        start = time.perf_counter()
+        for _ in range(UPDATES):
+            agent.update(trainer.buffer.sample(64, agent.rng))
+        return collect, (time.perf_counter() - start) / UPDATES
+
+
 def sb3() -> float:
     from stable_baselines3 import DDPG
     from stable_baselines3.common.noise import NormalActionNoise
@@ -61,18 +92,27 @@ def sb3() -> float:
 
 
 ROUNDS = 3
+UPDATES = 1000  # updates timed in the breakdown
 
 
 def main() -> None:
     rounds: dict[str, list[float]] = {"ours": [], "ours_chunk_size_1": [], "sb3": []}
+    collect_s, update_s = [], []
     for _ in range(ROUNDS):
         rounds["ours"].append(ours(1000))
         rounds["ours_chunk_size_1"].append(ours(1))
         rounds["sb3"].append(sb3())
+        collect, update = breakdown()
+        collect_s.append(collect)
+        update_s.append(update)
     best = {name: max(values) for name, values in rounds.items()}
+    collect, update = min(collect_s), min(update_s)
     save("bench_train", {"ours_steps_per_s": best["ours"], "ours_chunk_size_1_steps_per_s": best["ours_chunk_size_1"],
                          "sb3_steps_per_s": best["sb3"], "ratio_ours_over_sb3": best["ours"] / best["sb3"],
                          "ratio_ours_chunk_size_1_over_sb3": best["ours_chunk_size_1"] / best["sb3"],
+                         "collect_ms_per_step": 1e3 * collect, "update_ms": 1e3 * update,
+                         "collect_share": collect / (collect + update),
+                         "overlap_bound": (collect + update) / max(collect, update),
                          "rounds_steps_per_s": rounds, "timed_steps": TIMED, "torch_threads": THREADS,
                          "updates_per_step": 1, "batch_size": 64})
 

@@ -154,8 +154,10 @@ class GliderEnv(gym.Env):
 
     Truncated when the flight time reaches ``max_flight_time_s`` (default 1500 s). After either,
     ``step`` raises ``RuntimeError`` until ``reset``. A ``nonfinite`` end's observation keeps the
-    previous step's value wherever JSBSim produced NaN, and its reward is computed on the last
-    finite flight state (with the termination's penalty), so no NaN reaches a replay buffer.
+    previous step's value wherever JSBSim produced NaN. The reward and ``info``'s flight values
+    (downrange, cross-range, alpha, ...) of a ``nonfinite`` or ``state_bounds`` end are the last
+    flight state inside the bounds (with the termination's penalty), so neither a NaN nor a
+    runaway state (a diverged step that jumped kilometres) reaches a replay buffer or a range.
     ``info`` also carries ``time_s``, ``state`` (eq. 2 as JSBSim has it, unclipped, 12 floats),
     ``downrange_m``, ``crossrange_m``, ``h_ft``, ``alpha_deg``, ``beta_deg``, ``mach`` and the
     fin positions ``rcf_deg``, ``lcf_deg``.
@@ -285,8 +287,8 @@ class GliderEnv(gym.Env):
         flight = self._read_flight(x)
         termination, value = self._termination(x, flight, airborne)
         self._action = (rcf, lcf)
-        if termination == "nonfinite":  # no NaN reaches a learner: the last finite flight, and the end's penalty
-            flight = self._flight
+        if termination in ("nonfinite", "state_bounds"):  # no NaN or runaway state reaches a learner or a summary:
+            flight = self._flight  # the last flight inside the bounds, and the end's penalty
         reward, terms = self.reward_fn(self._flight, flight, self._action, termination)
         self._flight = flight
         truncated = termination is None and time_s >= self.config.max_flight_time_s

@@ -1,21 +1,26 @@
-"""The training loop behind ``glider-train``: exploration, calibration, chunked learning, checkpoints.
+"""The training loop behind ``glider-train``: explore, calibrate, pretrain, learn, evaluate.
 
-The run (Secs. 2.3, 2.4 and Fig. 8): random actions fill the buffer first (the
-exploration phase), and with the paper's reward that data calibrates the penalty weights
-(eq. 7). From then on the agent acts with Gaussian noise. Transitions go into the buffer in
-chunks, and after each chunk the agent makes ``updates_per_step`` updates per transition.
-Every ``eval_interval`` episodes a noise-free evaluation decides ``best.pt``.
+The run (Secs. 2.3, 2.4 and Fig. 8), one episode at a time (:meth:`Trainer._train_episode`
+collects it):
+
+1. **explore**: random actions (or a demonstrator's, ``exploration="lqr"``) for
+   ``exploration_steps``; the steps are held in a :class:`~glider_rl.calibration.Calibration`;
+2. **calibrate**: with the paper's reward that data sets the eq. (7) weights, then joins the buffer;
+3. **pretrain** (option): the actor clones the demonstrations, then the critic learns its values;
+4. **learn**: the agent acts with Gaussian noise; the :class:`~glider_rl.buffer.Feeder` moves its
+   steps into the buffer in chunks, each paying for ``updates_per_step`` updates per transition;
+5. **evaluate**: every ``eval_interval`` episodes, noise-free glides decide ``best.pt``.
 
 ``last.pt`` is one consistent unit, written atomically at episode boundaries (every
-``checkpoint_interval`` episodes, at the end and on Ctrl-C): the agent (weights, optimisers,
-targets, its RNGs), the exploration RNG, the counters, the progress rows, the replay buffer and
-the feeder's state (the partly filled chunk, the n-step window, the updates owed, the
-exploration data awaiting calibration). ``progress.csv`` is a view of its rows, rewritten after
-it. Ctrl-C is honoured at the next env step, update, pretraining step or evaluation step: the
-episode in progress is discarded (the state returns to the snapshot taken at its start,
-buffer included), so a resumed run repeats it and ends where an uninterrupted one ends, bit
-for bit on one machine. ``learning_curve.png`` (Fig. 8's analogue) when the run ends or is
-interrupted.
+``checkpoint_interval`` episodes, at the end and on Ctrl-C; the files are
+:class:`~glider_rl.run_files.RunFiles`): the agent (weights, optimisers, targets, its RNGs),
+the exploration RNG, the counters, the progress rows, the replay buffer, the feeder's state
+(the partly filled chunk, the n-step window, the updates owed) and the exploration data awaiting
+calibration. ``progress.csv`` is a view of its rows, rewritten after it. Ctrl-C is honoured at
+the next env step, update, pretraining step or evaluation step: the episode in progress is
+discarded (the state returns to the snapshot taken at its start, buffer included), so a resumed
+run repeats it and ends where an uninterrupted one ends, bit for bit on one machine.
+``learning_curve.png`` (Fig. 8's analogue) when the run ends or is interrupted.
 """
 
 from __future__ import annotations
@@ -35,31 +40,27 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import pandas as pd
 import torch
 
-from glider_rl.buffer import Feeder, NStep, ReplayBuffer, Step, stack_rows
+from glider_rl.buffer import Feeder, NStep, ReplayBuffer, Step
+from glider_rl.calibration import Calibration
 from glider_rl.ddpg import (
     DDPG,
     feature_names,
-    CheckpointError,
     DDPGConfig,
     DDPGPolicy,
     config_from_dict,
     features,
-    load_checkpoint,
 )
 from glider_rl.env import CONTROL_HZ, OBSERVATIONS, Dispersion, GliderEnv
 from glider_rl.hooks import pause_point
 from glider_rl.launch import get_launch
-from glider_rl.plots import plot_learning_curve
-from glider_rl.records import atomic_write, run_metadata, write_json, write_text
-from glider_rl.reward import PAPER_PENALTY_TERMS, PaperReward, calibrate_paper_weights
+from glider_rl.records import run_metadata
+from glider_rl.reward import PaperReward
 from glider_rl.rollout import COURSE_TOLERANCE_KM, fly
+from glider_rl.run_files import RunFiles
+from glider_rl.units import energy_height_ft
 
-# successes: of the episode (0 or 1) or of the evaluation's episodes; best: the evaluation that wrote best.pt
-PROGRESS_COLUMNS = ("kind", "episode", "env_steps", "return", "range_km", "crosstrack_km", "flight_time_s",
-                    "termination", "successes", "best", "wall_s")
 EXPLORATIONS = ("random", "lqr")
 # LQR variants that demonstrate; "lqr-optimal" tracks the range limit of the nominal launch in calm air (one plan
 # per launch, solved once and cached), whatever the episode's dispersion and wind
@@ -94,6 +95,11 @@ class TrainConfig:
     # option: after exploration too, the demonstrator labels every state the agent visits with its own action, and the
     # cloning term (agent.bc_weight) regresses those labels (DAgger, Ross et al. 2011), not the agent's own actions
     demonstrator_labels: bool = False
+    # option: in this share of the episodes after exploration the demonstrator flies the glide, unrecorded, down to
+    # an energy height drawn uniformly from handover_energy_ft, and the agent flies the rest: the end of the glide
+    # (the pull-up and float of lqr-optimal) is then flown, and labelled, many times per full glide's steps
+    handover_share: float = 0.0
+    handover_energy_ft: tuple[float, float] = (5_000.0, 15_000.0)
     chunk_size: int = 1_000  # Sec. 2.3: "data ... fed to the neural nets in chunks"; size not given
     updates_per_step: float = 1.0
     calibration_share: float = 0.01  # each eq. (7) term's share of the mean reward after calibration
@@ -131,6 +137,13 @@ class TrainConfig:
             raise ValueError(f"demo_flare_clearance_ft must be >= 0, got {self.demo_flare_clearance_ft}")
         if self.demonstrator_labels and self.exploration != "lqr":
             raise ValueError("demonstrator_labels needs exploration 'lqr' (the demonstrator it names)")
+        if not 0.0 <= self.handover_share < 1.0:  # some whole glides: those are what is evaluated, and they progress
+            raise ValueError(f"handover_share must be in [0, 1), got {self.handover_share}")
+        if self.handover_share > 0.0 and self.exploration != "lqr":
+            raise ValueError("handover_share needs exploration 'lqr' (the demonstrator that flies the handover)")
+        low, high = self.handover_energy_ft
+        if not 0.0 <= low <= high:
+            raise ValueError(f"handover_energy_ft must be (low, high) with 0 <= low <= high, got {low}, {high}")
         for name in ("exploration_steps", "chunk_size", "eval_interval", "checkpoint_interval", "torch_threads"):
             if getattr(self, name) < (0 if name == "exploration_steps" else 1):
                 raise ValueError(f"{name} must be positive, got {getattr(self, name)}")
@@ -230,11 +243,15 @@ def configure_torch(threads: int) -> None:
 
 
 class Trainer:
-    """Owns the env, the agent, the buffer and the run directory."""
+    """The loop: collects episodes, feeds them to the buffer, calibrates, pretrains, learns and evaluates.
+
+    The pieces it drives: the envs, the agent (``ddpg.DDPG``), the buffer and its ``Feeder``,
+    the exploration data's ``Calibration`` and the run's files (``RunFiles``).
+    """
 
     def __init__(self, config: TrainConfig, out: Path, save_buffer: bool = True) -> None:
         config.validate()
-        self.config, self.out, self.save_buffer = config, out, save_buffer
+        self.config, self.files, self.save_buffer = config, RunFiles(out), save_buffer
         self.envs = [self._make_env(launch) for launch in config.training_launches()]
         self.eval_envs = [self._make_env(launch, dispersion=False) for launch in config.training_launches()]
         self.course_rad = self.envs[0].launch.heading_deg * math.pi / 180.0
@@ -250,7 +267,7 @@ class Trainer:
         self.reward_weights: list[float] | None = None  # eq. (7) weights after calibration
         self.rows: list[dict[str, Any]] = []
         self.wall_s = 0.0
-        self._pending: list[tuple[Step, dict[str, float]]] = []  # exploration steps, their reward terms: to calibrate
+        self.calibration = Calibration(config.calibration_share)  # the exploration steps, until they calibrate
         self._stop = False
         self._snapshot: dict[str, Any] | None = None
         self._action_scale = np.float32(config.agent.action_scale)
@@ -278,7 +295,7 @@ class Trainer:
         started = time.perf_counter() - self.wall_s
         interrupted = False
         try:
-            if not (self.out / "last.pt").is_file():
+            if not self.files.has_checkpoint():
                 self.save()  # a resume point from the first instant
             while not self._budget_spent():
                 self._snapshot = self._capture()
@@ -307,7 +324,7 @@ class Trainer:
         try:
             self.wall_s = time.perf_counter() - started
             self.save()
-            plot_learning_curve(self.out / "progress.csv", self.out / "learning_curve.png")
+            self.files.plot_learning_curve()
         finally:
             if handles_signals:
                 signal.signal(signal.SIGINT, previous)
@@ -340,7 +357,7 @@ class Trainer:
                 "reward_weights": copy.copy(self.reward_weights),
                 "reward_fns": [env.reward_fn for env in self._all_envs()],
                 "explore_rng": copy.deepcopy(self.explore_rng.bit_generator.state), "rows": len(self.rows),
-                "feeder": self.feeder.state_dict(), "pending": list(self._pending)}
+                "feeder": self.feeder.state_dict(), "calibration": self.calibration.state_dict()}
 
     def _restore(self, snap: dict[str, Any]) -> None:
         self.agent.load_state_dict(snap["agent"])
@@ -351,7 +368,7 @@ class Trainer:
         self.explore_rng.bit_generator.state = snap["explore_rng"]
         del self.rows[snap["rows"]:]
         self.feeder.load_state_dict(snap["feeder"])
-        self._pending = list(snap["pending"])
+        self.calibration.load_state_dict(snap["calibration"])
         self.buffer.rollback()
 
     def _all_envs(self) -> list[GliderEnv]:
@@ -363,12 +380,15 @@ class Trainer:
         return self.envs[self.episode % len(self.envs)]
 
     def _train_episode(self) -> dict[str, Any]:
-        obs, _ = self.env.reset(seed=episode_seed(self.config.seed, self.episode))
+        obs, info = self.env.reset(seed=episode_seed(self.config.seed, self.episode))
         for demonstrator in self._demonstrators.values():
             demonstrator.reset()  # its cross-range integral starts each glide at zero, resumed or not
+        ended = False
+        if self.env_steps >= self.config.exploration_steps:
+            obs, info, ended = self._hand_over(obs, info)
         x = features(obs, self.course_rad)
-        total, info = 0.0, {}
-        while True:
+        total = 0.0
+        while not ended:
             self._check_stop()
             exploring = self.env_steps < self.config.exploration_steps
             advice = self._demonstrate(obs) if exploring or self.config.demonstrator_labels else None
@@ -385,14 +405,28 @@ class Trainer:
             step = Step(x, action, reward, x_next, terminated, truncated, action if advice is None else advice)
             self._store(step, info["reward_terms"])
             x = x_next
-            if terminated or truncated:
-                break
+            ended = terminated or truncated
         self.episode += 1
         termination, crosstrack_km = info["termination"] or "truncated", info["crossrange_m"] / 1000.0
         return {"kind": "train", "episode": self.episode, "env_steps": self.env_steps, "return": total,
                 "range_km": info["downrange_m"] / 1000.0, "crosstrack_km": crosstrack_km,
                 "flight_time_s": info["time_s"], "termination": termination,
                 "successes": int(termination == "ground" and abs(crosstrack_km) < COURSE_TOLERANCE_KM), "best": False}
+
+    def _hand_over(self, obs: np.ndarray, info: dict[str, Any]) -> tuple[np.ndarray, dict[str, Any], bool]:
+        """A handover episode (``handover_share``): the demonstrator flies, unrecorded, down to the drawn energy
+        height. Returns the observation and info there, and whether the glide already ended."""
+        cfg = self.config
+        draw = np.random.default_rng([cfg.seed, 2, self.episode])  # per episode: a resumed run draws the same
+        if draw.random() >= cfg.handover_share:
+            return obs, info, False
+        handover_ft = draw.uniform(*cfg.handover_energy_ft)
+        while energy_height_ft(float(obs[9]), float(np.linalg.norm(obs[:3]))) > handover_ft:
+            self._check_stop()
+            obs, _, terminated, truncated, info = self.env.step(self._demonstrate(obs) * self._action_scale)
+            if terminated or truncated:
+                return obs, info, True
+        return obs, info, False
 
     def _explore(self, advice: np.ndarray | None) -> np.ndarray:
         """An exploration-phase action in the actor's units: uniform random, or the demonstrator's plus noise."""
@@ -418,27 +452,17 @@ class Trainer:
     # ----------------------------------------------------------------- data and learning
     def _store(self, step: Step, reward_terms: dict[str, float]) -> None:
         if self.env_steps <= self.config.exploration_steps and self.reward_weights is None:
-            self._pending.append((step, reward_terms))
+            self.calibration.hold(step, reward_terms)
             if self.env_steps == self.config.exploration_steps:
                 self._finish_exploration()
             return
         self._feed(step)
 
     def _finish_exploration(self) -> None:
-        """Calibrate the paper's weights on the exploration data (Sec. 2.4), then release it."""
-        pending, self._pending = self._pending, []
-        if isinstance(self.env.reward_fn, PaperReward) and pending:
-            reward_fn = self.env.reward_fn
-            weights = np.asarray(reward_fn.config.weights)
-            raw = np.array([[terms[k] for k in PAPER_PENALTY_TERMS] for _, terms in pending]) / weights
-            r = np.array([terms["r"] for _, terms in pending])
-            calibrated = calibrate_paper_weights(raw, r, self.config.calibration_share, reward_fn.config)
-            self._set_reward_weights(list(calibrated.weights))
-            pending = [(step._replace(reward=float(terms["r"] - raw[i] @ np.asarray(calibrated.weights))), terms)
-                       for i, (step, terms) in enumerate(pending)]
-        else:
-            self.reward_weights = []
-        for step, _ in pending:
+        """Calibrate the paper's weights on the exploration data (Sec. 2.4), release it to the buffer, pretrain."""
+        weights, steps = self.calibration.finish(self.env.reward_fn)
+        self._set_reward_weights(weights)
+        for step in steps:
             self._feed(step, learn=False)
         self._pretrain()
 
@@ -505,13 +529,13 @@ class Trainer:
             score = row["successes"] * _RANGE_RANKS + row["range_km"]
         if score > self.best_score:
             self.best_score, row["best"] = score, True
-            self._save_checkpoint(self.out / "best.pt", with_optimisers=False)
+            self._save_checkpoint(self.files.best, with_optimisers=False)
 
     def save(self) -> None:
         """``last.pt`` (the whole run, one atomic file), then ``progress.csv`` as a view of its rows."""
-        self._save_checkpoint(self.out / "last.pt", with_optimisers=True)
+        self._save_checkpoint(self.files.last, with_optimisers=True)
         pause_point("train.save")
-        write_text(self.out / "progress.csv", pd.DataFrame(self.rows, columns=PROGRESS_COLUMNS).to_csv(index=False))
+        self.files.write_progress(self.rows)
 
     def _save_checkpoint(self, path: Path, with_optimisers: bool) -> None:
         agent = self.agent.state_dict()
@@ -523,32 +547,17 @@ class Trainer:
                  "train_config": json.dumps(asdict(self.config)),
                  "env": {"observation": self.config.observation, "control_hz": CONTROL_HZ}}  # what it was trained on
         if with_optimisers:
-            state.update(rows=json.loads(json.dumps(self.rows, default=float)), feeder=self._feeder_state(),
+            feeder, calibration = self.feeder.state_dict(), self.calibration.state_dict()
+            state.update(rows=json.loads(json.dumps(self.rows, default=float)),
+                         feeder={"chunk": _tensors(feeder["chunk"]), "window": _tensors(feeder["window"]),
+                                 "debt": feeder["debt"]},
+                         calibration={"steps": _tensors(calibration["steps"]), "terms": calibration["terms"]},
                          buffer=_tensors(self.buffer.state_dict()) if self.save_buffer else None)
-        atomic_write(path, lambda f: torch.save(state, f))
-
-    def _feeder_state(self) -> dict[str, Any]:
-        """The feeder's state (the n-step window, the partly filled chunk, the updates owed) and the exploration
-        steps awaiting calibration, as tensors."""
-        feeder, steps = self.feeder.state_dict(), [step for step, _ in self._pending]
-        return {"chunk": _tensors(feeder["chunk"]), "window": _tensors(feeder["window"]), "debt": feeder["debt"],
-                "pending": {"steps": _tensors({name: stack_rows([getattr(s, name) for s in steps])
-                                               for name in Step._fields}),
-                            "terms": [{k: float(v) for k, v in terms.items()} for _, terms in self._pending]}}
-
-    def _load_feeder(self, feeder: dict[str, Any]) -> None:
-        self.feeder.load_state_dict({"chunk": _arrays(feeder["chunk"]), "window": _arrays(feeder["window"]),
-                                     "debt": feeder["debt"]})
-        p, terms = _arrays(feeder["pending"]["steps"]), feeder["pending"]["terms"]
-        self._pending = [(Step(p["obs"][i], p["action"][i], float(p["reward"][i]), p["next_obs"][i],
-                               bool(p["terminated"][i]), bool(p["truncated"][i]), p["advice"][i]), terms[i])
-                         for i in range(len(terms))]
+        self.files.save(path, state)
 
     def resume(self) -> None:
         """Continue from ``last.pt``: the run exactly as it was at that episode boundary."""
-        state = load_checkpoint(self.out / "last.pt")
-        if "rows" not in state or "window" not in state["feeder"]:
-            raise CheckpointError(f"{self.out / 'last.pt'} is from an older glider-train; it cannot be resumed")
+        state = self.files.load_last()
         self.agent.load_state_dict(state["agent"])
         self.episode, self.env_steps = int(state["episode"]), int(state["env_steps"])
         self.best_score, self.wall_s = float(state["best_score"]), float(state["wall_s"])
@@ -556,17 +565,20 @@ class Trainer:
         if state["reward_weights"] is not None:
             self._set_reward_weights(list(state["reward_weights"]))
         self.rows = list(state["rows"])
-        self._load_feeder(state["feeder"])
+        feeder, calibration = state["feeder"], state["calibration"]
+        self.feeder.load_state_dict({"chunk": _arrays(feeder["chunk"]), "window": _arrays(feeder["window"]),
+                                     "debt": feeder["debt"]})
+        self.calibration.load_state_dict({"steps": _arrays(calibration["steps"]), "terms": calibration["terms"]})
         if state["buffer"] is not None:
             self.buffer.load_state_dict(_arrays(state["buffer"]))
         else:
-            print(f"glider-train: warning: {self.out / 'last.pt'} holds no replay buffer (--no-save-buffer): the "
+            print(f"glider-train: warning: {self.files.last} holds no replay buffer (--no-save-buffer): the "
                   "resumed run starts from an empty buffer and will not equal an uninterrupted one", file=sys.stderr)
 
     def write_config(self) -> None:
         names = feature_names(self.config.observation)
-        write_json(self.out / "config.json", {"train": asdict(self.config), "features": names,
-                                               "reward_weights": self.reward_weights, **run_metadata(self.config.seed)})
+        self.files.write_config({"train": asdict(self.config), "features": names, "reward_weights": self.reward_weights,
+                                 **run_metadata(self.config.seed)})
 
 
 def _tensors(arrays: dict[str, Any]) -> dict[str, Any]:

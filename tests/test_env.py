@@ -400,6 +400,19 @@ def test_a_nonfinite_end_returns_no_nan(reward: str) -> None:
     assert obs[0] == first[0] and obs[9] == first[9]  # NaN states keep the last finite value
 
 
+@pytest.mark.parametrize("reward", ["paper", "range"])
+def test_a_runaway_step_reports_the_last_flight_inside_the_bounds(reward: str) -> None:
+    """A 1e5 ft/s wind throws the airframe out of the state bounds within one step: the end is state_bounds, and
+    the range and reward come from the last state inside them, not from the hundreds of metres it jumped."""
+    env = GliderEnv(launch="LC2", reward=reward)
+    _, start = env.reset(seed=0)
+    env.sim.set(prop.WIND_NORTH_FPS, 1e5)
+    _, value, terminated, _, info = env.step(np.zeros(2))
+    assert terminated and info["termination"] == "state_bounds"
+    assert abs(info["state"][10]) > 1_000.0  # the raw state did run away (north, ft)
+    assert info["downrange_m"] == start["downrange_m"] and abs(value) < 1e4
+
+
 def test_an_unknown_aircraft_names_its_path() -> None:
     with pytest.raises(FileNotFoundError, match=r"aircraft file not found: .*no_such_glider\.xml"):
         GliderEnv(aircraft="no_such_glider")

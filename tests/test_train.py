@@ -50,9 +50,9 @@ def test_run_writes_every_file_and_resumes(tmp_path: Path) -> None:
 
 def test_same_seed_same_first_episodes(tmp_path: Path) -> None:
     config = replace(TINY, episodes=4, exploration_steps=20)
-    runs = [pd.read_csv(train(tmp_path / name, config).out / "progress.csv").drop(columns="wall_s") for name in "ab"]
+    runs = [pd.read_csv(train(tmp_path / name, config).files.progress).drop(columns="wall_s") for name in "ab"]
     pd.testing.assert_frame_equal(runs[0], runs[1])
-    other = pd.read_csv(train(tmp_path / "c", replace(config, seed=1)).out / "progress.csv")
+    other = pd.read_csv(train(tmp_path / "c", replace(config, seed=1)).files.progress)
     assert not other["return"].equals(runs[0]["return"])
 
 
@@ -76,6 +76,11 @@ def test_paper_reward_is_calibrated_from_exploration(tmp_path: Path) -> None:
                                                "demo_flare_clearance_ft must be >= 0, got -5.0"),
                                               (dict(demonstrator_labels=True),
                                                "demonstrator_labels needs exploration 'lqr'"),
+                                              (dict(handover_share=1.0),
+                                               r"handover_share must be in \[0, 1\), got 1.0"),
+                                              (dict(handover_share=0.5), "handover_share needs exploration 'lqr'"),
+                                              (dict(handover_energy_ft=(9.0, 3.0)),
+                                               "handover_energy_ft must be .low, high. with 0 <= low <= high"),
                                               (dict(launches=("LC1", "LC9")), "unknown launch condition 'LC9'")])
 def test_bad_budgets_raise(tmp_path: Path, bad: dict, message: str) -> None:
     with pytest.raises(ValueError, match=message):
@@ -210,6 +215,30 @@ def test_the_demonstrator_labels_every_state_the_agent_visits(tmp_path: Path) ->
     assert episode >= 2
     assert np.abs(actions[:40] - advice[:40]).max() > 0.02  # the noise taken, not cloned
     assert np.abs(actions[40:] - advice[40:]).max() > 0.01  # the agent's own actions, labelled
+
+
+def test_handover_episodes_start_where_the_demonstrator_left_the_glide(tmp_path: Path) -> None:
+    """handover_share: after exploration the demonstrator flies the glide, unrecorded, down to the energy height drawn
+    for the episode, and the agent's first stored state is just below it; the glide's time includes the handover."""
+    from glider_rl.ddpg import EXTENDED_FEATURE_NAMES
+
+    config = replace(TINY, episodes=3, observation="extended", exploration="lqr", demonstrator="lqr-glide",
+                     handover_share=0.9, handover_energy_ft=(30_000.0, 36_000.0), chunk_size=1)
+    trainer = train(tmp_path, config)
+    rows = [r for r in trainer.rows if r["kind"] == "train"]
+    energy = EXTENDED_FEATURE_NAMES.index("energy_height")
+    handed = 0
+    for episode in (1, 2):  # the first episode starts in exploration: a whole glide
+        draw = np.random.default_rng([config.seed, 2, episode])
+        if draw.random() >= config.handover_share:
+            continue
+        handed += 1
+        handover_ft = draw.uniform(*config.handover_energy_ft)
+        first = rows[episode - 1]["env_steps"]  # the episode's first stored transition
+        assert handover_ft - 50.0 < trainer.buffer.obs[first, energy] <= handover_ft  # about 6 ft per step
+        agent_s = (rows[episode]["env_steps"] - first) * 0.1
+        assert rows[episode]["flight_time_s"] > agent_s + 60.0  # the demonstrator flew the first minute or more
+    assert handed >= 1
 
 
 def features_of(obs: np.ndarray) -> np.ndarray:
