@@ -423,6 +423,7 @@ class Trainer:
         handover_ft = draw.uniform(*cfg.handover_energy_ft)
         while energy_height_ft(float(obs[9]), float(np.linalg.norm(obs[:3]))) > handover_ft:
             self._check_stop()
+            pause_point("train.handover")
             obs, _, terminated, truncated, info = self.env.step(self._demonstrate(obs) * self._action_scale)
             if terminated or truncated:
                 return obs, info, True
