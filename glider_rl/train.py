@@ -7,8 +7,9 @@ collects it):
    ``exploration_steps``; the steps are held in a :class:`~glider_rl.calibration.Calibration`;
 2. **calibrate**: with the paper's reward that data sets the eq. (7) weights, then joins the buffer;
 3. **pretrain** (option): the actor clones the demonstrations, then the critic learns its values;
-4. **learn**: the agent acts with Gaussian noise; the :class:`~glider_rl.buffer.Feeder` moves its
-   steps into the buffer in chunks, each paying for ``updates_per_step`` updates per transition;
+4. **learn**: the agent acts with Gaussian noise (from the launch, or where the demonstrator hands
+   the glide over, ``handover_share``); the :class:`~glider_rl.buffer.Feeder` moves its steps into
+   the buffer in chunks, each paying for ``updates_per_step`` updates per transition;
 5. **evaluate**: every ``eval_interval`` episodes, noise-free glides decide ``best.pt``.
 
 ``last.pt`` is one consistent unit, written atomically at episode boundaries (every
