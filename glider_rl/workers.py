@@ -8,10 +8,19 @@ worker alone as well is reported through ``on_lost`` instead of hanging the run.
 Workers ignore SIGINT (the terminal sends Ctrl-C to the whole process group; the parent
 decides), run torch on one thread (the workers are the parallelism), and watch their parent:
 when it is gone they exit within ``PARENT_POLL_S``, so a killed comparison stops writing.
+
+In the parent, Ctrl-C while a pool runs only sets a flag; the pool loop raises
+``KeyboardInterrupt`` itself at its next poll (``PARENT_POLL_S``), where it holds none of
+``concurrent.futures``' locks. Raised asynchronously inside ``submit`` or ``wait``, it could
+leave a lock held, and the shutdown then waited on it for ever. The shutdown joins the pool's
+manager thread (bounded) after killing the workers, so that the interpreter's exit hook
+(``concurrent.futures.process._python_exit``) does not race that thread for its wake-up pipe:
+on Python 3.11 the race printed a traceback at exit, or hung there.
 """
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import multiprocessing as mp
 import os
@@ -25,6 +34,7 @@ from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
 PARENT_POLL_S = 0.5
+MANAGER_JOIN_S = 5.0  # the longest a shutdown waits for the pool's manager thread
 _PR_SET_PDEATHSIG = 1
 
 
@@ -90,29 +100,54 @@ def _pool_pass(fn: Callable[[Any], Any], tasks: list[Any], jobs: int,
                on_broken: Callable[[Any], None]) -> Iterator[Any]:
     """One pool; tasks in flight when a worker dies go to ``on_broken``, the rest to a fresh pool."""
     queue = deque(tasks)
-    while queue:
-        executor = _executor(jobs)
-        running: dict[Future, Any] = {}
-        broken = False
-        try:
-            while queue or running:
-                while queue and len(running) < jobs and not broken:
-                    task = queue.popleft()
-                    running[executor.submit(fn, task)] = task
-                if not running:
-                    break
-                finished, _ = wait(running, return_when=FIRST_COMPLETED)
-                for future in finished:
-                    task = running.pop(future)
-                    try:
-                        yield future.result()
-                    except BrokenProcessPool:
-                        broken = True
-                        on_broken(task)
-                if broken and not running:
-                    break
-        finally:
-            shutdown(executor)
+    with _ctrl_c_as_flag() as interrupted:
+        while queue:
+            yield from _one_pool(fn, queue, jobs, on_broken, interrupted)
+
+
+def _one_pool(fn: Callable[[Any], Any], queue: deque, jobs: int, on_broken: Callable[[Any], None],
+              interrupted: threading.Event) -> Iterator[Any]:
+    """Run the queue on one pool until it is empty or the pool breaks (what was lost goes to ``on_broken``)."""
+    executor = _executor(jobs)
+    running: dict[Future, Any] = {}
+    broken = False
+    try:
+        while queue or running:
+            while queue and len(running) < jobs and not broken:
+                task = queue.popleft()
+                running[executor.submit(fn, task)] = task
+            if not running:
+                break
+            finished, _ = wait(running, timeout=PARENT_POLL_S, return_when=FIRST_COMPLETED)
+            if interrupted.is_set():
+                raise KeyboardInterrupt  # here no lock of concurrent.futures is held
+            for future in finished:
+                task = running.pop(future)
+                try:
+                    yield future.result()
+                except BrokenProcessPool:
+                    broken = True
+                    on_broken(task)
+            if broken and not running:
+                break
+    finally:
+        shutdown(executor)
+
+
+@contextlib.contextmanager
+def _ctrl_c_as_flag() -> Iterator[threading.Event]:
+    """In the main thread: SIGINT sets the flag instead of raising wherever the thread happens to be."""
+    flag = threading.Event()
+    if threading.current_thread() is not threading.main_thread():
+        yield flag  # signals reach the main thread only; there is nothing to take over
+        return
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: flag.set())
+    try:
+        yield flag
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    if flag.is_set():
+        raise KeyboardInterrupt  # pressed after the last poll: honoured all the same
 
 
 def _executor(jobs: int) -> ProcessPoolExecutor:
@@ -124,9 +159,12 @@ def _executor(jobs: int) -> ProcessPoolExecutor:
 def shutdown(executor: ProcessPoolExecutor) -> None:
     """Stop at once: cancel what has not started and kill the workers (a glide in flight is abandoned)."""
     processes = list(getattr(executor, "_processes", {}).values())
+    manager = getattr(executor, "_executor_manager_thread", None)  # shutdown() forgets it
     executor.shutdown(wait=False, cancel_futures=True)
     for process in processes:
         if process.is_alive():
             process.kill()
     for process in processes:
         process.join(timeout=5)
+    if manager is not None:
+        manager.join(timeout=MANAGER_JOIN_S)

@@ -45,10 +45,12 @@ def communicate(proc: subprocess.Popen, timeout: float) -> tuple[str, str]:
                                  text=True).stdout
         if exited is None:
             os.kill(proc.pid, signal.SIGABRT)
+            time.sleep(2.0)  # faulthandler writes the stacks
+        os.killpg(proc.pid, signal.SIGKILL)  # its workers hold the pipes open: end the whole session
         try:
             _, err = proc.communicate(timeout=10)
-        except subprocess.TimeoutExpired:
-            err = "(its pipes are still open)"
+        except subprocess.TimeoutExpired as error:
+            err = f"(its pipes are still open; so far:)\n{error.stderr}"
         pytest.fail(f"{proc.args[0]} not done {timeout} s on (exit status {exited}); its session:\n{session}\n"
                     f"its stderr (with every thread's stack if it hung):\n{err}")
 
