@@ -37,14 +37,20 @@ TIMED = 3000  # learning steps timed
 THREADS = 1
 
 
-def ours(chunk_size: int) -> float:
+def warmed_up(out: Path, chunk_size: int = 1000) -> Trainer:
+    """A trainer past its WARMUP random steps (buffer filled, nothing learned yet), on THREADS threads."""
     config = TrainConfig(launch="LC2", reward="range", steps=WARMUP, exploration_steps=WARMUP, chunk_size=chunk_size,
                          eval_interval=10**9, checkpoint_interval=10**9, torch_threads=THREADS)
+    configure_torch(THREADS)
+    trainer = Trainer(config, out)
+    trainer.run(progress=False)
+    return trainer
+
+
+def ours(chunk_size: int) -> float:
     with tempfile.TemporaryDirectory() as out:
-        configure_torch(THREADS)
-        trainer = Trainer(config, Path(out))
-        trainer.run(progress=False)
-        trainer.config = replace(config, steps=WARMUP + TIMED)
+        trainer = warmed_up(Path(out), chunk_size)
+        trainer.config = replace(trainer.config, steps=WARMUP + TIMED)
         start = time.perf_counter()
         while trainer.env_steps < WARMUP + TIMED:
             trainer._train_episode()
@@ -55,12 +61,8 @@ def breakdown() -> tuple[float, float]:
     """Seconds per collected step (act, env step, features) and per update, after the warm-up, 1 thread."""
     from glider_rl.ddpg import features
 
-    config = TrainConfig(launch="LC2", reward="range", steps=WARMUP, exploration_steps=WARMUP, eval_interval=10**9,
-                         checkpoint_interval=10**9, torch_threads=THREADS)
     with tempfile.TemporaryDirectory() as out:
-        configure_torch(THREADS)
-        trainer = Trainer(config, Path(out))
-        trainer.run(progress=False)
+        trainer = warmed_up(Path(out))
         env, agent, course = trainer.env, trainer.agent, trainer.course_rad
         obs, _ = env.reset(seed=0)
         start = time.perf_counter()
