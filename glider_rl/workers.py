@@ -10,7 +10,7 @@ decides), run torch on one thread (the workers are the parallelism), and watch t
 when it is gone they exit within ``PARENT_POLL_S``, so a killed comparison stops writing.
 
 In the parent, Ctrl-C while a pool runs only sets a flag; the pool loop raises
-``KeyboardInterrupt`` itself at its next poll (``PARENT_POLL_S``), where it holds none of
+``KeyboardInterrupt`` itself at its next poll (``INTERRUPT_POLL_S``), where it holds none of
 ``concurrent.futures``' locks. Raised asynchronously inside ``submit`` or ``wait``, it could
 leave a lock held, and the shutdown then waited on it for ever. The shutdown joins the pool's
 manager thread (bounded) after killing the workers, so that the interpreter's exit hook
@@ -34,6 +34,7 @@ from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
 PARENT_POLL_S = 0.5
+INTERRUPT_POLL_S = 0.5  # how often the pool loop looks at the Ctrl-C flag
 MANAGER_JOIN_S = 5.0  # the longest a shutdown waits for the pool's manager thread
 _PR_SET_PDEATHSIG = 1
 
@@ -118,7 +119,7 @@ def _one_pool(fn: Callable[[Any], Any], queue: deque, jobs: int, on_broken: Call
                 running[executor.submit(fn, task)] = task
             if not running:
                 break
-            finished, _ = wait(running, timeout=PARENT_POLL_S, return_when=FIRST_COMPLETED)
+            finished, _ = wait(running, timeout=INTERRUPT_POLL_S, return_when=FIRST_COMPLETED)
             if interrupted.is_set():
                 raise KeyboardInterrupt  # here no lock of concurrent.futures is held
             for future in finished:

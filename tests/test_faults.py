@@ -202,7 +202,8 @@ def test_jobs_beyond_the_cores_are_capped_once(tmp_path: Path, capsys) -> None:
 # ----------------------------------------------------------------------------- glider-train
 TRAIN = str(Path(sys.executable).parent / "glider-train")
 # The buffer wraps (rollback must restore old rows); the integral LQR demonstrates and labels every state (its
-# integral must restart each glide), with 3-step returns (the open window is part of the checkpoint)
+# integral must restart each glide), with 3-step returns (the open window is part of the checkpoint), and half the
+# episodes handed over by the demonstrator (the handover draw must repeat on resume)
 TINY_RUN = {"launch": "LC2", "reward": "range", "steps": 300, "exploration_steps": 60, "chunk_size": 16,
             "eval_interval": 2, "checkpoint_interval": 1, "pretrain_steps": 30, "max_flight_time_s": 10.0,
             "exploration": "lqr", "demonstrator": "lqr-integral", "demonstrator_labels": True,

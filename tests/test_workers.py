@@ -25,7 +25,7 @@ def test_ctrl_c_raises_at_the_next_poll_and_leaves_no_worker_or_manager_thread(m
     with pytest.raises(KeyboardInterrupt):
         for _ in workers.run_tasks(time.sleep, [30.0, 30.0, 30.0], jobs=2, on_lost=lambda task, error: None):
             pass
-    assert time.monotonic() - started < 1.0 + workers.PARENT_POLL_S + workers.MANAGER_JOIN_S
+    assert time.monotonic() - started < 1.0 + workers.INTERRUPT_POLL_S + workers.MANAGER_JOIN_S
     ((processes, manager),) = pools
     assert len(processes) == 2 and not any(p.is_alive() for p in processes)
     assert not manager.is_alive()
