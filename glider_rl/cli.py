@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 from glider_rl.assets import AircraftNotFoundError
+from glider_rl.env import OBSERVATIONS
 from glider_rl.launch import (
     LAUNCH_CONDITIONS,
     LaunchOutsideEnvelopeError,
@@ -241,7 +242,7 @@ def compare_main(argv: list[str] | None = None) -> int:
     parser.add_argument("--vecnormalize", default=None, metavar="FILE",
                         help="an SB3 VecNormalize statistics file saved with the .zip model: observations are "
                              "normalised as in training")
-    parser.add_argument("--observation", default=None, choices=("state", "extended"),
+    parser.add_argument("--observation", default=None, choices=OBSERVATIONS,
                         help="the observation the model was trained on (default: from the model)")
     parser.add_argument("--control-hz", type=float, default=None,
                         help="the control rate the model was trained at (default: from a .pt checkpoint, else 10)")

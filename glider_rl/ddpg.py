@@ -32,11 +32,14 @@ FEATURE_NAMES = ("U", "V", "W", "phi", "theta", "psi_error", "P", "Q", "R", "h",
 # from the env's "extended" observation: what makes a steady wind observable (sideslip, track against heading),
 # and the energy height h + V^2 / 2 g0 (what a total-energy variometer reads; the optimal glide is scheduled on it)
 EXTENDED_FEATURE_NAMES = (*FEATURE_NAMES, "alpha", "beta", "mach", "course_error", "energy_height")
+# from the env's "navigation" observation: the cross-range integral too (lqr-integral's one state)
+NAVIGATION_FEATURE_NAMES = (*EXTENDED_FEATURE_NAMES, "crossrange_integral")
+_FEATURES = {"state": FEATURE_NAMES, "extended": EXTENDED_FEATURE_NAMES, "navigation": NAVIGATION_FEATURE_NAMES}
 
 
 def feature_names(observation: str) -> tuple[str, ...]:
-    """The network inputs for an env observation mode ("state" or "extended")."""
-    return EXTENDED_FEATURE_NAMES if observation == "extended" else FEATURE_NAMES
+    """The network inputs for an env observation mode ("state", "extended" or "navigation")."""
+    return _FEATURES[observation]
 INPUT_NORMS = ("batchnorm", "running", "none")
 
 
@@ -73,7 +76,8 @@ class DDPGConfig:
 def features(obs: np.ndarray, course_rad: float) -> np.ndarray:
     """The network input from the env's observation, float32: shape (..., 11) from the 12-state of eq. (2),
     (..., 16) from the 19 of ``observation="extended"`` (alpha, beta, Mach, the course error and the energy
-    height ``h + (U^2 + V^2 + W^2) / 2 g0`` in ft appended).
+    height ``h + (U^2 + V^2 + W^2) / 2 g0`` in ft appended), (..., 17) from the 20 of
+    ``observation="navigation"`` (the cross-range integral too).
 
     psi becomes the heading error to the course (wrapped, so north is not split between 0
     and 2 pi), and P_N, P_E become the cross-range; the downrange is left out so the policy
@@ -83,10 +87,12 @@ def features(obs: np.ndarray, course_rad: float) -> np.ndarray:
     psi_error = (x[..., 5] - course_rad + math.pi) % (2.0 * math.pi) - math.pi
     crossrange = -x[..., 10] * math.sin(course_rad) + x[..., 11] * math.cos(course_rad)
     parts = [x[..., :5], psi_error[..., None], x[..., 6:10], crossrange[..., None]]
-    if x.shape[-1] == 19:  # extended: alpha, beta, Mach (12-14), the course error (16), then the energy height
+    if x.shape[-1] in (19, 20):  # extended: alpha, beta, Mach (12-14), the course error (16), the energy height
         full = np.asarray(obs, dtype=np.float64)  # the energy from the unrounded state
         energy = energy_height_ft(full[..., 9], np.sqrt((full[..., :3] ** 2).sum(axis=-1)))
         parts += [x[..., 12:15], x[..., 16:17], np.asarray(energy, dtype=np.float32)[..., None]]
+    if x.shape[-1] == 20:  # navigation: then the cross-range integral (19)
+        parts.append(x[..., 19:20])
     return np.concatenate(parts, axis=-1).astype(np.float32)
 
 
@@ -351,10 +357,11 @@ class DDPGPolicy:
             actor.load_state_dict(agent["actor"])
         except (KeyError, RuntimeError, TypeError, ValueError) as error:
             raise CheckpointError(f"checkpoint {path} does not match this DDPG: {_first_line(error)}") from None
-        if actor.net[0].in_features not in (len(FEATURE_NAMES), len(EXTENDED_FEATURE_NAMES)):
+        if actor.net[0].in_features not in {len(names) for names in _FEATURES.values()}:
             raise CheckpointError(f"checkpoint {path} expects {actor.net[0].in_features} inputs, not the "
                                   f"{len(FEATURE_NAMES)} features {FEATURE_NAMES} (or the "
-                                  f"{len(EXTENDED_FEATURE_NAMES)} with the extended observation)")
+                                  f"{len(EXTENDED_FEATURE_NAMES)} with the extended observation, "
+                                  f"{len(NAVIGATION_FEATURE_NAMES)} with navigation)")
         return cls(actor, course_deg, config.action_scale)
 
     def reset(self) -> None:

@@ -28,10 +28,14 @@ CONTROL_HZ = 10.0  # agent rate; the paper leaves it open
 FLIGHTGEAR_HZ = 60.0  # FlightGear's native-fdm rate (its --native-fdm=socket,in,60,... option)
 MAX_FLIGHT_TIME_S = 1500.0  # about twice the longest glide measured (LC1, 679 s)
 ACTION_NAMES = ("RCF", "LCF")
-OBSERVATIONS = ("state", "extended")
+OBSERVATIONS = ("state", "extended", "navigation")
 EXTENDED_NAMES = ("alpha", "beta", "mach", "crossrange", "course_error", "prev_RCF", "prev_LCF")
 _EXTENDED_LOW = np.array([-math.pi / 2, -math.pi / 2, 0.0, -1.0e6, -math.pi, -1.0, -1.0])
 _EXTENDED_HIGH = np.array([math.pi / 2, math.pi / 2, 3.0, 1.0e6, math.pi, 1.0, 1.0])
+# "navigation" appends the cross-range integral (ft s) to "extended": the one state lqr-integral's law keeps, so a
+# memoryless policy can compute that law (and a demonstrator's labels are a function of what the policy observes)
+NAVIGATION_NAMES = (*EXTENDED_NAMES, "crossrange_integral")
+_INTEGRAL_BOUND_FT_S = 1.0e10  # 1e6 ft (the cross-range bound) for 10^4 s, beyond any glide
 _POSITION = (10, 11)  # P_N, P_E in the observation
 
 
@@ -52,7 +56,7 @@ class EnvConfig:
     launch: str | LaunchCondition = "LC1"  # Sec. 3
     condition: str | Conditions = "calm"
     reward: str | Reward = "paper"  # eqs. (7)-(8)
-    observation: str = "state"  # eq. (2); "extended" appends EXTENDED_NAMES
+    observation: str = "state"  # eq. (2); "extended" appends EXTENDED_NAMES, "navigation" NAVIGATION_NAMES
     control_hz: float = CONTROL_HZ
     max_flight_time_s: float = MAX_FLIGHT_TIME_S
     dispersion: Dispersion | None = None
@@ -111,7 +115,17 @@ class GliderEnv(gym.Env):
     | 16 | course error (ground track minus course) | rad | -pi | pi |
     | 17-18 | previous action RCF, LCF | - | -1 | 1 |
 
-    ``exclude_position=True`` drops P_N and P_E (obs 10-11; 10 or 17 in all), as Gymnasium's
+    ``observation="navigation"`` appends to those (20 in all):
+
+    | Num | Observation | Unit | Min | Max |
+    |-----|-------------|------|-----|-----|
+    | 19 | cross-range integral, the sum of obs 15 times the step over the steps before this one | ft s | -1e10 | 1e10 |
+
+    It is the one state ``lqr-integral``'s law keeps (``LQRController`` sums the same way), so a
+    memoryless policy that observes it can hold a course against a steady crosswind as that law
+    does; an INS-aided autopilot has it. It is zero at reset.
+
+    ``exclude_position=True`` drops P_N and P_E (obs 10-11; 10, 17 or 18 in all), as Gymnasium's
     MuJoCo envs drop x and y: a policy then cannot depend on where the launch was.
 
     ## Rewards
@@ -211,8 +225,10 @@ class GliderEnv(gym.Env):
         self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
         low = np.array([p.low for p in prop.STATE])
         high = np.array([p.high for p in prop.STATE])
-        if cfg.observation == "extended":
+        if cfg.observation in ("extended", "navigation"):
             low, high = np.concatenate([low, _EXTENDED_LOW]), np.concatenate([high, _EXTENDED_HIGH])
+        if cfg.observation == "navigation":
+            low, high = np.append(low, -_INTEGRAL_BOUND_FT_S), np.append(high, _INTEGRAL_BOUND_FT_S)
         self._state_low, self._state_high = low[:12].tolist(), high[:12].tolist()
         self._kept = [i for i in range(len(low)) if not (cfg.exclude_position and i in _POSITION)]
         self._low, self._high = low[self._kept], high[self._kept]
@@ -233,6 +249,7 @@ class GliderEnv(gym.Env):
         self._steps = 0
         self._flight: Flight | None = None
         self._action = (0.0, 0.0)
+        self._crossrange_integral_ft_s = 0.0
         self._gust_pending = False
 
     # ----------------------------------------------------------------- Gymnasium API
@@ -258,6 +275,7 @@ class GliderEnv(gym.Env):
         conditions.set_wind(self.sim, self._course)
         self._steps = 0
         self._action = tuple(float(a) for a in self.config.initial_fins)
+        self._crossrange_integral_ft_s = 0.0
         self._gust_pending = conditions.gust is not None
         x = self.sim.state_values()
         self._flight = self._read_flight(x)
@@ -290,6 +308,7 @@ class GliderEnv(gym.Env):
         if termination in ("nonfinite", "state_bounds"):  # no NaN or runaway state reaches a learner or a summary:
             flight = self._flight  # the last flight inside the bounds, and the end's penalty
         reward, terms = self.reward_fn(self._flight, flight, self._action, termination)
+        self._crossrange_integral_ft_s += self._flight.crossrange_ft * self.dt_s  # over the steps before this one
         self._flight = flight
         truncated = termination is None and time_s >= self.config.max_flight_time_s
         if termination is not None or truncated:
@@ -332,9 +351,11 @@ class GliderEnv(gym.Env):
 
     def _observe(self, x: list[float], flight: Flight) -> np.ndarray:
         """Clipped into the bounds; a NaN (a ``nonfinite`` end) keeps the previous observation's value."""
-        if self.config.observation == "extended":
+        if self.config.observation != "state":
             x = [*x, flight.alpha_rad, flight.beta_rad, self._mach.get_double_value(),
                  flight.crossrange_ft, flight.course_error_rad, *self._action]
+        if self.config.observation == "navigation":
+            x.append(self._crossrange_integral_ft_s)
         obs = np.array(x)[self._kept] if self.config.exclude_position else np.array(x)
         np.maximum(obs, self._low, out=obs)
         np.minimum(obs, self._high, out=obs)

@@ -6,7 +6,7 @@ Three kinds of source (a shipped policy by name, e.g. ``ddpg_lc1``, is the first
   stored with it (older checkpoints: ``state`` at 10 Hz, the only ones ``glider-train`` writes);
 - a Stable-Baselines3 model (``.zip``): the algorithm is read from the zip's saved data (TD3, SAC,
   DDPG, PPO, A2C), the observation mode from its observation space (the shape and bounds of one
-  of GliderEnv's four: ``state`` or ``extended``, with or without the position), the control
+  of GliderEnv's six: ``state``, ``extended`` or ``navigation``, with or without the position), the control
   rate from ``control_hz`` (SB3 does not store it); ``vecnormalize`` applies the statistics a
   ``VecNormalize`` wrapper saved during training;
 - ``module:attr``: a :class:`~glider_rl.policy.Policy`, a class or a factory returning one, with

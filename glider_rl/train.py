@@ -78,7 +78,8 @@ class TrainConfig:
     launches: tuple[str, ...] = ()  # option: several launches, episode i (training and evaluation) from launches[i % n]
     condition: str = "calm"
     reward: str = "paper"  # eqs. (7)-(8)
-    observation: str = "state"  # eq. (2); "extended": alpha, beta, Mach, course error and energy height join it
+    observation: str = "state"  # eq. (2); "extended": alpha, beta, Mach, course error and energy height join it;
+    # "navigation": the cross-range integral too, so the lqr-integral demonstrator's labels are a function of it
     episodes: int | None = None
     steps: int | None = None
     seed: int = 0

@@ -17,6 +17,7 @@ from glider_rl.ddpg import (
     Critic,
     DDPGConfig,
     DDPGPolicy,
+    feature_names,
     features,
     polyak_update,
 )
@@ -93,6 +94,15 @@ def test_extended_features_end_with_the_energy_height() -> None:
     assert x.shape == (16,)
     np.testing.assert_allclose(x[11:15], [0.1, 0.02, 0.6, -0.05], rtol=1e-6)
     assert x[15] == pytest.approx(10_000.0 + 600.0**2 / (2 * 32.174), rel=1e-6)
+
+
+def test_navigation_features_end_with_the_cross_range_integral() -> None:
+    obs = np.zeros(20, np.float32)
+    obs[0], obs[9], obs[19] = 600.0, 10_000.0, -1234.5
+    x = features(obs, 0.0)
+    assert x.shape == (len(feature_names("navigation")),) == (17,)
+    np.testing.assert_array_equal(x[:16], features(obs[:19], 0.0))
+    assert x[16] == pytest.approx(-1234.5)
 
 
 def test_bad_checkpoints_raise_checkpoint_error(tmp_path) -> None:

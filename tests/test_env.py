@@ -16,7 +16,8 @@ import glider_rl
 from glider_rl import properties as prop
 from glider_rl.conditions import Conditions, Gust
 from glider_rl.env import Dispersion, GliderEnv
-from glider_rl.units import RAD_TO_DEG
+from glider_rl.lqr import make_lqr
+from glider_rl.units import M_TO_FT, RAD_TO_DEG
 from glider_rl.sim import GliderSim
 from glider_rl.trim import trim_glide
 
@@ -53,7 +54,7 @@ def test_registered_and_spaces() -> None:
     assert obs[9] == pytest.approx(35_000.0) and info["mach"] == pytest.approx(0.7, abs=1e-6)
 
 
-@pytest.mark.parametrize("observation", ["state", "extended"])
+@pytest.mark.parametrize("observation", ["state", "extended", "navigation"])
 def test_check_env_passes_without_warnings(observation: str) -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("error")
@@ -127,7 +128,7 @@ def test_unknown_names_raise_with_valid_list() -> None:
         GliderEnv(condition="fog")
     with pytest.raises(ValueError, match="unknown reward 'x'; valid: paper, range"):
         GliderEnv(reward="x")
-    with pytest.raises(ValueError, match="unknown observation 'pixels'; valid: state, extended"):
+    with pytest.raises(ValueError, match="unknown observation 'pixels'; valid: state, extended, navigation"):
         GliderEnv(observation="pixels")
     with pytest.raises(ValueError, match="control_hz=7 must divide"):
         GliderEnv(control_hz=7)
@@ -170,6 +171,25 @@ def test_custom_launch_dispersion_and_extended_observation() -> None:
     assert obs.shape == (19,)
     assert obs[12] == pytest.approx(math.radians(info["alpha_deg"]), rel=1e-5)
     assert info["crossrange_m"] == pytest.approx(-obs[10] * 0.3048, rel=1e-5)  # course east: right is south
+
+
+def test_navigation_observation_is_the_cross_range_integral_lqr_integral_keeps() -> None:
+    """obs 19 sums the cross-range times the step over the steps before: what LQRController holds before each call,
+    so the demonstrator's law is a function of the observation. A reset clears it."""
+    env = GliderEnv(launch="LC2", observation="navigation", condition="wind")
+    controller = make_lqr("lqr-integral", "LC2")
+    obs, info = env.reset(seed=0)
+    assert obs.shape == (20,) and obs[19] == 0.0
+    expected = 0.0
+    for _ in range(300):
+        assert obs[19] == pytest.approx(controller._y_int, rel=1e-5, abs=0.05)
+        assert obs[19] == pytest.approx(expected, rel=1e-5, abs=0.05)
+        expected += info["crossrange_m"] * M_TO_FT * env.dt_s
+        obs, _, terminated, _, info = env.step(controller(obs))
+        assert not terminated
+    assert obs[19] < -3_000.0  # the 20 kt crosswind has pushed it left for 30 s: the integral is not idle
+    obs, _ = env.reset(seed=0)
+    assert obs[19] == 0.0
 
 
 def test_crosswind_drifts_and_gust_fires(trim_fins: tuple[float, float]) -> None:

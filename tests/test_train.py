@@ -247,17 +247,19 @@ def features_of(obs: np.ndarray) -> np.ndarray:
     return features(obs, 0.0)
 
 
-def test_extended_observation_trains_and_flies_in_compare(tmp_path: Path) -> None:
-    """The 16 extended features in the buffer and the checkpoint; glider-compare builds the matching env."""
+@pytest.mark.parametrize(("observation", "inputs"), [("extended", 16), ("navigation", 17)])
+def test_extended_observation_trains_and_flies_in_compare(tmp_path: Path, observation: str, inputs: int) -> None:
+    """The 16 extended features (17 with navigation) in the buffer and the checkpoint; glider-compare builds the
+    matching env."""
     from glider_rl.cli import compare_main
-    from glider_rl.ddpg import EXTENDED_FEATURE_NAMES, features
+    from glider_rl.ddpg import feature_names, features
 
-    trainer = train(tmp_path / "run", replace(TINY, observation="extended", condition="random-wind"))
-    assert trainer.buffer.obs.shape[1] == len(EXTENDED_FEATURE_NAMES) == 16
-    env = GliderEnv(launch="LC2", observation="extended", condition="random-wind")
+    trainer = train(tmp_path / "run", replace(TINY, observation=observation, condition="random-wind"))
+    assert trainer.buffer.obs.shape[1] == len(feature_names(observation)) == inputs
+    env = GliderEnv(launch="LC2", observation=observation, condition="random-wind")
     obs, _ = env.reset(seed=episode_seed(TINY.seed, 0))
     np.testing.assert_array_equal(trainer.buffer.obs[0], features(obs, 0.0))
-    assert load_checkpoint(tmp_path / "run" / "best.pt")["env"]["observation"] == "extended"
+    assert load_checkpoint(tmp_path / "run" / "best.pt")["env"]["observation"] == observation
     out = tmp_path / "cmp"
     assert compare_main(["--controllers", "learned", "--policy", str(tmp_path / "run" / "best.pt"), "--launch", "LC2",
                          "--runs", "1", "--max-flight-time-s", "5", "--limit", "none", "--figures", "none",
