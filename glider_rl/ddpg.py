@@ -32,8 +32,10 @@ FEATURE_NAMES = ("U", "V", "W", "phi", "theta", "psi_error", "P", "Q", "R", "h",
 # from the env's "extended" observation: what makes a steady wind observable (sideslip, track against heading),
 # and the energy height h + V^2 / 2 g0 (what a total-energy variometer reads; the optimal glide is scheduled on it)
 EXTENDED_FEATURE_NAMES = (*FEATURE_NAMES, "alpha", "beta", "mach", "course_error", "energy_height")
-# from the env's "navigation" observation: the cross-range integral too (lqr-integral's one state)
-NAVIGATION_FEATURE_NAMES = (*EXTENDED_FEATURE_NAMES, "crossrange_integral")
+# from the env's "navigation" observation: the cross-range integral too (lqr-integral's one state), and the altitude
+# clipped at a radar altimeter's range: the float below about 500 ft then spans the input, where in h it is 1-2 %
+NAVIGATION_FEATURE_NAMES = (*EXTENDED_FEATURE_NAMES, "crossrange_integral", "low_altitude")
+LOW_ALTITUDE_FT = 2_500.0  # a radar altimeter's range (the bundled terrain is at sea level, so h is above ground)
 _FEATURES = {"state": FEATURE_NAMES, "extended": EXTENDED_FEATURE_NAMES, "navigation": NAVIGATION_FEATURE_NAMES}
 
 
@@ -76,8 +78,8 @@ class DDPGConfig:
 def features(obs: np.ndarray, course_rad: float) -> np.ndarray:
     """The network input from the env's observation, float32: shape (..., 11) from the 12-state of eq. (2),
     (..., 16) from the 19 of ``observation="extended"`` (alpha, beta, Mach, the course error and the energy
-    height ``h + (U^2 + V^2 + W^2) / 2 g0`` in ft appended), (..., 17) from the 20 of
-    ``observation="navigation"`` (the cross-range integral too).
+    height ``h + (U^2 + V^2 + W^2) / 2 g0`` in ft appended), (..., 18) from the 20 of
+    ``observation="navigation"`` (the cross-range integral, and ``min(h, LOW_ALTITUDE_FT)``).
 
     psi becomes the heading error to the course (wrapped, so north is not split between 0
     and 2 pi), and P_N, P_E become the cross-range; the downrange is left out so the policy
@@ -91,8 +93,8 @@ def features(obs: np.ndarray, course_rad: float) -> np.ndarray:
         full = np.asarray(obs, dtype=np.float64)  # the energy from the unrounded state
         energy = energy_height_ft(full[..., 9], np.sqrt((full[..., :3] ** 2).sum(axis=-1)))
         parts += [x[..., 12:15], x[..., 16:17], np.asarray(energy, dtype=np.float32)[..., None]]
-    if x.shape[-1] == 20:  # navigation: then the cross-range integral (19)
-        parts.append(x[..., 19:20])
+    if x.shape[-1] == 20:  # navigation: then the cross-range integral (19) and the low altitude
+        parts += [x[..., 19:20], np.minimum(x[..., 9:10], LOW_ALTITUDE_FT)]
     return np.concatenate(parts, axis=-1).astype(np.float32)
 
 

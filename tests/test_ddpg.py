@@ -96,13 +96,14 @@ def test_extended_features_end_with_the_energy_height() -> None:
     assert x[15] == pytest.approx(10_000.0 + 600.0**2 / (2 * 32.174), rel=1e-6)
 
 
-def test_navigation_features_end_with_the_cross_range_integral() -> None:
+@pytest.mark.parametrize(("h_ft", "low_ft"), [(10_000.0, 2_500.0), (420.0, 420.0)])
+def test_navigation_features_end_with_the_integral_and_the_low_altitude(h_ft: float, low_ft: float) -> None:
     obs = np.zeros(20, np.float32)
-    obs[0], obs[9], obs[19] = 600.0, 10_000.0, -1234.5
+    obs[0], obs[9], obs[19] = 600.0, h_ft, -1234.5
     x = features(obs, 0.0)
-    assert x.shape == (len(feature_names("navigation")),) == (17,)
+    assert x.shape == (len(feature_names("navigation")),) == (18,)
     np.testing.assert_array_equal(x[:16], features(obs[:19], 0.0))
-    assert x[16] == pytest.approx(-1234.5)
+    assert x[16:].tolist() == pytest.approx([-1234.5, low_ft])
 
 
 def test_bad_checkpoints_raise_checkpoint_error(tmp_path) -> None:
@@ -119,10 +120,11 @@ def test_bad_checkpoints_raise_checkpoint_error(tmp_path) -> None:
 
 
 @pytest.mark.parametrize(("name", "observation", "floor_km"),
-                         [("ddpg", "extended", 140.0), ("ddpg_lc1", "state", 120.0)])
+                         [("ddpg", "navigation", 146.0), ("ddpg_lc1", "state", 120.0)])
 def test_shipped_policy_is_small_and_glides_to_the_ground(name: str, observation: str, floor_km: float) -> None:
     """A shipped actor, flown through the env for a whole LC1 glide: it reaches the ground on course, and far
-    (lqr flies 129.5 km and lqr-glide 142.6 km here; a collapsed policy would end far short)."""
+    (lqr flies 129.5 km and lqr-glide 142.6 km here; a collapsed policy would end far short, and ddpg's floor is
+    above lqr-glide's: it holds only if the policy pulls up and floats near the ground)."""
     from pathlib import Path
 
     from glider_rl.env import GliderEnv

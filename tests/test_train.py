@@ -247,9 +247,9 @@ def features_of(obs: np.ndarray) -> np.ndarray:
     return features(obs, 0.0)
 
 
-@pytest.mark.parametrize(("observation", "inputs"), [("extended", 16), ("navigation", 17)])
+@pytest.mark.parametrize(("observation", "inputs"), [("extended", 16), ("navigation", 18)])
 def test_extended_observation_trains_and_flies_in_compare(tmp_path: Path, observation: str, inputs: int) -> None:
-    """The 16 extended features (17 with navigation) in the buffer and the checkpoint; glider-compare builds the
+    """The 16 extended features (18 with navigation) in the buffer and the checkpoint; glider-compare builds the
     matching env."""
     from glider_rl.cli import compare_main
     from glider_rl.ddpg import feature_names, features
@@ -274,3 +274,29 @@ def test_range_metric_ranks_successes_first_and_always_keeps_a_best(tmp_path: Pa
     assert (tmp_path / "best.pt").is_file() and (evals.termination != "ground").all()
     assert trainer.best_score == pytest.approx(evals.range_km.max())
     assert (evals.successes == 0).all() and evals.best.sum() >= 1
+
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+@pytest.mark.parametrize("path", sorted((REPO / "configs").glob("*.json")) + sorted(
+    (REPO / "results" / "policies").rglob("train_config.json")), ids=lambda p: str(p.relative_to(REPO)))
+def test_shipped_configs_are_train_configs(path: Path) -> None:
+    """Every config a README command names is checked as glider-train checks it (bad fields raise ValueError)."""
+    import json
+
+    config = TrainConfig.from_dict(json.loads(path.read_text()))
+    assert (config.steps or config.episodes) > 0
+
+
+def test_the_shipped_policy_comes_from_configs_ddpg_json() -> None:
+    """results/policies/ddpg/train_config.json is the repo's recipe with the shipped seed, and ddpg.pt says so."""
+    import json
+
+    recipe = json.loads((REPO / "configs" / "ddpg.json").read_text())
+    shipped = json.loads((REPO / "results" / "policies" / "ddpg" / "train_config.json").read_text())
+    seed = shipped.pop("seed")
+    recipe.pop("seed")
+    assert shipped == recipe
+    stored = json.loads(load_checkpoint(REPO / "results" / "policies" / "ddpg.pt")["train_config"])
+    assert stored["seed"] == seed and stored["observation"] == recipe["observation"]
