@@ -225,7 +225,7 @@ class GliderEnv(gym.Env):
         self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
         low = np.array([p.low for p in prop.STATE])
         high = np.array([p.high for p in prop.STATE])
-        if cfg.observation in ("extended", "navigation"):
+        if cfg.observation != "state":
             low, high = np.concatenate([low, _EXTENDED_LOW]), np.concatenate([high, _EXTENDED_HIGH])
         if cfg.observation == "navigation":
             low, high = np.append(low, -_INTEGRAL_BOUND_FT_S), np.append(high, _INTEGRAL_BOUND_FT_S)

@@ -79,7 +79,8 @@ class TrainConfig:
     condition: str = "calm"
     reward: str = "paper"  # eqs. (7)-(8)
     observation: str = "state"  # eq. (2); "extended": alpha, beta, Mach, course error and energy height join it;
-    # "navigation": the cross-range integral too, so the lqr-integral demonstrator's labels are a function of it
+    # "navigation": the cross-range integral too (so the lqr-integral family's labels are a function of the input), and
+    # the network also reads the altitude clipped at ddpg.LOW_ALTITUDE_FT (the float below 500 ft)
     episodes: int | None = None
     steps: int | None = None
     seed: int = 0

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -19,6 +20,7 @@ from glider_rl.ddpg import DDPGConfig, DDPGPolicy, load_checkpoint
 from glider_rl.env import GliderEnv
 from glider_rl.train import TrainConfig, Trainer, episode_seed
 
+REPO = Path(__file__).resolve().parents[1]
 TINY = TrainConfig(launch="LC2", reward="range", episodes=2, exploration_steps=40, chunk_size=16,
                    eval_interval=1, checkpoint_interval=1, agent=DDPGConfig(buffer_size=5000))
 
@@ -276,23 +278,16 @@ def test_range_metric_ranks_successes_first_and_always_keeps_a_best(tmp_path: Pa
     assert (evals.successes == 0).all() and evals.best.sum() >= 1
 
 
-REPO = Path(__file__).resolve().parents[1]
-
-
 @pytest.mark.parametrize("path", sorted((REPO / "configs").glob("*.json")) + sorted(
     (REPO / "results" / "policies").rglob("train_config.json")), ids=lambda p: str(p.relative_to(REPO)))
 def test_shipped_configs_are_train_configs(path: Path) -> None:
     """Every config a README command names is checked as glider-train checks it (bad fields raise ValueError)."""
-    import json
-
     config = TrainConfig.from_dict(json.loads(path.read_text()))
     assert (config.steps or config.episodes) > 0
 
 
 def test_the_shipped_policy_comes_from_configs_ddpg_json() -> None:
     """results/policies/ddpg/train_config.json is the repo's recipe with the shipped seed, and ddpg.pt says so."""
-    import json
-
     recipe = json.loads((REPO / "configs" / "ddpg.json").read_text())
     shipped = json.loads((REPO / "results" / "policies" / "ddpg" / "train_config.json").read_text())
     seed = shipped.pop("seed")
