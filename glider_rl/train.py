@@ -1,7 +1,7 @@
 """The training loop behind ``glider-train``: explore, calibrate, pretrain, learn, evaluate.
 
 The run (Secs. 2.3, 2.4 and Fig. 8), one episode at a time (:meth:`Trainer._train_episode`
-collects it):
+flies it with the :class:`~glider_rl.collector.Collector`):
 
 1. **explore**: random actions (or a demonstrator's, ``exploration="lqr"``) for
    ``exploration_steps``; the steps are held in a :class:`~glider_rl.calibration.Calibration`;
@@ -9,16 +9,18 @@ collects it):
 3. **pretrain** (option): the actor clones the demonstrations, then the critic learns its values;
 4. **learn**: the agent acts with Gaussian noise (from the launch, or where the demonstrator hands
    the glide over, ``handover_share``); the :class:`~glider_rl.buffer.Feeder` moves its steps into
-   the buffer in chunks, each paying for ``updates_per_step`` updates per transition;
+   the buffer in chunks, each paying for ``updates_per_step`` updates per transition (with
+   ``actor_process``, an actor process flies the next episode meanwhile: see :mod:`glider_rl.collector`);
 5. **evaluate**: every ``eval_interval`` episodes, noise-free glides decide ``best.pt``.
 
 ``last.pt`` is one consistent unit, written atomically at episode boundaries (every
 ``checkpoint_interval`` episodes, at the end and on Ctrl-C; the files are
 :class:`~glider_rl.run_files.RunFiles`): the agent (weights, optimisers, targets, its RNGs),
 the exploration RNG, the counters, the progress rows, the replay buffer, the feeder's state
-(the partly filled chunk, the n-step window, the updates owed) and the exploration data awaiting
-calibration. ``progress.csv`` is a view of its rows, rewritten after it. Ctrl-C is honoured at
-the next env step, update, pretraining step or evaluation step: the episode in progress is
+(the partly filled chunk, the n-step window, the updates owed), the exploration data awaiting
+calibration and, with ``actor_process``, the request of the episode the actor process flies
+next. ``progress.csv`` is a view of its rows, rewritten after it. Ctrl-C is honoured at the
+next env step, update, pretraining step or evaluation step: the episode in progress is
 discarded (the state returns to the snapshot taken at its start, buffer included), so a resumed
 run repeats it and ends where an uninterrupted one ends, bit for bit on one machine.
 ``learning_curve.png`` (Fig. 8's analogue) when the run ends or is interrupted.
@@ -36,7 +38,7 @@ import threading
 import time
 import types
 import typing
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -45,22 +47,30 @@ import torch
 
 from glider_rl.buffer import Feeder, NStep, ReplayBuffer, Step
 from glider_rl.calibration import Calibration
+from glider_rl.collector import (
+    ActorProcess,
+    CollectedEpisode,
+    Collector,
+    EpisodeEnd,
+    EpisodeRequest,
+    actor_weights,
+    make_env,
+    set_reward_weights,
+)
 from glider_rl.ddpg import (
     DDPG,
     feature_names,
     DDPGConfig,
     DDPGPolicy,
     config_from_dict,
-    features,
 )
-from glider_rl.env import CONTROL_HZ, OBSERVATIONS, Dispersion, GliderEnv
+from glider_rl.env import CONTROL_HZ, OBSERVATIONS, GliderEnv
 from glider_rl.hooks import pause_point
 from glider_rl.launch import get_launch
 from glider_rl.records import run_metadata
-from glider_rl.reward import PaperReward
 from glider_rl.rollout import COURSE_TOLERANCE_KM, fly
 from glider_rl.run_files import RunFiles
-from glider_rl.units import energy_height_ft
+from glider_rl.workers import WorkerLost
 
 EXPLORATIONS = ("random", "lqr")
 # LQR variants that demonstrate; "lqr-optimal" tracks the range limit of the nominal launch in calm air (one plan
@@ -113,6 +123,10 @@ class TrainConfig:
     max_flight_time_s: float = 1500.0
     dispersion: bool = False  # launch dispersions (env.Dispersion) in training episodes
     torch_threads: int = 1  # 2 make an update ~18 % faster on 2 cores but leave none for a second run
+    # option: the learning episodes are flown by an actor process, with the actor as it was before the previous
+    # episode's updates, while the learner makes those updates (collector.ActorProcess): two cores overlap collection
+    # and learning. Deterministic and resumable, but another run than the default's (one episode of policy lag)
+    actor_process: bool = False
     agent: DDPGConfig = field(default_factory=DDPGConfig)
 
     def validate(self) -> None:
@@ -211,11 +225,6 @@ def check_field_types(cls: type, data: dict[str, Any], prefix: str = "") -> None
             raise ValueError(f"config field {prefix}{name} must be {kind}, got {value!r}")
 
 
-def episode_seed(seed: int, episode: int) -> int:
-    """A well-mixed env seed per episode: a resumed run replays the same scenarios."""
-    return int(np.random.SeedSequence([seed, episode]).generate_state(1)[0])
-
-
 class Interrupted(Exception):
     """Ctrl-C reached a point where the run can stop; the episode in progress is discarded."""
 
@@ -255,9 +264,9 @@ class Trainer:
     def __init__(self, config: TrainConfig, out: Path, save_buffer: bool = True) -> None:
         config.validate()
         self.config, self.files, self.save_buffer = config, RunFiles(out), save_buffer
-        self.envs = [self._make_env(launch) for launch in config.training_launches()]
-        self.eval_envs = [self._make_env(launch, dispersion=False) for launch in config.training_launches()]
-        self.course_rad = self.envs[0].launch.heading_deg * math.pi / 180.0
+        self.collector = Collector(config)
+        self.eval_envs = [make_env(config, launch, dispersion=False) for launch in config.training_launches()]
+        self.course_rad = self.collector.course_rad
         inputs = len(feature_names(config.observation))
         self.agent = DDPG(inputs, 2, config.agent, seed=config.seed)
         self.buffer = ReplayBuffer(config.agent.buffer_size, inputs, 2)
@@ -273,14 +282,9 @@ class Trainer:
         self.calibration = Calibration(config.calibration_share)  # the exploration steps, until they calibrate
         self._stop = False
         self._snapshot: dict[str, Any] | None = None
-        self._action_scale = np.float32(config.agent.action_scale)
-        self._demonstrators: dict[tuple[str, float | None], Any] = {}
-
-    def _make_env(self, launch: str, dispersion: bool | None = None) -> GliderEnv:
-        cfg = self.config
-        disperse = cfg.dispersion if dispersion is None else dispersion
-        return GliderEnv(launch=launch, condition=cfg.condition, reward=cfg.reward, observation=cfg.observation,
-                         max_flight_time_s=cfg.max_flight_time_s, dispersion=Dispersion() if disperse else None)
+        # actor_process: the process, and the request of the episode it flies next (fixed when it was asked for)
+        self._actors = ActorProcess(config) if config.actor_process else None
+        self._pending: EpisodeRequest | None = None
 
     # ----------------------------------------------------------------- the loop
     def run(self, progress: bool = True) -> str:
@@ -296,7 +300,7 @@ class Trainer:
         handles_signals = threading.current_thread() is threading.main_thread()
         previous = signal.signal(signal.SIGINT, self._interrupt) if handles_signals else None
         started = time.perf_counter() - self.wall_s
-        interrupted = False
+        interrupted, lost = False, None
         try:
             if not self.files.has_checkpoint():
                 self.save()  # a resume point from the first instant
@@ -316,12 +320,13 @@ class Trainer:
                     self.save()
             if not self._evaluated_now():
                 self._evaluate()
-        except Interrupted:
-            interrupted = True
+        except (Interrupted, WorkerLost) as error:
+            interrupted, lost = True, error if isinstance(error, WorkerLost) else None
             if self._snapshot is not None:
                 self._restore(self._snapshot)
         finally:
             bar.close()
+            self.close()
             if handles_signals:
                 signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C must not tear the checkpoint
         try:
@@ -331,7 +336,14 @@ class Trainer:
         finally:
             if handles_signals:
                 signal.signal(signal.SIGINT, previous)
+        if lost is not None:
+            raise lost  # after last.pt holds the run up to the episode it lost
         return "interrupted" if interrupted else "finished"
+
+    def close(self) -> None:
+        """Stop the actor process, if there is one (a later episode starts a fresh one)."""
+        if self._actors is not None:
+            self._actors.close()
 
     def finished(self) -> bool:
         """The budget is spent and the final evaluation is in the rows: nothing is left to do."""
@@ -360,7 +372,8 @@ class Trainer:
                 "reward_weights": copy.copy(self.reward_weights),
                 "reward_fns": [env.reward_fn for env in self._all_envs()],
                 "explore_rng": copy.deepcopy(self.explore_rng.bit_generator.state), "rows": len(self.rows),
-                "feeder": self.feeder.state_dict(), "calibration": self.calibration.state_dict()}
+                "feeder": self.feeder.state_dict(), "calibration": self.calibration.state_dict(),
+                "pending": self._pending}
 
     def _restore(self, snap: dict[str, Any]) -> None:
         self.agent.load_state_dict(snap["agent"])
@@ -372,86 +385,71 @@ class Trainer:
         del self.rows[snap["rows"]:]
         self.feeder.load_state_dict(snap["feeder"])
         self.calibration.load_state_dict(snap["calibration"])
+        self._pending = snap["pending"]
         self.buffer.rollback()
 
     def _all_envs(self) -> list[GliderEnv]:
-        return [*self.envs, *self.eval_envs]
+        return [*self.collector.envs, *self.eval_envs]
 
     @property
     def env(self) -> GliderEnv:
         """The env of the episode in progress (or next)."""
-        return self.envs[self.episode % len(self.envs)]
+        return self.collector.env_for(self.episode)
 
     def _train_episode(self) -> dict[str, Any]:
-        obs, info = self.env.reset(seed=episode_seed(self.config.seed, self.episode))
-        for demonstrator in self._demonstrators.values():
-            demonstrator.reset()  # its cross-range integral starts each glide at zero, resumed or not
-        ended = False
-        if self.env_steps >= self.config.exploration_steps:
-            obs, info, ended = self._hand_over(obs, info)
-        x = features(obs, self.course_rad)
-        total = 0.0
-        while not ended:
-            self._check_stop()
-            exploring = self.env_steps < self.config.exploration_steps
-            advice = self._demonstrate(obs) if exploring or self.config.demonstrator_labels else None
-            if exploring:
-                pause_point("train.explore")
-                action = self._explore(advice)
-            else:
-                action = self.agent.act(x, explore=True)
-            obs, reward, terminated, truncated, info = self.env.step(action * self._action_scale)
-            x_next = features(obs, self.course_rad)
-            self.env_steps += 1
-            truncated = truncated or self.env_steps == self.config.steps  # a step budget ends on its step, not later
-            total += reward
-            step = Step(x, action, reward, x_next, terminated, truncated, action if advice is None else advice)
-            self._store(step, info["reward_terms"])
-            x = x_next
-            ended = terminated or truncated
+        """Fly one episode and learn from it: here, step by step, or (``actor_process``, after exploration) as
+        the actor process flew it, while it flies the next."""
+        if self._actors is not None and self.env_steps >= self.config.exploration_steps:
+            collected = self._collect_from_actor_process()
+            for step in collected.steps:
+                self._take(step, {})
+            end = collected.end
+        else:
+            end = self.collector.fly(self.episode, self.env_steps, self._act, self._take, self._check_stop)
         self.episode += 1
+        return self._train_row(end)
+
+    def _collect_from_actor_process(self) -> CollectedEpisode:
+        """This episode as the actor process flew it; the next one is asked for at once, with the actor as it is
+        now (before this episode's updates), unless the budget ends with this one."""
+        if self._pending is None:  # the first learning episode, or the first after a resume
+            self._pending = self._request(self.episode, self.env_steps)
+        collected = self._actors.collect(self._pending, self._check_stop)
+        self._pending = None
+        episodes, steps = self.episode + 1, self.env_steps + len(collected.steps)
+        cfg = self.config
+        if (episodes < cfg.episodes) if cfg.episodes is not None else (steps < cfg.steps):
+            self._pending = self._request(episodes, steps)
+            self._actors.submit(self._pending)
+        return collected
+
+    def _request(self, episode: int, env_steps: int, actor: dict[str, np.ndarray] | None = None) -> EpisodeRequest:
+        """What the actor process needs for ``episode``: by default the actor's weights as they are now."""
+        weights = None if self.reward_weights is None else tuple(self.reward_weights)
+        return EpisodeRequest(episode, env_steps, actor_weights(self.agent) if actor is None else actor, weights)
+
+    def _act(self, x: np.ndarray, advice: np.ndarray | None, exploring: bool) -> np.ndarray:
+        """An action of the trainer's own episodes: the exploration's, or the agent's with its noise."""
+        return self._explore(advice) if exploring else self.agent.act(x, explore=True)
+
+    def _take(self, step: Step, reward_terms: dict[str, float]) -> None:
+        self.env_steps += 1
+        self._store(step, reward_terms)
+
+    def _train_row(self, end: EpisodeEnd) -> dict[str, Any]:
+        info = end.info
         termination, crosstrack_km = info["termination"] or "truncated", info["crossrange_m"] / 1000.0
-        return {"kind": "train", "episode": self.episode, "env_steps": self.env_steps, "return": total,
+        return {"kind": "train", "episode": self.episode, "env_steps": self.env_steps, "return": end.total_return,
                 "range_km": info["downrange_m"] / 1000.0, "crosstrack_km": crosstrack_km,
                 "flight_time_s": info["time_s"], "termination": termination,
                 "successes": int(termination == "ground" and abs(crosstrack_km) < COURSE_TOLERANCE_KM), "best": False}
-
-    def _hand_over(self, obs: np.ndarray, info: dict[str, Any]) -> tuple[np.ndarray, dict[str, Any], bool]:
-        """A handover episode (``handover_share``): the demonstrator flies, unrecorded, down to the drawn energy
-        height. Returns the observation and info there, and whether the glide already ended."""
-        cfg = self.config
-        draw = np.random.default_rng([cfg.seed, 2, self.episode])  # per episode: a resumed run draws the same
-        if draw.random() >= cfg.handover_share:
-            return obs, info, False
-        handover_ft = draw.uniform(*cfg.handover_energy_ft)
-        while energy_height_ft(float(obs[9]), float(np.linalg.norm(obs[:3]))) > handover_ft:
-            self._check_stop()
-            pause_point("train.handover")
-            obs, _, terminated, truncated, info = self.env.step(self._demonstrate(obs) * self._action_scale)
-            if terminated or truncated:
-                return obs, info, True
-        return obs, info, False
 
     def _explore(self, advice: np.ndarray | None) -> np.ndarray:
         """An exploration-phase action in the actor's units: uniform random, or the demonstrator's plus noise."""
         if self.config.exploration == "random":
             return self.explore_rng.uniform(-1.0, 1.0, size=2).astype(np.float32)
-        noise = self.explore_rng.normal(0.0, self.config.demo_noise, size=2) / self._action_scale
+        noise = self.explore_rng.normal(0.0, self.config.demo_noise, size=2) / self.collector.action_scale
         return np.clip(advice + noise, -1.0, 1.0).astype(np.float32)
-
-    def _demonstrate(self, obs: np.ndarray) -> np.ndarray | None:
-        """The demonstrator's noise-free action at ``obs`` in the actor's units (None with random exploration)."""
-        if self.config.exploration == "random":
-            return None
-        alphas = self.config.demo_alpha_deg or (None,)
-        key = (self.env.launch.name, alphas[self.episode % len(alphas)])
-        if key not in self._demonstrators:
-            from glider_rl.lqr import LQRConfig, make_lqr
-
-            self._demonstrators[key] = make_lqr(self.config.demonstrator, self.env.launch, LQRConfig(
-                alpha_deg=key[1], flare_clearance_ft=self.config.demo_flare_clearance_ft),
-                                                course_deg=math.degrees(self.course_rad))
-        return np.clip(self._demonstrators[key](obs) / self._action_scale, -1.0, 1.0).astype(np.float32)
 
     # ----------------------------------------------------------------- data and learning
     def _store(self, step: Step, reward_terms: dict[str, float]) -> None:
@@ -495,9 +493,7 @@ class Trainer:
 
     def _set_reward_weights(self, weights: list[float]) -> None:
         self.reward_weights = weights
-        if weights:
-            for env in self._all_envs():
-                env.reward_fn = PaperReward(replace(env.reward_fn.config, weights=tuple(weights)))
+        set_reward_weights(self._all_envs(), weights)
 
     def _feed(self, step: Step, learn: bool = True) -> None:
         chunk = self.feeder.push(step)
@@ -556,7 +552,10 @@ class Trainer:
                          feeder={"chunk": _tensors(feeder["chunk"]), "window": _tensors(feeder["window"]),
                                  "debt": feeder["debt"]},
                          calibration={"steps": _tensors(calibration["steps"]), "terms": calibration["terms"]},
-                         buffer=_tensors(self.buffer.state_dict()) if self.save_buffer else None)
+                         buffer=_tensors(self.buffer.state_dict()) if self.save_buffer else None,
+                         pending=None if self._pending is None else {  # the episode the actor process flies next
+                             "episode": self._pending.episode, "env_steps": self._pending.env_steps,
+                             "actor": _tensors(self._pending.actor)})
         self.files.save(path, state)
 
     def resume(self) -> None:
@@ -573,6 +572,9 @@ class Trainer:
         self.feeder.load_state_dict({"chunk": _arrays(feeder["chunk"]), "window": _arrays(feeder["window"]),
                                      "debt": feeder["debt"]})
         self.calibration.load_state_dict({"steps": _arrays(calibration["steps"]), "terms": calibration["terms"]})
+        pending = state.get("pending")
+        if pending is not None:  # asked for again, with the weights it was asked for with
+            self._pending = self._request(int(pending["episode"]), int(pending["env_steps"]), _arrays(pending["actor"]))
         if state["buffer"] is not None:
             self.buffer.load_state_dict(_arrays(state["buffer"]))
         else:
