@@ -5,21 +5,20 @@ Each side learns with the paper's DDPG (400-300 nets, batch 64, Adam 1e-3, gamma
 Gaussian noise 0.25) on LC2 with the range reward, at two update-to-data ratios: 0.25 updates
 per env step (the shipped recipe's ``updates_per_step``; SB3 ``train_freq=4``) and 1 (SB3
 ``train_freq=1``). Each is timed over TIMED env steps after the same WARMUP random steps (and
-two learning episodes, so that the actor process has started), so only the learning loop differs.
-
-The sides:
-
-- ``ours``: the default, chunks of 1000 transitions (Sec. 2.3), then their updates;
-- ``ours_chunk_size_1``: the default with an update whenever one is owed;
-- ``ours_actor_process``: ``actor_process=True``, chunk 1: an actor process flies the next
-  episode while the learner updates on this one (two cores; see ``glider_rl.collector``);
-- ``sb3``: Stable-Baselines3's DDPG.
+two learning episodes), so only the learning loop differs. The sides: ``ours`` (the default,
+chunks of 1000 transitions, Sec. 2.3, then their updates), ``ours_chunk_size_1`` (an update
+whenever one is owed), ``ours_fused_adam`` (the default with ``fused_adam``) and ``sb3``.
 
 The sides are timed in interleaved rounds (each side once per ratio, then again), and each side's
 best round is kept, so machine noise does not land on one side. Each round also splits our step
 into its two halves: collection (the actor's action, the env step, the features) and one update.
-Overlapping them can at best hide the shorter half: ``overlap_bound`` is
-``(collect + r update) / max(collect, r update)`` at ``r`` updates per step, over ``ours_chunk_size_1``.
+Overlapping them (an actor process flying while the learner updates) can at best hide the
+shorter half: ``overlap_bound`` is ``(collect + r update) / max(collect, r update)`` at ``r``
+updates per step. Such a mode was built and measured here (commit c99182f) and removed. Against
+``ours_chunk_size_1`` it gave 0.79-1.33x round by round (no consistent gain) in this benchmark,
+whose episodes last about 20 steps, and 0.92-1.06x on the shipped recipe's glides, where the
+bound is about 1.1: a quarter of its 12 ms TD3 update of batch 256 per step dwarfs the
+collection. The learner's updates also ran about a quarter slower while the other core flew.
 """
 
 from __future__ import annotations
@@ -32,44 +31,40 @@ import numpy as np
 import torch
 from common import save
 
-from glider_rl.ddpg import features
+from glider_rl.ddpg import DDPGConfig, features
 from glider_rl.env import GliderEnv
 from glider_rl.train import TrainConfig, Trainer, configure_torch
 
 WARMUP = 1000  # random steps before learning
 TIMED = 4000  # learning steps timed
-THREADS = 1  # per process: the actor process takes the second core
+THREADS = 1
 ROUNDS = 3
 UPDATES = 1000  # updates timed in the breakdown
 RATIOS = (0.25, 1.0)  # updates per env step
-OURS = {"ours": {"chunk_size": 1000}, "ours_chunk_size_1": {"chunk_size": 1},
-        "ours_actor_process": {"chunk_size": 1, "actor_process": True}}
+OURS = {"ours": (1000, False), "ours_chunk_size_1": (1, False), "ours_fused_adam": (1000, True)}  # chunk, fused
 
 
-def warmed_up(out: Path, ratio: float, chunk_size: int = 1000, actor_process: bool = False) -> Trainer:
+def warmed_up(out: Path, ratio: float, chunk_size: int = 1000, fused_adam: bool = False) -> Trainer:
     """A trainer past its WARMUP random steps and two learning episodes, on THREADS threads."""
     config = TrainConfig(launch="LC2", reward="range", steps=10**9, exploration_steps=WARMUP, chunk_size=chunk_size,
-                         updates_per_step=ratio, actor_process=actor_process, torch_threads=THREADS)
+                         updates_per_step=ratio, torch_threads=THREADS, agent=DDPGConfig(fused_adam=fused_adam))
     configure_torch(THREADS)
     trainer = Trainer(config, out)
     while trainer.env_steps < WARMUP:
         trainer._train_episode()
-    for _ in range(2):  # the first is the actor process's first: its start (imports, trims) is not timed
+    for _ in range(2):
         trainer._train_episode()
     return trainer
 
 
-def ours(ratio: float, **options: object) -> float:
+def ours(ratio: float, chunk_size: int, fused_adam: bool) -> float:
     with tempfile.TemporaryDirectory() as out:
-        trainer = warmed_up(Path(out), ratio, **options)
-        try:
-            first = trainer.env_steps
-            start = time.perf_counter()
-            while trainer.env_steps < first + TIMED:
-                trainer._train_episode()
-            return (trainer.env_steps - first) / (time.perf_counter() - start)
-        finally:
-            trainer.close()
+        trainer = warmed_up(Path(out), ratio, chunk_size, fused_adam)
+        first = trainer.env_steps
+        start = time.perf_counter()
+        while trainer.env_steps < first + TIMED:
+            trainer._train_episode()
+        return (trainer.env_steps - first) / (time.perf_counter() - start)
 
 
 def breakdown() -> tuple[float, float]:
@@ -113,7 +108,7 @@ def main() -> None:
     for _ in range(ROUNDS):
         for ratio in RATIOS:
             for side in sides:
-                rate = sb3(ratio) if side == "sb3" else ours(ratio, **OURS[side])
+                rate = sb3(ratio) if side == "sb3" else ours(ratio, *OURS[side])
                 rounds[f"{side}@{ratio}"].append(rate)
         collect, update = breakdown()
         collect_s.append(collect)
@@ -127,10 +122,9 @@ def main() -> None:
         learn = ratio * update
         result[key] = {"steps_per_s": steps,
                        "ratio_over_sb3": {side: steps[side] / steps["sb3"] for side in OURS},
-                       "actor_process_over_chunk_size_1": steps["ours_actor_process"] / steps["ours_chunk_size_1"],
                        "overlap_bound": (collect + learn) / max(collect, learn)}
     save("bench_train", {**result, "rounds_steps_per_s": rounds, "timed_steps": TIMED, "warmup_steps": WARMUP,
-                         "torch_threads_per_process": THREADS, "batch_size": 64})
+                         "torch_threads": THREADS, "batch_size": 64})
 
 
 if __name__ == "__main__":

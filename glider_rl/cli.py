@@ -119,9 +119,8 @@ def _print_lqr(variant: str, points: list[DesignPoint]) -> None:
 def train_main(argv: list[str] | None = None) -> int:
     """``glider-train``: train the DDPG agent (Sec. 2.3) on the glider env and keep the best model.
 
-    Exit status: 0 finished, 1 the actor process (``actor_process``) died twice on one episode, 2 bad
-    input, 130 interrupted (in 1 and 130 ``last.pt`` holds the run up to the last whole episode;
-    ``--resume`` continues it to the same result).
+    Exit status: 0 finished, 2 bad input, 130 interrupted (``last.pt`` holds the run up to the last
+    whole episode; ``--resume`` continues it to the same result).
     """
     from glider_rl.conditions import UnknownConditionError
     from glider_rl.ddpg import CheckpointError
@@ -167,7 +166,6 @@ def train_main(argv: list[str] | None = None) -> int:
 
 def _train(args: argparse.Namespace, config) -> int:
     from glider_rl.train import Trainer, configure_torch
-    from glider_rl.workers import WorkerLost
 
     configure_torch(config.torch_threads)
     trainer = Trainer(config, args.out, save_buffer=not args.no_save_buffer)
@@ -177,13 +175,9 @@ def _train(args: argparse.Namespace, config) -> int:
             print(f"glider-train: {args.out} already finished ({trainer.episode} episodes); nothing to do")
             return 0
     trainer.write_config()
-    where = args.out / "last.pt"
-    try:
-        outcome = trainer.run(progress=not args.quiet)
-    except WorkerLost as error:  # a fault, not bad input: last.pt is saved, and a resume flies the episode again
-        print(f"glider-train: error: {error}; saved {where} (continue with --resume)", file=sys.stderr)
-        return 1
+    outcome = trainer.run(progress=not args.quiet)
     trainer.write_config()  # now with the calibrated reward weights
+    where = args.out / "last.pt"
     if outcome == "interrupted":
         print(f"glider-train: interrupted after {trainer.episode} episodes; saved {where} (continue with --resume)",
               file=sys.stderr)

@@ -73,6 +73,10 @@ class DDPGConfig:
     # -Q/mean|Q| + bc_weight * MSE(pi(s), a): bc_weight is 1/alpha of TD3+BC's
     # -alpha Q/mean|Q| + MSE, so TD3+BC's alpha = 2.5 is bc_weight = 0.4 (and bc_weight 2.5 is alpha 0.4).
     bc_weight: float = 0.0
+    # option: torch's fused Adam kernel, about 20 % faster per update on the 2-core development CPU
+    # (benchmarks/bench_train.py). It rounds differently from the default foreach kernel, with which the
+    # shipped policies were trained, so it gives another run of the same seed.
+    fused_adam: bool = False
 
 
 def features(obs: np.ndarray, course_rad: float) -> np.ndarray:
@@ -197,11 +201,10 @@ class DDPG:
         self.actor_target, self.critics_target = copy.deepcopy(self.actor), copy.deepcopy(self.critics)
         for net in (self.actor_target, self.critics_target):
             net.eval()  # targets only ever evaluate: their statistics come from the online nets
-        # foreach: one kernel per step over all parameters. (fused=True is 10 % faster per update
-        # but rounds differently, and the shipped policy was trained with foreach.)
-        self.actor_opt = torch.optim.Adam(self.actor.parameters(), lr=cfg.actor_lr, betas=cfg.betas, foreach=True)
-        self.critic_opt = torch.optim.Adam(self.critics.parameters(), lr=cfg.critic_lr, betas=cfg.betas,
-                                           foreach=True)
+        # foreach: one kernel per step over all parameters; fused (fused_adam): one fused kernel
+        kernel = {"fused": True} if cfg.fused_adam else {"foreach": True}
+        self.actor_opt = torch.optim.Adam(self.actor.parameters(), lr=cfg.actor_lr, betas=cfg.betas, **kernel)
+        self.critic_opt = torch.optim.Adam(self.critics.parameters(), lr=cfg.critic_lr, betas=cfg.betas, **kernel)
         self.updates = 0
         self._obs_t = torch.zeros(1, obs_dim)  # reused by act()
         # gathered once: walking the module tree on every update costs more than the Adam step

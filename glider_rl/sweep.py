@@ -6,8 +6,8 @@ Every trial is one ``glider-train`` run directory, ``<out>/trials/<trial>/``, an
 been stopped. Tune schedules the trials, one CPU each. When all are done, every trial's
 ``best.pt`` flies the same comparison matrix (``compare.run_all``, common random numbers), and
 
-* ``sweep.csv``: one row per trial (seed, grid values, wall time and the time to its best.pt, success and
-  mean range per launch x condition, % of the range limit);
+* ``sweep.csv``: one row per trial (seed, grid values, wall time, the time to its final best.pt and the
+  time to policy, success and mean range per launch x condition, % of the range limit);
 * ``sweep.md``: per grid point, across seeds, the median and IQM of the mean range with
   bootstrap 95 % intervals (``scipy.stats.bootstrap``), and the success rate;
 * ``learning_curves.png``: every trial's evaluation range against env steps.
@@ -202,10 +202,12 @@ def evaluate(todo: Sequence[Trial], out: Path, matrix: Matrix, jobs: int, backen
         summary = compare.run_all(scenarios, learner, None, jobs, env_kwargs=env_kwargs,
                                   limit_mode=matrix.limit, backend=backend, address=address)
         progress = pd.read_csv(run / "progress.csv")
+        eval_episodes = json.loads((run / "config.json").read_text())["train"]["eval_episodes"]
         row: dict[str, Any] = {"trial": trial.name, "seed": trial.seed, **dict(trial.grid),
                                "wall_s": float(progress.wall_s.max()) if len(progress) else math.nan,
                                "env_steps": int(progress.env_steps.max()) if len(progress) else 0,
-                               "time_to_best_s": _time_to_best(progress)}
+                               "time_to_best_s": _time_to_best(progress),
+                               "time_to_policy_s": time_to_policy(progress, eval_episodes)}
         for cell in compare.statistics(summary).itertuples():
             key = f"{cell.launch}_{cell.condition}"
             row[f"success_{key}"] = cell.success_rate
@@ -270,9 +272,16 @@ def learning_curves(todo: Sequence[Trial], out: Path, png: Path) -> Path:
 
 
 def _time_to_best(progress: pd.DataFrame) -> float:
-    """Wall time until the evaluation that wrote the final best.pt (time-to-policy); NaN without the column."""
+    """Wall time until the evaluation that wrote the final best.pt; NaN without the column."""
     best = progress[progress.best.astype(bool)] if "best" in progress.columns else progress.iloc[:0]
     return float(best.wall_s.iloc[-1]) if len(best) else math.nan
+
+
+def time_to_policy(progress: pd.DataFrame, eval_episodes: int) -> float:
+    """Wall time until the first evaluation in which every glide succeeded (the goal's success criterion), NaN
+    if none did. With ``best_metric="range_km"`` (successes first) that evaluation wrote a best.pt."""
+    evals = progress[(progress.kind == "eval") & (progress.successes >= eval_episodes)]
+    return float(evals.wall_s.iloc[0]) if len(evals) else math.nan
 
 
 def write_results(table: pd.DataFrame, todo: Sequence[Trial], out: Path, metadata: dict[str, Any]) -> str:

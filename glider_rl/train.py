@@ -9,18 +9,16 @@ flies it with the :class:`~glider_rl.collector.Collector`):
 3. **pretrain** (option): the actor clones the demonstrations, then the critic learns its values;
 4. **learn**: the agent acts with Gaussian noise (from the launch, or where the demonstrator hands
    the glide over, ``handover_share``); the :class:`~glider_rl.buffer.Feeder` moves its steps into
-   the buffer in chunks, each paying for ``updates_per_step`` updates per transition (with
-   ``actor_process``, an actor process flies the next episode meanwhile: see :mod:`glider_rl.collector`);
+   the buffer in chunks, each paying for ``updates_per_step`` updates per transition;
 5. **evaluate**: every ``eval_interval`` episodes, noise-free glides decide ``best.pt``.
 
 ``last.pt`` is one consistent unit, written atomically at episode boundaries (every
 ``checkpoint_interval`` episodes, at the end and on Ctrl-C; the files are
 :class:`~glider_rl.run_files.RunFiles`): the agent (weights, optimisers, targets, its RNGs),
 the exploration RNG, the counters, the progress rows, the replay buffer, the feeder's state
-(the partly filled chunk, the n-step window, the updates owed), the exploration data awaiting
-calibration and, with ``actor_process``, the request of the episode the actor process flies
-next. ``progress.csv`` is a view of its rows, rewritten after it. Ctrl-C is honoured at the
-next env step, update, pretraining step or evaluation step: the episode in progress is
+(the partly filled chunk, the n-step window, the updates owed) and the exploration data awaiting
+calibration. ``progress.csv`` is a view of its rows, rewritten after it. Ctrl-C is honoured at
+the next env step, update, pretraining step or evaluation step: the episode in progress is
 discarded (the state returns to the snapshot taken at its start, buffer included), so a resumed
 run repeats it and ends where an uninterrupted one ends, bit for bit on one machine.
 ``learning_curve.png`` (Fig. 8's analogue) when the run ends or is interrupted.
@@ -38,7 +36,7 @@ import threading
 import time
 import types
 import typing
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -47,16 +45,7 @@ import torch
 
 from glider_rl.buffer import Feeder, NStep, ReplayBuffer, Step
 from glider_rl.calibration import Calibration
-from glider_rl.collector import (
-    ActorProcess,
-    CollectedEpisode,
-    Collector,
-    EpisodeEnd,
-    EpisodeRequest,
-    actor_weights,
-    make_env,
-    set_reward_weights,
-)
+from glider_rl.collector import Collector, EpisodeEnd, make_env
 from glider_rl.ddpg import (
     DDPG,
     feature_names,
@@ -68,9 +57,9 @@ from glider_rl.env import CONTROL_HZ, OBSERVATIONS, GliderEnv
 from glider_rl.hooks import pause_point
 from glider_rl.launch import get_launch
 from glider_rl.records import run_metadata
+from glider_rl.reward import PaperReward
 from glider_rl.rollout import COURSE_TOLERANCE_KM, fly
 from glider_rl.run_files import RunFiles
-from glider_rl.workers import WorkerLost
 
 EXPLORATIONS = ("random", "lqr")
 # LQR variants that demonstrate; "lqr-optimal" tracks the range limit of the nominal launch in calm air (one plan
@@ -123,10 +112,6 @@ class TrainConfig:
     max_flight_time_s: float = 1500.0
     dispersion: bool = False  # launch dispersions (env.Dispersion) in training episodes
     torch_threads: int = 1  # 2 make an update ~18 % faster on 2 cores but leave none for a second run
-    # option: the learning episodes are flown by an actor process, with the actor as it was before the previous
-    # episode's updates, while the learner makes those updates (collector.ActorProcess): two cores overlap collection
-    # and learning. Deterministic and resumable, but another run than the default's (one episode of policy lag)
-    actor_process: bool = False
     agent: DDPGConfig = field(default_factory=DDPGConfig)
 
     def validate(self) -> None:
@@ -282,9 +267,6 @@ class Trainer:
         self.calibration = Calibration(config.calibration_share)  # the exploration steps, until they calibrate
         self._stop = False
         self._snapshot: dict[str, Any] | None = None
-        # actor_process: the process, and the request of the episode it flies next (fixed when it was asked for)
-        self._actors = ActorProcess(config) if config.actor_process else None
-        self._pending: EpisodeRequest | None = None
 
     # ----------------------------------------------------------------- the loop
     def run(self, progress: bool = True) -> str:
@@ -300,7 +282,7 @@ class Trainer:
         handles_signals = threading.current_thread() is threading.main_thread()
         previous = signal.signal(signal.SIGINT, self._interrupt) if handles_signals else None
         started = time.perf_counter() - self.wall_s
-        interrupted, lost = False, None
+        interrupted = False
         try:
             if not self.files.has_checkpoint():
                 self.save()  # a resume point from the first instant
@@ -320,13 +302,12 @@ class Trainer:
                     self.save()
             if not self._evaluated_now():
                 self._evaluate()
-        except (Interrupted, WorkerLost) as error:
-            interrupted, lost = True, error if isinstance(error, WorkerLost) else None
+        except Interrupted:
+            interrupted = True
             if self._snapshot is not None:
                 self._restore(self._snapshot)
         finally:
             bar.close()
-            self.close()
             if handles_signals:
                 signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C must not tear the checkpoint
         try:
@@ -336,14 +317,7 @@ class Trainer:
         finally:
             if handles_signals:
                 signal.signal(signal.SIGINT, previous)
-        if lost is not None:
-            raise lost  # after last.pt holds the run up to the episode it lost
         return "interrupted" if interrupted else "finished"
-
-    def close(self) -> None:
-        """Stop the actor process, if there is one (a later episode starts a fresh one)."""
-        if self._actors is not None:
-            self._actors.close()
 
     def finished(self) -> bool:
         """The budget is spent and the final evaluation is in the rows: nothing is left to do."""
@@ -372,8 +346,7 @@ class Trainer:
                 "reward_weights": copy.copy(self.reward_weights),
                 "reward_fns": [env.reward_fn for env in self._all_envs()],
                 "explore_rng": copy.deepcopy(self.explore_rng.bit_generator.state), "rows": len(self.rows),
-                "feeder": self.feeder.state_dict(), "calibration": self.calibration.state_dict(),
-                "pending": self._pending}
+                "feeder": self.feeder.state_dict(), "calibration": self.calibration.state_dict()}
 
     def _restore(self, snap: dict[str, Any]) -> None:
         self.agent.load_state_dict(snap["agent"])
@@ -385,7 +358,6 @@ class Trainer:
         del self.rows[snap["rows"]:]
         self.feeder.load_state_dict(snap["feeder"])
         self.calibration.load_state_dict(snap["calibration"])
-        self._pending = snap["pending"]
         self.buffer.rollback()
 
     def _all_envs(self) -> list[GliderEnv]:
@@ -397,36 +369,10 @@ class Trainer:
         return self.collector.env_for(self.episode)
 
     def _train_episode(self) -> dict[str, Any]:
-        """Fly one episode and learn from it: here, step by step, or (``actor_process``, after exploration) as
-        the actor process flew it, while it flies the next."""
-        if self._actors is not None and self.env_steps >= self.config.exploration_steps:
-            collected = self._collect_from_actor_process()
-            for step in collected.steps:
-                self._take(step, {})
-            end = collected.end
-        else:
-            end = self.collector.fly(self.episode, self.env_steps, self._act, self._take, self._check_stop)
+        """One training episode, each step stored (and so learned from) as it is flown; its progress row."""
+        end = self.collector.fly(self.episode, self.env_steps, self._act, self._take, self._check_stop)
         self.episode += 1
         return self._train_row(end)
-
-    def _collect_from_actor_process(self) -> CollectedEpisode:
-        """This episode as the actor process flew it; the next one is asked for at once, with the actor as it is
-        now (before this episode's updates), unless the budget ends with this one."""
-        if self._pending is None:  # the first learning episode, or the first after a resume
-            self._pending = self._request(self.episode, self.env_steps)
-        collected = self._actors.collect(self._pending, self._check_stop)
-        self._pending = None
-        episodes, steps = self.episode + 1, self.env_steps + len(collected.steps)
-        cfg = self.config
-        if (episodes < cfg.episodes) if cfg.episodes is not None else (steps < cfg.steps):
-            self._pending = self._request(episodes, steps)
-            self._actors.submit(self._pending)
-        return collected
-
-    def _request(self, episode: int, env_steps: int, actor: dict[str, np.ndarray] | None = None) -> EpisodeRequest:
-        """What the actor process needs for ``episode``: by default the actor's weights as they are now."""
-        weights = None if self.reward_weights is None else tuple(self.reward_weights)
-        return EpisodeRequest(episode, env_steps, actor_weights(self.agent) if actor is None else actor, weights)
 
     def _act(self, x: np.ndarray, advice: np.ndarray | None, exploring: bool) -> np.ndarray:
         """An action of the trainer's own episodes: the exploration's, or the agent's with its noise."""
@@ -493,7 +439,9 @@ class Trainer:
 
     def _set_reward_weights(self, weights: list[float]) -> None:
         self.reward_weights = weights
-        set_reward_weights(self._all_envs(), weights)
+        if weights:
+            for env in self._all_envs():
+                env.reward_fn = PaperReward(replace(env.reward_fn.config, weights=tuple(weights)))
 
     def _feed(self, step: Step, learn: bool = True) -> None:
         chunk = self.feeder.push(step)
@@ -552,10 +500,7 @@ class Trainer:
                          feeder={"chunk": _tensors(feeder["chunk"]), "window": _tensors(feeder["window"]),
                                  "debt": feeder["debt"]},
                          calibration={"steps": _tensors(calibration["steps"]), "terms": calibration["terms"]},
-                         buffer=_tensors(self.buffer.state_dict()) if self.save_buffer else None,
-                         pending=None if self._pending is None else {  # the episode the actor process flies next
-                             "episode": self._pending.episode, "env_steps": self._pending.env_steps,
-                             "actor": _tensors(self._pending.actor)})
+                         buffer=_tensors(self.buffer.state_dict()) if self.save_buffer else None)
         self.files.save(path, state)
 
     def resume(self) -> None:
@@ -572,9 +517,6 @@ class Trainer:
         self.feeder.load_state_dict({"chunk": _arrays(feeder["chunk"]), "window": _arrays(feeder["window"]),
                                      "debt": feeder["debt"]})
         self.calibration.load_state_dict({"steps": _arrays(calibration["steps"]), "terms": calibration["terms"]})
-        pending = state.get("pending")
-        if pending is not None:  # asked for again, with the weights it was asked for with
-            self._pending = self._request(int(pending["episode"]), int(pending["env_steps"]), _arrays(pending["actor"]))
         if state["buffer"] is not None:
             self.buffer.load_state_dict(_arrays(state["buffer"]))
         else:

@@ -60,8 +60,7 @@ def _watch_parent(pid: int) -> None:
     os._exit(1)  # the comparison is gone: write nothing more
 
 
-def init_worker(parent_pid: int) -> None:
-    """A worker's first act: one torch thread, Ctrl-C ignored, and death with ``parent_pid`` (see the module doc)."""
+def _init_worker(parent_pid: int) -> None:
     os.environ["OMP_NUM_THREADS"] = "1"  # before torch is imported here
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     try:  # Linux: killed with the forkserver, which exits with the parent
@@ -155,7 +154,7 @@ def _ctrl_c_as_flag() -> Iterator[threading.Event]:
 def _executor(jobs: int) -> ProcessPoolExecutor:
     # forkserver: a fork of a process that has run torch can deadlock in its thread pool
     return ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context("forkserver"),
-                               initializer=init_worker, initargs=(os.getpid(),))
+                               initializer=_init_worker, initargs=(os.getpid(),))
 
 
 def shutdown(executor: ProcessPoolExecutor) -> None:

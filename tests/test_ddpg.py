@@ -207,3 +207,18 @@ def test_the_cloning_term_regresses_the_advice_not_the_action() -> None:
         agent.update(batch)
     with torch.no_grad():
         assert agent.actor(batch.obs).mean().item() == pytest.approx(-0.5, abs=0.05)
+
+
+def test_fused_adam_takes_the_same_steps_to_rounding() -> None:
+    """fused_adam swaps the optimiser's kernel, not its maths: 20 updates from one seed agree with the foreach
+    kernel's to float32 rounding, and the checkpoint's config says which kernel ran."""
+    agents = [DDPG(11, 2, DDPGConfig(hidden=(32, 32), td3=True, fused_adam=fused), seed=3) for fused in (False, True)]
+    for i in range(20):
+        for agent in agents:
+            agent.update(_batch(i))
+    foreach, fused = agents
+    assert fused.actor_opt.defaults["fused"] and fused.critic_opt.defaults["fused"]
+    assert foreach.actor_opt.defaults["foreach"] and not foreach.actor_opt.defaults["fused"]
+    for p, q in zip(foreach.critics.parameters(), fused.critics.parameters(), strict=True):
+        torch.testing.assert_close(q, p, rtol=1e-4, atol=1e-5)
+    assert fused.state_dict()["config"]["fused_adam"] is True

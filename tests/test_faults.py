@@ -231,46 +231,28 @@ def finished_state(out: Path) -> tuple[pd.DataFrame, dict]:
                       "best": best["agent"]["actor"], "steps": last["env_steps"], "buffer": last["buffer"]}
 
 
-def whole_run(base: Path, config: dict) -> tuple[Path, Path]:
-    """``config`` trained without a fault: its config file, and its run directory."""
-    import json
-
-    path = base / "tiny.json"
-    path.write_text(json.dumps(config))
-    out = base / "whole"
-    proc = train_run(["--config", str(path), "--out", str(out)])
-    _, err = communicate(proc, timeout=300)
-    assert proc.returncode == 0, err
-    return path, out
-
-
 @pytest.fixture(scope="module")
 def uninterrupted(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
-    return whole_run(tmp_path_factory.mktemp("train"), TINY_RUN)
+    import json
+
+    base = tmp_path_factory.mktemp("train")
+    config = base / "tiny.json"
+    config.write_text(json.dumps(TINY_RUN))
+    out = base / "whole"
+    proc = train_run(["--config", str(config), "--out", str(out)])
+    _, err = communicate(proc, timeout=300)
+    assert proc.returncode == 0, err
+    return config, out
 
 
-@pytest.fixture(scope="module")
-def uninterrupted_actor_process(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
-    return whole_run(tmp_path_factory.mktemp("actor"), {**TINY_RUN, "actor_process": True})
-
-
-def assert_same_run(out: Path, whole: Path) -> None:
-    """The same rows, env steps, networks (last and best) and replay buffer as the run without a fault."""
+@pytest.mark.parametrize(("point", "sig"), [("train.explore", signal.SIGKILL), ("train.pretrain", signal.SIGINT),
+                                            ("train.learn", signal.SIGKILL), ("train.learn", signal.SIGINT),
+                                            ("train.save", signal.SIGKILL), ("train.evaluate", signal.SIGINT),
+                                            ("train.handover", signal.SIGINT)])
+def test_train_resumes_to_the_uninterrupted_result(tmp_path: Path, uninterrupted, point: str, sig: int) -> None:
     import torch
 
-    progress, state = finished_state(out)
-    expected_progress, expected = finished_state(whole)
-    pd.testing.assert_frame_equal(progress, expected_progress)
-    assert state["steps"] == expected["steps"]
-    for part in ("last", "critic", "best"):
-        for name, tensor in expected[part].items():
-            assert torch.equal(state[part][name], tensor), (part, name)
-    for name, tensor in expected["buffer"].items():
-        assert torch.equal(torch.as_tensor(state["buffer"][name]), torch.as_tensor(tensor)), name
-
-
-def interrupt_and_resume(tmp_path: Path, config: Path, point: str, sig: int) -> Path:
-    """Train ``config``, kill or interrupt it at ``point``, resume it to the end; its run directory."""
+    config, whole = uninterrupted
     hook, out = tmp_path / "hook", tmp_path / "run"
     hook.mkdir()
     proc = train_run(["--config", str(config), "--out", str(out)], point, hook)
@@ -286,41 +268,15 @@ def interrupt_and_resume(tmp_path: Path, config: Path, point: str, sig: int) -> 
     resumed = train_run(["--out", str(out), "--resume"])
     _, err = communicate(resumed, timeout=300)
     assert resumed.returncode == 0, err
-    return out
-
-
-@pytest.mark.parametrize(("point", "sig"), [("train.explore", signal.SIGKILL), ("train.pretrain", signal.SIGINT),
-                                            ("train.learn", signal.SIGKILL), ("train.learn", signal.SIGINT),
-                                            ("train.save", signal.SIGKILL), ("train.evaluate", signal.SIGINT),
-                                            ("train.handover", signal.SIGINT)])
-def test_train_resumes_to_the_uninterrupted_result(tmp_path: Path, uninterrupted, point: str, sig: int) -> None:
-    config, whole = uninterrupted
-    assert_same_run(interrupt_and_resume(tmp_path, config, point, sig), whole)
-
-
-@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGINT])
-def test_an_actor_process_run_resumes_to_the_uninterrupted_result(tmp_path: Path, uninterrupted_actor_process,
-                                                                   sig: int) -> None:
-    """Stopped while the learner updates and the actor process flies the next episode: last.pt holds that episode's
-    request, and the resumed run asks for it again."""
-    config, whole = uninterrupted_actor_process
-    assert_same_run(interrupt_and_resume(tmp_path, config, "train.learn", sig), whole)
-
-
-def test_a_killed_actor_process_loses_nothing(tmp_path: Path, uninterrupted_actor_process) -> None:
-    """kill -9 of the actor process in mid-run: a fresh one flies the episode again, and the run ends as one without
-    the fault does, with no resume."""
-    config, whole = uninterrupted_actor_process
-    hook, out = tmp_path / "hook", tmp_path / "run"
-    hook.mkdir()
-    proc = train_run(["--config", str(config), "--out", str(out)], "actor.episode", hook)
-    actor = int(wait_for(hook / "paused"))
-    assert actor != proc.pid
-    os.kill(actor, signal.SIGKILL)
-    (hook / "release").touch()
-    _, err = communicate(proc, timeout=300)
-    assert proc.returncode == 0 and "Traceback" not in err, err
-    assert_same_run(out, whole)
+    progress, state = finished_state(out)
+    expected_progress, expected = finished_state(whole)
+    pd.testing.assert_frame_equal(progress, expected_progress)
+    assert state["steps"] == expected["steps"]
+    for part in ("last", "critic", "best"):
+        for name, tensor in expected[part].items():
+            assert torch.equal(state[part][name], tensor), (part, name)
+    for name, tensor in expected["buffer"].items():
+        assert torch.equal(torch.as_tensor(state["buffer"][name]), torch.as_tensor(tensor)), name
 
 
 def test_a_second_ctrl_c_is_clean_and_a_finished_run_is_not_extended(tmp_path: Path, uninterrupted) -> None:
@@ -405,6 +361,7 @@ def test_a_stopped_sweep_resumes_to_the_uninterrupted_trials(tmp_path: Path, uni
     assert table.trial.tolist() == ["seed0", "seed1"] and (table.env_steps >= TINY_RUN["steps"]).all()
     progress0 = pd.read_csv(out / "trials" / "seed0" / "progress.csv")
     assert table.time_to_best_s[0] == progress0[progress0.best].wall_s.iloc[-1] <= table.wall_s[0]
+    assert table.time_to_policy_s.isna().all()  # 10 s glides never reach the ground
     assert (out / "sweep.md").read_text().startswith("| grid point | seeds | median range km")
     assert (out / "learning_curves.png").stat().st_size > 10_000
     # seed 0 is the uninterrupted fixture's run: the stopped and restored trial ends exactly there

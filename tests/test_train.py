@@ -51,11 +51,8 @@ def test_run_writes_every_file_and_resumes(tmp_path: Path) -> None:
     assert load_checkpoint(tmp_path / "last.pt")["episode"] == 4
 
 
-@pytest.mark.parametrize("actor_process", [False, True])
-def test_same_seed_same_first_episodes(tmp_path: Path, actor_process: bool) -> None:
-    """Trained twice with one seed: the same rows (as SB3's test_deterministic); another seed, other rows. With
-    actor_process the learning episodes are flown by the actor process, whatever its timing."""
-    config = replace(TINY, episodes=4, exploration_steps=20, actor_process=actor_process)
+def test_same_seed_same_first_episodes(tmp_path: Path) -> None:
+    config = replace(TINY, episodes=4, exploration_steps=20)
     runs = [pd.read_csv(train(tmp_path / name, config).files.progress).drop(columns="wall_s") for name in "ab"]
     pd.testing.assert_frame_equal(runs[0], runs[1])
     other = pd.read_csv(train(tmp_path / "c", replace(config, seed=1)).files.progress)
@@ -198,16 +195,14 @@ def test_launches_are_taken_in_turn_with_each_launchs_optimal_demonstrator(tmp_p
         Trainer(replace(TINY, launches=("LC1", "EAST")), tmp_path / "x")
 
 
-@pytest.mark.parametrize("actor_process", [False, True])
-def test_the_demonstrator_labels_every_state_the_agent_visits(tmp_path: Path, actor_process: bool) -> None:
+def test_the_demonstrator_labels_every_state_the_agent_visits(tmp_path: Path) -> None:
     """demonstrator_labels: after exploration the agent flies, and each transition's advice is the demonstrator's
     noise-free action at that state (DAgger), its integral reset at each glide; exploration transitions carry it
-    too, beside the noisy action taken. The actor process labels its episodes as the trainer does."""
+    too, beside the noisy action taken."""
     from glider_rl.lqr import make_lqr
 
     config = replace(TINY, episodes=None, steps=160, exploration="lqr", demonstrator="lqr-glide", exploration_steps=40,
-                     demo_noise=0.05, max_flight_time_s=8.0, demonstrator_labels=True, chunk_size=8,
-                     actor_process=actor_process)
+                     demo_noise=0.05, max_flight_time_s=8.0, demonstrator_labels=True, chunk_size=8)
     trainer = train(tmp_path, config)
     env = GliderEnv(launch="LC2", reward="range", max_flight_time_s=8.0)
     actions, advice = trainer.buffer.action[:160], trainer.buffer.advice[:160]
@@ -225,15 +220,13 @@ def test_the_demonstrator_labels_every_state_the_agent_visits(tmp_path: Path, ac
     assert np.abs(actions[40:] - advice[40:]).max() > 0.01  # the agent's own actions, labelled
 
 
-@pytest.mark.parametrize("actor_process", [False, True])
-def test_handover_episodes_start_where_the_demonstrator_left_the_glide(tmp_path: Path, actor_process: bool) -> None:
+def test_handover_episodes_start_where_the_demonstrator_left_the_glide(tmp_path: Path) -> None:
     """handover_share: after exploration the demonstrator flies the glide, unrecorded, down to the energy height drawn
     for the episode, and the agent's first stored state is just below it; the glide's time includes the handover."""
     from glider_rl.ddpg import EXTENDED_FEATURE_NAMES
 
     config = replace(TINY, episodes=3, observation="extended", exploration="lqr", demonstrator="lqr-glide",
-                     handover_share=0.9, handover_energy_ft=(30_000.0, 36_000.0), chunk_size=1,
-                     actor_process=actor_process)
+                     handover_share=0.9, handover_energy_ft=(30_000.0, 36_000.0), chunk_size=1)
     trainer = train(tmp_path, config)
     rows = [r for r in trainer.rows if r["kind"] == "train"]
     energy = EXTENDED_FEATURE_NAMES.index("energy_height")
