@@ -102,7 +102,8 @@ def test_workers_stop_and_write_nothing_once_the_parent_is_killed(tmp_path: Path
     hook = tmp_path / "hook"
     hook.mkdir()
     out = tmp_path / "out"
-    proc = start([*SMALL, "--out", str(out), "--jobs", "2"], "compare.write", hook)
+    # one glide: a second worker's write could straddle the kill and land after the listing below
+    proc = start([*SMALL, "--runs", "1", "--out", str(out), "--jobs", "2"], "compare.write", hook)
     worker = int(wait_for(hook / "paused"))  # it has flown its glide and is about to write it
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait(timeout=10)
