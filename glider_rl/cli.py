@@ -524,18 +524,26 @@ def _compare_figures(args: argparse.Namespace, summary, out: Path, plots) -> int
 
 
 def _reference(args: argparse.Namespace, summary, launch: str, condition: str):
-    """The optimal schedule for the figure run's launch state (cached by the comparison), or None."""
+    """The optimal schedule for the figure run's launch state (cached by the comparison) in its steady wind (the
+    run's own, where the condition draws one per run), or None."""
     from glider_rl import compare
+    from glider_rl.conditions import Wind, get_conditions
     from glider_rl.launch import get_launch
+    from glider_rl.units import KT_TO_FPS
 
     if args.limit == "none":
         return None
     rows = summary[(summary.launch == launch) & (summary.condition == condition) & (summary.run == args.figure_run)
                    ].dropna(subset=["launch_h_ft"])
-    lc = get_launch(launch)
+    lc, conditions = get_launch(launch), get_conditions(condition)
     if args.limit == "run" and len(rows):
         lc = dataclasses.replace(lc, altitude_ft=float(rows.launch_h_ft.iloc[0]), mach=float(rows.launch_mach.iloc[0]))
-    optimum = compare.range_limit(lc, condition, GliderSim(args.env_kwargs.get("root"), args.aircraft))
+    if conditions.wind is not None and conditions.wind.max_speed_fps is not None:  # drawn per run
+        if not len(rows):
+            return None
+        wind = Wind(float(rows.wind_kt.iloc[0]) * KT_TO_FPS, float(rows.wind_from_deg.iloc[0]))
+        conditions = dataclasses.replace(conditions, wind=wind)
+    optimum = compare.range_limit(lc, conditions, GliderSim(args.env_kwargs.get("root"), args.aircraft))
     return optimum.schedule if optimum is not None else None
 
 

@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
 
-from glider_rl.cli import compare_main
+from glider_rl.assets import AIRCRAFT_NAME
+from glider_rl.cli import _reference, compare_main
 from glider_rl.compare import JUDGEMENT_COLUMNS, SUMMARY_COLUMNS, cep50, scenario_seed
 from glider_rl.rollout import TRAJECTORY_COLUMNS
 
@@ -189,8 +191,9 @@ def test_random_wind_per_run_shared_by_controllers_and_in_the_limit(tmp_path):
 
     out = tmp_path / "rw"
     assert compare_main(["--controllers", "lqr", "lqr-integral", "--launch", "LC2", "--condition", "random-wind",
-                         "--runs", "2", "--max-flight-time-s", "20", "--figures", "none", "--quiet", "--jobs", "2",
-                         "--out", str(out)]) == 0
+                         "--runs", "2", "--max-flight-time-s", "20", "--figures", "LC2:random-wind", "--quiet",
+                         "--jobs", "2", "--out", str(out)]) == 0
+    assert (out / "figures" / "LC2_random-wind" / "fig4_glide_path.png").stat().st_size > 1000
     summary = pd.read_csv(out / "summary.csv")
     runs = summary[summary.run >= 0]
     winds = runs.pivot_table(index="run", columns="controller", values="wind_kt")
@@ -199,3 +202,9 @@ def test_random_wind_per_run_shared_by_controllers_and_in_the_limit(tmp_path):
         launched = replace(get_launch("LC2"), altitude_ft=row.launch_h_ft, mach=row.launch_mach)
         wind = SteadyWind.from_speed(row.wind_kt * KT_TO_FPS, row.wind_from_deg)
         assert row.limit_km == pytest.approx(limit(launched, wind).range_km, rel=1e-9)
+    # the figures' reference glide is the optimum in the figure run's own wind (run 0, its launch state)
+    args = argparse.Namespace(limit="run", figure_run=0, env_kwargs={}, aircraft=AIRCRAFT_NAME)
+    first = runs[runs.run == 0].iloc[0]
+    launched = replace(get_launch("LC2"), altitude_ft=first.launch_h_ft, mach=first.launch_mach)
+    expected = limit(launched, SteadyWind.from_speed(first.wind_kt * KT_TO_FPS, first.wind_from_deg)).schedule
+    pd.testing.assert_frame_equal(_reference(args, summary, "LC2", "random-wind"), expected, rtol=1e-9)
