@@ -78,7 +78,7 @@ class Collector:
         while not ended:
             check()
             exploring = env_steps < cfg.exploration_steps
-            advice = self.demonstrate(episode, obs) if exploring or cfg.demonstrator_labels else None
+            advice = self._demonstrate(episode, obs) if exploring or cfg.demonstrator_labels else None
             if exploring:
                 pause_point("train.explore")
             action = act(x, advice, exploring)
@@ -105,12 +105,12 @@ class Collector:
         while energy_height_ft(float(obs[9]), float(np.linalg.norm(obs[:3]))) > handover_ft:
             check()
             pause_point("train.handover")
-            obs, _, terminated, truncated, info = env.step(self.demonstrate(episode, obs) * self.action_scale)
+            obs, _, terminated, truncated, info = env.step(self._demonstrate(episode, obs) * self.action_scale)
             if terminated or truncated:
                 return obs, info, True
         return obs, info, False
 
-    def demonstrate(self, episode: int, obs: np.ndarray) -> np.ndarray | None:
+    def _demonstrate(self, episode: int, obs: np.ndarray) -> np.ndarray | None:
         """The demonstrator's noise-free action at ``obs`` in the actor's units (None with random exploration)."""
         cfg = self.config
         if cfg.exploration == "random":

@@ -16,9 +16,9 @@ import pandas as pd
 import pytest
 import torch
 
+from glider_rl.collector import episode_seed
 from glider_rl.ddpg import DDPGConfig, DDPGPolicy, load_checkpoint
 from glider_rl.env import GliderEnv
-from glider_rl.collector import episode_seed
 from glider_rl.train import TrainConfig, Trainer
 
 REPO = Path(__file__).resolve().parents[1]
