@@ -35,6 +35,11 @@ def to_acmi(trajectory: pd.DataFrame, launch: LaunchCondition, name: str = "vtai
     missing = [c for c in NEEDED if c not in trajectory.columns]
     if missing:
         raise ReplayError(f"not a glider-rl trajectory: columns {', '.join(missing)} missing")
+    for column in (*NEEDED, "alpha_deg", "beta_deg", "mach"):
+        if column in trajectory.columns and not pd.api.types.is_numeric_dtype(trajectory[column]):
+            row = int(pd.to_numeric(trajectory[column], errors="coerce").isna().to_numpy().argmax())
+            raise ReplayError(f"not a glider-rl trajectory: column {column} holds {trajectory[column].iloc[row]!r} "
+                              f"(row {row + 1}), not a number")
     lat0, lon0 = launch.latitude_deg, launch.longitude_deg
     north_per_rad, east_per_rad = ft_per_rad(math.radians(lat0))
     lines = ["FileType=text/acmi/tacview", "FileVersion=2.2",
@@ -63,7 +68,11 @@ def write_acmi(csv: Path, launch: LaunchCondition, out: Path | None = None, name
     except (OSError, ValueError, pd.errors.ParserError) as error:
         raise ReplayError(f"cannot read {csv}: {error}") from None
     target = out if out is not None else Path(csv).with_suffix(".acmi")
-    write_text(target, to_acmi(trajectory, launch, name or Path(csv).stem, title=Path(csv).stem))
+    text = to_acmi(trajectory, launch, name or Path(csv).stem, title=Path(csv).stem)
+    try:
+        write_text(target, text)
+    except OSError as error:
+        raise ReplayError(f"cannot write {target}: {error.strerror or error}") from None
     return target
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import hashlib
 from pathlib import Path
 
 AIRCRAFT_NAME = "vtail_glider"
@@ -30,6 +31,21 @@ def aircraft_xml(root: Path | None = None, aircraft: str = AIRCRAFT_NAME) -> Pat
     if not path.is_file():
         raise AircraftNotFoundError(f"aircraft file not found: {path}")
     return path
+
+
+def aircraft_digest(root: str | Path | None = None, aircraft: str = AIRCRAFT_NAME) -> str:
+    """SHA-256 of every XML file of an aircraft (path and content, in path order): what its models depend on."""
+    folder = (Path(root) if root is not None else jsbsim_root()) / "aircraft" / aircraft
+    digest = hashlib.sha256()
+    for path in sorted(folder.rglob("*.xml")):
+        digest.update(path.relative_to(folder).as_posix().encode())
+        digest.update(path.read_bytes())
+    return digest.hexdigest()
+
+
+def file_digest(path: str | Path) -> str:
+    """SHA-256 of a file's bytes (a policy checkpoint, a VecNormalize file)."""
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
 def flightgear_directive(port: int, rate_hz: float, folder: Path) -> Path:

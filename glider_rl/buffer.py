@@ -53,6 +53,11 @@ class ReplayBuffer:
 
     _COLUMNS = Batch._fields  # obs, action, reward, next_obs, discount, advice
 
+    @staticmethod
+    def bytes_per_transition(obs_dim: int, act_dim: int) -> int:
+        """The memory one slot takes (float32 columns): for a size check before allocating."""
+        return 4 * (2 * obs_dim + 2 * act_dim + 2)
+
     def __init__(self, capacity: int, obs_dim: int, act_dim: int) -> None:
         if capacity < 1:
             raise ValueError(f"buffer capacity must be positive, got {capacity}")

@@ -4,8 +4,14 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import functools
 import json
+import os
+import signal
 import sys
+import threading
+import warnings
+from collections.abc import Callable
 from pathlib import Path
 
 from glider_rl.assets import AircraftNotFoundError
@@ -20,9 +26,41 @@ from glider_rl.launch import (
 from glider_rl.linearise import linearise, modes
 from glider_rl.lqr import VARIANTS, DesignPoint, design, loop_margins, variant_config
 from glider_rl.sim import GliderSim, SimulationError
+from glider_rl.termination import stopped_by
 from glider_rl.trim import TrimError
 
 _TRIM_KEYS = ("alpha_deg", "theta_deg", "gamma_deg", "l_over_d", "rcf_deg", "lcf_deg", "residual")
+
+
+def _command(prog: str) -> Callable[[Callable[[list[str] | None], int]], Callable[[list[str] | None], int]]:
+    """The skeleton every command shares: SIGTERM as Ctrl-C (exit 143), warnings as one line, a closed pipe.
+
+    A reader that closes the pipe (``| head``) ends the command quietly with 141 (128 + SIGPIPE),
+    as a shell tool does, instead of a ``BrokenPipeError`` traceback.
+    """
+    def wrap(main: Callable[[list[str] | None], int]) -> Callable[[list[str] | None], int]:
+        @functools.wraps(main)
+        def run(argv: list[str] | None = None) -> int:
+            from glider_rl import termination
+
+            previous_term = signal.getsignal(signal.SIGTERM)
+            previous_show = warnings.showwarning
+            termination.sigterm_as_interrupt()
+            warnings.showwarning = lambda message, *_args, **_kw: print(f"{prog}: warning: {message}",
+                                                                         file=sys.stderr)
+            try:
+                status = main(argv)
+            except BrokenPipeError:
+                devnull = os.open(os.devnull, os.O_WRONLY)
+                os.dup2(devnull, sys.stdout.fileno())  # so the interpreter's final flush does not fail again
+                return 141
+            finally:
+                warnings.showwarning = previous_show
+                if threading.current_thread() is threading.main_thread():
+                    signal.signal(signal.SIGTERM, previous_term)
+            return termination.interrupted_status() if status == termination.INTERRUPTED_STATUS else status
+        return run
+    return wrap
 
 
 def _plain(doc: str | None) -> str:
@@ -35,6 +73,7 @@ def _fail(prog: str, error: Exception) -> int:
     return 2
 
 
+@_command("glider-trim")
 def trim_main(argv: list[str] | None = None) -> int:
     """``glider-trim --launch LC2 [--json]``: the steady glide and its modal table."""
     parser = argparse.ArgumentParser(prog="glider-trim", description=_plain(trim_main.__doc__),
@@ -116,10 +155,11 @@ def _print_lqr(variant: str, points: list[DesignPoint]) -> None:
               f"max Re(closed loop) {row['max_closed_loop_real']:.4f}")
 
 
+@_command("glider-train")
 def train_main(argv: list[str] | None = None) -> int:
     """``glider-train``: train the DDPG agent (Sec. 2.3) on the glider env and keep the best model.
 
-    Exit status: 0 finished, 2 bad input, 130 interrupted (``last.pt`` holds the run up to the last
+    Exit status: 0 finished, 2 bad input, 130 interrupted (143 after SIGTERM; ``last.pt`` holds the run up to the last
     whole episode; ``--resume`` continues it to the same result).
     """
     from glider_rl.conditions import UnknownConditionError
@@ -153,12 +193,20 @@ def train_main(argv: list[str] | None = None) -> int:
         _check_force_or_resume(args, ValueError)
         config = _train_config(args)
         folder.prepare(force=args.force, resume=args.resume)
-        return _train(args, config)
     except (UnknownLaunchConditionError, UnknownConditionError, UnknownRewardError, CheckpointError,
-            OutputDirectoryError, FileExistsError, ValueError, OSError) as error:
+            OutputDirectoryError, ValueError, OSError) as error:
+        folder.release()
+        return _fail("glider-train", error)
+    try:
+        return _train(args, config)
+    except OSError as error:  # a full disk, a vanished folder: the run failed; last.pt is the last whole one
+        print(f"glider-train: error: {error}", file=sys.stderr)
+        return 1
+    except (UnknownLaunchConditionError, UnknownConditionError, UnknownRewardError, CheckpointError,
+            ValueError) as error:
         return _fail("glider-train", error)
     except KeyboardInterrupt:  # before the loop took over Ctrl-C (building the env, loading a checkpoint)
-        print("glider-train: interrupted before training started; nothing was changed", file=sys.stderr)
+        print(f"glider-train: {stopped_by()} before training started; nothing was changed", file=sys.stderr)
         return 130
     finally:
         folder.release()
@@ -179,7 +227,7 @@ def _train(args: argparse.Namespace, config) -> int:
     trainer.write_config()  # now with the calibrated reward weights
     where = args.out / "last.pt"
     if outcome == "interrupted":
-        print(f"glider-train: interrupted after {trainer.episode} episodes; saved {where} (continue with --resume)",
+        print(f"glider-train: {stopped_by()} after {trainer.episode} episodes; saved {where} (continue with --resume)",
               file=sys.stderr)
         return 130
     print(f"glider-train: {trainer.episode} episodes, {trainer.env_steps} env steps in {trainer.wall_s:.0f} s; "
@@ -190,19 +238,25 @@ def _train(args: argparse.Namespace, config) -> int:
 def _train_config(args: argparse.Namespace):
     from glider_rl.conditions import get_conditions
     from glider_rl.launch import get_launch
+    from glider_rl.records import read_json
     from glider_rl.reward import make_reward
     from glider_rl.train import TrainConfig
 
     if args.resume:
-        saved = args.out / "config.json"
-        if not saved.is_file():
-            raise FileNotFoundError(f"cannot resume: {saved} does not exist")
-        base = TrainConfig.from_dict(json.loads(saved.read_text())["train"])
+        base = _resumed_train_config(args.out / "config.json")
     elif args.config is not None:
-        base = TrainConfig.from_dict(json.loads(args.config.read_text()))
+        base = TrainConfig.from_dict(read_json(args.config, "--config"))
     else:
         base = TrainConfig(episodes=None, steps=None)
     overrides = {k: getattr(args, k) for k in ("launch", "condition", "reward", "seed") if getattr(args, k) is not None}
+    if args.resume:  # the task is the run's own: only the budget may be extended
+        started = {"launch": ",".join(base.training_launches()), "condition": base.condition, "reward": base.reward,
+                   "seed": base.seed}
+        changed = [f"--{k} (the run has {started[k]!r})" for k, v in overrides.items()
+                   if str(v).upper() != str(started[k]).upper()]
+        if changed:
+            raise ValueError(f"--resume continues {args.out} as it was started: it cannot change {', '.join(changed)}")
+        overrides = {}
     if args.launch is not None:  # one launch asked for replaces a config's several
         overrides["launches"] = ()
     if args.episodes is not None or args.steps is not None:  # a budget given replaces the other kind
@@ -215,11 +269,26 @@ def _train_config(args: argparse.Namespace):
     return config
 
 
+@_command("glider-compare")
+def _resumed_train_config(saved: Path):
+    """The TrainConfig a run directory was started with, or an error saying why it is not a training run."""
+    from glider_rl.records import read_json
+    from glider_rl.train import TrainConfig
+
+    if not saved.is_file():
+        raise FileNotFoundError(f"cannot resume: {saved} does not exist")
+    record = read_json(saved, "the run's config")
+    if not isinstance(record, dict) or not isinstance(record.get("train"), dict):
+        raise ValueError(f"cannot resume: {saved} is not a glider-train run's config (no 'train' entry; is "
+                         f"{saved.parent} a comparison's or a sweep's folder?)")
+    return TrainConfig.from_dict(record["train"])
+
+
 def compare_main(argv: list[str] | None = None) -> int:
     """``glider-compare``: fly controllers on identical seeded scenarios; write CSVs, stats and figures.
 
     Exit status: 0 when every run was flown, 1 when some ended in an error (the summary is still
-    written and the errors are listed), 2 for bad input, 130 when interrupted (the runs flown so
+    written and the errors are listed), 2 for bad input, 130 when interrupted (143 after SIGTERM; the runs flown so
     far are kept in --out; ``--resume`` flies the rest).
     """
     from glider_rl import compare
@@ -294,12 +363,19 @@ def compare_main(argv: list[str] | None = None) -> int:
             OutputDirectoryError, BackendError, AircraftNotFoundError, SimulationError) as error:
         return _fail("glider-compare", error)
     except KeyboardInterrupt:
-        kept = len(list((args.out / "runs").glob("*.json"))) if args.out.is_dir() else 0
-        print(f"glider-compare: interrupted; {kept} runs kept in {args.out} (continue with --resume)",
+        print(f"glider-compare: {stopped_by()}; {_kept(args.out)} runs kept in {args.out} (continue with --resume)",
               file=sys.stderr)
         return 130
+    except OSError as error:  # a full disk, a vanished folder: what was written stays
+        print(f"glider-compare: error: {error}; {_kept(args.out)} runs kept in {args.out} (free the space, then "
+              "--resume)", file=sys.stderr)
+        return 1
     finally:
         folder.release()
+
+
+def _kept(out: Path) -> int:
+    return len(list((out / "runs").glob("*.json"))) if out.is_dir() else 0
 
 
 def _airframe_arguments(parser: argparse.ArgumentParser) -> None:
@@ -416,25 +492,19 @@ def _check_folder_and_backend(args: argparse.Namespace, error: type[Exception]) 
 
 
 def _run_comparison(args: argparse.Namespace, argv: list[str] | None, learner) -> int:
-    import json
 
     from tqdm import tqdm
 
     from glider_rl import compare, plots
     from glider_rl.records import run_metadata, write_json, write_text
 
-    identity = {k: getattr(args, k) for k in ("controllers", "launch", "condition", "runs", "seed", "policy",
-                                               "vecnormalize", "observation", "control_hz", "no_dispersion",
-                                               "max_flight_time_s", "limit", "root", "aircraft")}
+    from glider_rl import cache
+
+    cache.probe()  # an unwritable cache is said here, once; the workers stay quiet about it
+    identity = _comparison_identity(args, learner)
     record = args.out / "comparison.json"
     if args.resume:
-        if not record.is_file():
-            raise compare.CompareError(f"--resume: {args.out} holds no comparison to continue ({record.name} missing)")
-        stored = json.loads(record.read_text())
-        changed = sorted(k for k in identity if stored.get(k) != identity[k])
-        if changed:
-            raise compare.CompareError(f"--resume: {args.out} holds a different comparison (differs in "
-                                       f"{', '.join('--' + k.replace('_', '-') for k in changed)})")
+        _check_same_comparison(record, identity)
     write_json(record, identity)
     if learner is not None:
         import torch
@@ -443,14 +513,19 @@ def _run_comparison(args: argparse.Namespace, argv: list[str] | None, learner) -
     launches = [a.upper() for a in args.launch]
     todo = compare.scenarios(args.controllers, launches, args.condition, args.runs, args.seed)
     runs_dir = args.out / "runs"
-    done = {}
+    done, damaged = {}, 0
     for scenario in todo:
         path = runs_dir / f"{scenario.name}.json"
         if path.is_file():
-            done[scenario.name] = json.loads(path.read_text())
+            row = _kept_row(path, scenario)
+            if row is None:
+                damaged += 1
+            else:
+                done[scenario.name] = row
     remaining = [s for s in todo if s.name not in done]
-    if done:
-        print(f"glider-compare: resuming: {len(done)} runs kept, {len(remaining)} to fly", file=sys.stderr)
+    if done or damaged:
+        note = f" ({damaged} damaged run files flown again)" if damaged else ""
+        print(f"glider-compare: resuming: {len(done)} runs kept, {len(remaining)} to fly{note}", file=sys.stderr)
 
     def bar(it):
         return tqdm(it, total=len(remaining), unit="glide", disable=args.quiet, dynamic_ncols=True)
@@ -486,6 +561,59 @@ def _run_comparison(args: argparse.Namespace, argv: list[str] | None, learner) -
             print(f"  {row.controller} {row.launch} {row.condition} run {row.run}: {row.termination}", file=sys.stderr)
         return 1
     return 0
+
+
+_IDENTITY = ("controllers", "launch", "condition", "runs", "seed", "policy", "vecnormalize", "observation",
+             "control_hz", "no_dispersion", "max_flight_time_s", "limit", "root", "aircraft")
+
+
+def _comparison_identity(args: argparse.Namespace, learner) -> dict:
+    """Everything a comparison's rows depend on: its options, and the content of the policy and aircraft files."""
+    from glider_rl.assets import aircraft_digest
+    from glider_rl.learned import source_digests
+
+    identity = {k: getattr(args, k) for k in _IDENTITY}
+    identity.update(source_digests(learner[1]) if learner is not None else {})
+    identity["aircraft_sha256"] = aircraft_digest(args.env_kwargs.get("root"), args.aircraft)
+    return identity
+
+
+def _check_same_comparison(record: Path, identity: dict) -> None:
+    """CompareError unless ``record`` (comparison.json) describes the same comparison as ``identity``."""
+    from glider_rl import compare
+    from glider_rl.records import read_json
+
+    if not record.is_file():
+        raise compare.CompareError(f"--resume: {record.parent} holds no comparison to continue ({record.name} "
+                                   "missing)")
+    try:
+        stored = read_json(record, "--resume:")
+    except ValueError as error:
+        raise compare.CompareError(str(error)) from None
+    if not isinstance(stored, dict):
+        raise compare.CompareError(f"--resume: {record} is not a comparison's record")
+    changed = sorted(k for k in identity if stored.get(k) != identity[k])
+    if changed:
+        names = {"policy_sha256": "the --policy file's content", "vecnormalize_sha256": "the --vecnormalize file's "
+                 "content", "aircraft_sha256": "the aircraft's XML files"}
+        raise compare.CompareError(f"--resume: {record.parent} holds a different comparison (differs in "
+                                   f"{', '.join(names.get(k, '--' + k.replace('_', '-')) for k in changed)})")
+
+
+def _kept_row(path: Path, scenario) -> dict | None:
+    """A run file of an interrupted comparison, if it holds that scenario's whole row (else None: fly it again)."""
+    from glider_rl import compare
+
+    try:
+        row = json.loads(path.read_text())
+    except (ValueError, OSError):
+        return None
+    if not isinstance(row, dict) or set(row) != set(compare.SUMMARY_COLUMNS):
+        return None
+    try:
+        return row if compare.scenario_of(row) == scenario else None
+    except (KeyError, TypeError, ValueError):
+        return None
 
 
 def _write_acmi(todo, folder: Path) -> None:
@@ -547,6 +675,7 @@ def _reference(args: argparse.Namespace, summary, launch: str, condition: str):
     return optimum.schedule if optimum is not None else None
 
 
+@_command("glider-optimal")
 def optimal_main(argv: list[str] | None = None) -> int:
     """``glider-optimal``: the maximum-range glide (the range limit) from a launch, by direct collocation."""
     from glider_rl import optimal
@@ -577,6 +706,8 @@ def optimal_main(argv: list[str] | None = None) -> int:
             raise ValueError(f"--max-iterations must be at least 1, got {args.max_iterations}")
         if args.wind_kt is not None and not 0.0 <= args.wind_kt < 200.0:
             raise ValueError(f"--wind-kt must be in [0, 200), got {args.wind_kt}")
+        if args.out is not None and args.out.exists() and not args.out.is_dir():
+            raise ValueError(f"--out {args.out} is a file, not a folder")
         wind = optimal.wind_for(args.condition, args.wind_kt, args.wind_from_deg)
     except (UnknownLaunchConditionError, UnknownConditionError, ValueError) as error:
         return _fail("glider-optimal", error)
@@ -590,10 +721,13 @@ def optimal_main(argv: list[str] | None = None) -> int:
     if args.out is not None:
         from glider_rl import plots
 
-        write_text(args.out / "schedule.csv", glide.schedule.to_csv(index=False, float_format="%.6g"))
-        write_json(args.out / "report.json", {**report, "argv": argv if argv is not None else sys.argv[1:],
-                                              **run_metadata(None)})
-        plots.optimal_glide(glide.schedule, args.out / "optimal_glide.png", f"{launch.name}, {args.condition}")
+        try:
+            write_text(args.out / "schedule.csv", glide.schedule.to_csv(index=False, float_format="%.6g"))
+            write_json(args.out / "report.json", {**report, "argv": argv if argv is not None else sys.argv[1:],
+                                                  **run_metadata(None)})
+            plots.optimal_glide(glide.schedule, args.out / "optimal_glide.png", f"{launch.name}, {args.condition}")
+        except OSError as error:
+            return _fail("glider-optimal", OSError(f"cannot write --out {args.out}: {error.strerror or error}"))
     if args.json:
         print(json.dumps(report, indent=2))
         return 0
@@ -610,15 +744,16 @@ def optimal_main(argv: list[str] | None = None) -> int:
     return 0
 
 
+@_command("glider-sweep")
 def sweep_main(argv: list[str] | None = None) -> int:
     """``glider-sweep``: glider-train over seeds x a config grid (Ray Tune, or locally), then one shared evaluation.
 
     Exit status: 0 when every trial finished and was evaluated, 2 for bad input, 130 when
-    interrupted (finished trials and every trial's last.pt are kept; ``--resume`` continues).
+    interrupted (143 after SIGTERM; finished trials and every trial's last.pt are kept; ``--resume`` continues).
     """
     from glider_rl import compare, sweep
     from glider_rl.cluster import BackendError
-    from glider_rl.records import OutputDirectoryError, RunDirectory, run_metadata
+    from glider_rl.records import OutputDirectoryError, RunDirectory, read_json, run_metadata, write_json
     from glider_rl.workers import available_cores
 
     parser = argparse.ArgumentParser(prog="glider-sweep", description=_plain(sweep_main.__doc__),
@@ -645,18 +780,28 @@ def sweep_main(argv: list[str] | None = None) -> int:
         _check_folder_and_backend(args, sweep.SweepError)
         if any(seed < 0 for seed in args.seeds):
             raise sweep.SweepError(f"--seeds must be non-negative, got {args.seeds}")
-        base = json.loads(args.config.read_text())
-        todo = sweep.trials(sorted(set(args.seeds)), sweep.parse_grid(args.grid))
+        repeated = [s for i, s in enumerate(args.seeds) if s in args.seeds[:i]]
+        if repeated:
+            raise sweep.SweepError(f"--seeds gives {repeated[0]} twice; each seed is one trial")
+        base = read_json(args.config, "--config")
+        grid = sweep.parse_grid(args.grid)
+        todo = sweep.trials(sorted(args.seeds), grid)
         for trial in todo:
             sweep.trial_config(base, trial)  # every trial's config is checked before anything runs
         compare.check_inputs([], args.eval_launch, args.eval_condition, args.eval_runs, None)
+        identity = {"config": base, "seeds": sorted(args.seeds), "grid": grid,
+                    "eval_launch": [a.upper() for a in args.eval_launch], "eval_condition": args.eval_condition,
+                    "eval_runs": args.eval_runs, "eval_max_flight_time_s": args.eval_max_flight_time_s}
         folder.prepare(force=args.force, resume=args.resume)
+        if args.resume:
+            sweep.check_resume(args.out, identity)
+        write_json(args.out / sweep.RECORD, identity)
         if args.backend == "ray":
             unfinished = sweep.run_ray(todo, base, args.out, args.address, args.resume)
         else:
             unfinished = sweep.run_local(todo, base, args.out)
         if unfinished:
-            print(f"glider-sweep: interrupted; {len(todo) - len(unfinished)} of {len(todo)} trials finished, "
+            print(f"glider-sweep: {stopped_by()}; {len(todo) - len(unfinished)} of {len(todo)} trials finished, "
                   f"every trial's last.pt kept in {args.out} (continue with --resume)", file=sys.stderr)
             return 130
         matrix = sweep.Matrix(tuple(a.upper() for a in args.eval_launch), tuple(args.eval_condition),
@@ -671,7 +816,7 @@ def sweep_main(argv: list[str] | None = None) -> int:
             ValueError, OSError) as error:
         return _fail("glider-sweep", error)
     except KeyboardInterrupt:
-        print(f"glider-sweep: interrupted; every trial's last.pt kept in {args.out} (continue with --resume)",
+        print(f"glider-sweep: {stopped_by()}; every trial's last.pt kept in {args.out} (continue with --resume)",
               file=sys.stderr)
         return 130
     finally:
@@ -681,6 +826,7 @@ def sweep_main(argv: list[str] | None = None) -> int:
     return 0
 
 
+@_command("glider-replay")
 def replay_main(argv: list[str] | None = None) -> int:
     """``glider-replay CSV... --acmi``: trajectory CSVs as Tacview ACMI files (open them in Tacview)."""
     from glider_rl.acmi import ReplayError, write_acmi
@@ -696,6 +842,8 @@ def replay_main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     written = []
     try:
+        if args.out is not None and args.out.exists() and not args.out.is_dir():
+            raise ReplayError(f"--out {args.out} is a file, not a folder")
         for csv in args.csv:
             if not csv.is_file():
                 raise ReplayError(f"{csv} does not exist")
@@ -715,6 +863,7 @@ def _launch_in_name(stem: str) -> str:
     return names[-1].upper() if names else "LC1"
 
 
+@_command("glider-jsbsim")
 def jsbsim_main(argv: list[str] | None = None) -> int:
     """``glider-jsbsim SCRIPT --out DIR``: fly a stock JSBSim script of the installed aircraft, no project code.
 

@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from glider_rl.assets import aircraft_digest
 from glider_rl.conditions import Conditions, get_conditions
 from glider_rl.env import Dispersion, GliderEnv
 from glider_rl.hooks import pause_point
@@ -31,7 +32,7 @@ from glider_rl.launch import LaunchCondition, get_launch
 from glider_rl.lqr import VARIANTS, make_lqr
 from glider_rl.optimal import OptimalControlError, OptimalGlide, SteadyWind, limit
 from glider_rl.polar import load_polar
-from glider_rl.learned import Learned, PolicySource, check_label, load
+from glider_rl.learned import Learned, PolicySource, check_label, load, source_digests
 from glider_rl.policy import Policy
 from glider_rl.records import write_text
 from glider_rl.rollout import COURSE_TOLERANCE_KM, fly
@@ -96,6 +97,12 @@ def check_inputs(controllers: Sequence[str], launches: Sequence[str], conditions
     :func:`learned_controller`."""
     if limit_mode not in LIMITS:
         raise CompareError(f"unknown --limit {limit_mode!r}; valid: {', '.join(LIMITS)}")
+    for option, values in (("--controllers", list(controllers)), ("--launch", [a.upper() for a in launches]),
+                           ("--condition", list(conditions))):
+        repeated = [v for i, v in enumerate(values) if v in values[:i]]
+        if repeated:
+            raise CompareError(f"{option} names {repeated[0]!r} twice; each value is one cell of the comparison "
+                               "(more runs: --runs)")
     unknown = [c for c in controllers if c not in CONTROLLERS]
     if unknown:
         raise CompareError(f"unknown controller {unknown[0]!r}; valid: {', '.join(CONTROLLERS)}")
@@ -123,15 +130,18 @@ _CACHE: dict[tuple, Any] = {}  # per worker process
 
 
 def _lqr(controller: str, launch: str, sim: GliderSim) -> Policy:
-    """An LQR variant for a launch, designed on ``sim``'s aircraft."""
-    key = (controller, launch, str(sim.root), sim.aircraft)
+    """An LQR variant for a launch, designed on ``sim``'s aircraft (a fresh calm copy of it: ``lqr.design``).
+
+    Memoised per worker by everything the design depends on, the aircraft files' content included.
+    """
+    key = (controller, launch, str(sim.root), sim.aircraft, aircraft_digest(sim.root, sim.aircraft))
     if key not in _CACHE:
         _CACHE[key] = make_lqr(controller, launch, sim=sim)
     return _CACHE[key]
 
 
 def _learned(source: PolicySource, launch: str) -> Learned:
-    key = (source, launch)
+    key = (source, launch, tuple(source_digests(source).values()))  # a file rewritten in place is another policy
     if key not in _CACHE:
         _CACHE[key] = load(source, get_launch(launch).heading_deg)
     return _CACHE[key]
@@ -204,8 +214,9 @@ def fly_scenario(args: tuple[Scenario, Learner, str | None, bool, dict[str, Any]
         else:
             policy = _lqr(scenario.controller, scenario.launch, env.sim)
         episode = fly(env, policy, seed=scenario.seed)
-    except Exception as error:  # a broken run is a result, not the end of the comparison
-        return error_row(scenario, error)
+    except (Exception, SystemExit) as error:  # a broken run (or a policy that exits) is a result, not the end
+        return error_row(scenario, f"the policy called sys.exit({error.code!r})" if isinstance(error, SystemExit)
+                         else error)
     pause_point("compare.write")
     if parent_pid is not None and not parent_alive(parent_pid):
         return row

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import copy
 import math
+import zipfile
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
@@ -77,6 +78,29 @@ class DDPGConfig:
     # (benchmarks/bench_train.py). It rounds differently from the default foreach kernel, with which the
     # shipped policies were trained, so it gives another run of the same seed.
     fused_adam: bool = False
+
+    def validate(self) -> None:
+        """ValueError naming the first field outside its range (the types are checked by the JSON reader)."""
+        ranges = (
+            ("hidden", all(n >= 1 for n in self.hidden), "layer widths >= 1"),
+            ("actor_lr", self.actor_lr > 0.0, "> 0"), ("critic_lr", self.critic_lr > 0.0, "> 0"),
+            ("betas", all(0.0 <= b < 1.0 for b in self.betas), "in [0, 1)"),
+            ("buffer_size", self.buffer_size >= self.batch_size, f">= batch_size ({self.batch_size})"),
+            ("batch_size", self.batch_size >= 1, ">= 1"),
+            ("gamma", 0.0 <= self.gamma < 1.0, "in [0, 1)"),
+            ("tau", 0.0 < self.tau <= 1.0, "in (0, 1]"),
+            ("exploration_sigma", self.exploration_sigma >= 0.0, ">= 0"),
+            ("input_norm", self.input_norm in INPUT_NORMS, f"one of {', '.join(INPUT_NORMS)}"),
+            ("target_noise", self.target_noise >= 0.0, ">= 0"),
+            ("target_noise_clip", self.target_noise_clip >= 0.0, ">= 0"),
+            ("policy_delay", self.policy_delay >= 1, ">= 1"),
+            ("n_step", self.n_step >= 1, ">= 1"),
+            ("action_scale", 0.0 < self.action_scale <= 1.0, "in (0, 1]"),
+            ("bc_weight", self.bc_weight >= 0.0, ">= 0"),
+        )
+        for name, ok, expected in ranges:
+            if not ok:
+                raise ValueError(f"config field agent.{name} must be {expected}, got {getattr(self, name)!r}")
 
 
 def features(obs: np.ndarray, course_rad: float) -> np.ndarray:
@@ -328,6 +352,9 @@ def load_checkpoint(path: str | Path) -> dict[str, Any]:
     path = Path(path)
     if not path.is_file():
         raise CheckpointError(f"checkpoint {path} does not exist")
+    if not zipfile.is_zipfile(path):  # torch's own message for this advises weights_only=False: never here
+        raise CheckpointError(f"checkpoint {path} is corrupt or not a glider-train checkpoint (not a torch zip "
+                              "archive)")
     try:
         state = torch.load(path, map_location="cpu", weights_only=True)
     except Exception as error:  # torch raises several types for a damaged zip or pickle

@@ -18,6 +18,7 @@ A model whose spaces do not match GliderEnv is refused (:class:`PolicyError`) be
 from __future__ import annotations
 
 import importlib
+import importlib.util
 import json
 import re
 import sys
@@ -190,13 +191,47 @@ def _module(spec: str) -> Learned:
         sys.path.insert(0, str(Path.cwd()))  # as `python -m` would: the user's own module beside them
     try:
         obj = getattr(importlib.import_module(module), attr)
-    except (ImportError, AttributeError) as error:
-        raise PolicyError(f"cannot import policy {spec!r}: {error}") from None
+    except SyntaxError as error:
+        raise PolicyError(f"cannot import policy {spec!r}: syntax error in {error.filename} line {error.lineno}: "
+                          f"{error.msg}") from None
+    except (Exception, SystemExit) as error:  # a user's module may raise anything (or exit) as it is imported
+        raise PolicyError(f"cannot import policy {spec!r}: {_described(error)}") from None
     # a class (which passes the protocol check itself) or a factory is called; an instance is used as it is
-    policy = obj() if isinstance(obj, type) or (callable(obj) and not isinstance(obj, Policy)) else obj
+    try:
+        policy = obj() if isinstance(obj, type) or (callable(obj) and not isinstance(obj, Policy)) else obj
+    except (Exception, SystemExit) as error:
+        raise PolicyError(f"policy {spec!r} could not be built: {_described(error)}") from None
     if not isinstance(policy, Policy):
         raise PolicyError(f"{spec} is not a Policy (needs reset() and __call__(obs) -> action)")
     return Learned(policy, attr.lower())
+
+
+def _described(error: BaseException) -> str:
+    if isinstance(error, SystemExit):
+        return f"it called sys.exit({error.code!r})"
+    return f"{type(error).__name__}: {error}"
+
+
+def source_digests(source: PolicySource) -> dict[str, str | None]:
+    """Content hashes of what a policy source loads: the model file, the VecNormalize file, a module's source.
+
+    A resumed comparison compares them, so that a checkpoint overwritten in place is not mixed into
+    the runs of the one it replaced.
+    """
+    from glider_rl.assets import file_digest
+
+    spec = source.spec
+    if spec in shipped_policies():
+        spec = str(policies_dir() / f"{spec}.pt")
+    if ":" in spec and not spec.endswith((".pt", ".zip")):
+        found = importlib.util.find_spec(spec.partition(":")[0])
+        model = file_digest(found.origin) if found is not None and found.origin and Path(found.origin).is_file() \
+            else None
+    else:
+        model = file_digest(spec) if Path(spec).is_file() else None
+    normalise = file_digest(source.vecnormalize) if source.vecnormalize and Path(source.vecnormalize).is_file() \
+        else None
+    return {"policy_sha256": model, "vecnormalize_sha256": normalise}
 
 
 def check_label(label: str, taken: tuple[str, ...]) -> str:

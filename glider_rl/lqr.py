@@ -186,8 +186,14 @@ def static_pressure_psf(sim: GliderSim, launch: LaunchCondition, altitude_ft: fl
 
 def design(launch: str | LaunchCondition, config: LQRConfig | None = None,
            sim: GliderSim | None = None, wind: SteadyWind | None = None) -> list[DesignPoint]:
-    """The design points of the schedule, highest first (``optimal``: in the order flown)."""
-    lc, cfg, sim = get_launch(launch), config or LQRConfig(), sim or GliderSim()
+    """The design points of the schedule, highest first (``optimal``: in the order flown).
+
+    ``sim`` names the aircraft (its root and name); the design is trimmed and linearised on a private,
+    freshly built sim of it in calm air, so the gains are a function of the aircraft and the
+    arguments alone, never of what a caller's sim has flown.
+    """
+    lc, cfg = get_launch(launch), config or LQRConfig()
+    sim = GliderSim(sim.root, sim.aircraft) if sim is not None else GliderSim()
     if cfg.set_point not in SET_POINTS:
         raise ValueError(f"unknown LQR set_point {cfg.set_point!r}; valid: {', '.join(SET_POINTS)}")
     if cfg.set_point == "optimal":

@@ -25,10 +25,12 @@ The final flare is the pull-up before the ground and the float along it to touch
 from __future__ import annotations
 
 import hashlib
+import io
 import json
 import math
 import time
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
+from pathlib import Path
 
 import casadi as ca
 import numpy as np
@@ -36,11 +38,12 @@ import pandas as pd
 
 from glider_rl.conditions import Conditions, get_conditions
 from glider_rl.launch import LaunchCondition, get_launch
-from glider_rl.polar import Polar, cache_dir, load_polar
-from glider_rl.records import write_text
+from glider_rl.cache import cache_dir, store_text
+from glider_rl.polar import Polar, load_polar
 from glider_rl.units import DEG_TO_RAD, EARTH_RADIUS_FT, FT_TO_M, KT_TO_FPS, RAD_TO_DEG
 
-OPTIMAL_FORMAT = 2  # bump when the problem or the stored result changes: old cache files are then never read
+OPTIMAL_FORMAT = 3  # bump when the problem or the stored result changes: old cache files are then never read (3: on
+# format-2 polars, computed on a private calm sim; the schedule stored with every digit)
 SCHEDULE_COLUMNS = ("t_s", "downrange_m", "h_ft", "tas_fps", "mach", "alpha_deg", "gamma_deg")
 _SCALE = np.array([1.0e5, 1.0e4, 1.0e3, 1.0])  # x ft, h ft, V ft/s, gamma rad: decision variables are O(1)
 _DEGREE = 3
@@ -264,13 +267,26 @@ def limit(launch: str | LaunchCondition, wind: SteadyWind | None = None, polar: 
     report, table = folder / "report.json", folder / "schedule.csv"
     if report.is_file() and table.is_file():
         try:
-            return OptimalGlide(**json.loads(report.read_text()), schedule=pd.read_csv(table))
+            return OptimalGlide(**json.loads(report.read_text()), schedule=_read_schedule(table))
         except (ValueError, TypeError, OSError):
             pass  # unreadable: solved again and replaced
     glide = solve(lc, wind, polar, cfg)
-    write_text(table, glide.schedule.to_csv(index=False, float_format="%.9g"))
-    write_text(report, json.dumps(glide.report(), indent=2) + "\n")
-    return glide
+    text = glide.schedule.to_csv(index=False)  # every digit (repr): a cached glide is the solved one, bit for bit
+    if store_text(table, text):
+        store_text(report, json.dumps(glide.report(), indent=2) + "\n")
+    # what a later reader of the cache gets, so the first process to solve flies the same plan as the others
+    return replace(glide, schedule=_read_schedule(io.StringIO(text)))
+
+
+def _read_schedule(path: Path | io.StringIO) -> pd.DataFrame:
+    """A cached schedule.csv, or ValueError if it is not one (other columns, text or missing values)."""
+    schedule = pd.read_csv(path)  # pandas >= 3 reads floats back exactly (round trip)
+    if tuple(schedule.columns) != SCHEDULE_COLUMNS or len(schedule) < 2:
+        raise ValueError(f"{path} is not a schedule (columns {list(schedule.columns)})")
+    values = schedule.to_numpy(dtype=float)  # ValueError on a text cell
+    if not np.isfinite(values).all():
+        raise ValueError(f"{path} holds values that are not finite numbers")
+    return schedule
 
 
 def wind_for(condition: str | Conditions | None, wind_kt: float | None = None,

@@ -19,6 +19,13 @@ A steady glide at altitude h and Mach M then follows from the polar alone,
 and reproduces :func:`glider_rl.trim.trim_glide` (alpha to 1e-5 deg at LC1 and LC2 with
 the default grid). The polar is cached on disk keyed by a hash of the aircraft's XML files
 and the grid, so an edited aircraft is never paired with an old polar.
+
+The polar is a function of that key alone: it is computed on a private, freshly built sim of
+the aircraft, in calm air, never on a caller's sim (one that has flown in turbulence keeps its
+wind and turbulence models, and would put them in every coefficient). Before a table is
+kept it is checked (:func:`check_polar`): CL and CD finite everywhere, the trim fin missing
+only beyond the fins' travel at the ends of an alpha column, and the steady glides it predicts
+at the named launches equal to ``glider-trim``'s.
 """
 
 from __future__ import annotations
@@ -26,7 +33,6 @@ from __future__ import annotations
 import hashlib
 import io
 import math
-import os
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
@@ -36,12 +42,16 @@ from scipy.optimize import brentq, minimize_scalar
 
 from glider_rl import properties as prop
 from glider_rl.envelope import Envelope
-from glider_rl.launch import LaunchCondition
-from glider_rl.records import atomic_write
+from glider_rl.assets import aircraft_digest
+from glider_rl.cache import cache_dir, store
+from glider_rl.launch import LAUNCH_CONDITIONS, LaunchCondition
 from glider_rl.sim import GliderSim, launch_ic
+from glider_rl.trim import TrimError, trim_glide
 from glider_rl.units import EARTH_RADIUS_FT, EARTH_ROTATION_RAD_S
 
-POLAR_FORMAT = 1  # bump when what is stored changes: old cache files are then never read
+POLAR_FORMAT = 2  # bump when what is stored changes: old cache files are then never read (2: computed on a private
+# calm sim; format 1 files may hold a polar read on a sim that had flown in turbulence)
+TRIM_CHECK_ALPHA_DEG = 1e-3  # the polar's steady glide against glider-trim at the named launches (1e-5 seen)
 _FIN_PROBE = 0.2  # second secant point (normalised fin)
 _FIN_TOL_RAD_S2 = 1e-10
 
@@ -171,22 +181,12 @@ class Polar:
 # ---------------------------------------------------------------------------- computing it from JSBSim
 def aircraft_hash(sim: GliderSim) -> str:
     """SHA-256 of every XML file of the loaded aircraft (path and content), in path order."""
-    folder = Path(sim.root) / "aircraft" / sim.aircraft
-    digest = hashlib.sha256()
-    for path in sorted(folder.rglob("*.xml")):
-        digest.update(path.relative_to(folder).as_posix().encode())
-        digest.update(path.read_bytes())
-    return digest.hexdigest()
+    return aircraft_digest(sim.root, sim.aircraft)
 
 
 def cache_key(sim: GliderSim, config: PolarConfig) -> str:
     text = f"{POLAR_FORMAT}|{aircraft_hash(sim)}|{sim.aircraft}|{asdict(config)}"
     return hashlib.sha256(text.encode()).hexdigest()[:20]
-
-
-def cache_dir() -> Path:
-    """``$GLIDER_RL_CACHE`` or ``~/.cache/glider-rl``: polars and optimal glides, keyed by content hashes."""
-    return Path(os.environ.get("GLIDER_RL_CACHE", Path.home() / ".cache" / "glider-rl"))
 
 
 def _probe(sim: GliderSim, ic: dict[str, float], fin: float) -> float:
@@ -211,7 +211,10 @@ def _trim_point(sim: GliderSim, ic: dict[str, float]) -> tuple[float, float, flo
 
 
 def compute_polar(sim: GliderSim, config: PolarConfig | None = None) -> Polar:
-    """Sweep the grid in JSBSim (about 2 s for the default grid); leaves the sim at the last point."""
+    """Sweep the grid in JSBSim (about 2 s for the default grid) on ``sim`` as it is; leaves it at the last point.
+
+    :func:`load_polar` calls it on a fresh sim: on one that has flown, the result carries its wind.
+    """
     cfg = config or PolarConfig()
     env = cfg.envelope
     alphas = np.round(np.arange(env.alpha_deg[0], env.alpha_deg[1] + 1e-9, cfg.alpha_step_deg), 9)
@@ -236,8 +239,45 @@ def _air(sim: GliderSim, altitude_ft: float, latitude_deg: float) -> tuple[float
             sim.get(prop.GRAVITY_FT_SEC2) - centrifugal)
 
 
+def check_polar(polar: Polar, sim: GliderSim) -> Polar:
+    """The polar itself, if it can be trusted; else :class:`PolarError` naming the first bad grid point.
+
+    CL and CD must be finite everywhere. The trim fin is NaN only beyond the fins' travel, which
+    lies at the ends of an alpha column: a NaN between two trimmed alphas is a failed trim. At
+    each named launch that ``glider-trim`` trims on ``sim`` (a fresh, calm sim of the aircraft),
+    the polar's steady glide has its alpha to ``TRIM_CHECK_ALPHA_DEG``.
+    """
+    for name, table in (("CL", polar.cl), ("CD", polar.cd)):
+        bad = np.argwhere(~np.isfinite(table))
+        if len(bad):
+            raise PolarError(f"the polar's {name} is not finite at {_grid_point(polar, *bad[0])}")
+    trimmed = np.isfinite(polar.fin_norm)
+    for j in range(len(polar.mach)):
+        rows = np.flatnonzero(trimmed[:, j])
+        holes = np.setdiff1d(np.arange(rows[0], rows[-1] + 1), rows) if len(rows) else []
+        if len(holes):
+            raise PolarError(f"the polar has no trim fin at {_grid_point(polar, holes[0], j)}, between trimmed "
+                             "alphas (a failed trim, not the fins' travel)")
+    for launch in LAUNCH_CONDITIONS.values():
+        try:
+            trim = trim_glide(sim, launch)
+        except TrimError:
+            continue  # outside this aircraft's steady glides: nothing to compare
+        glide = polar.steady_glide(trim.altitude_ft, trim.mach)
+        if abs(glide.alpha_deg - trim.alpha_deg) > TRIM_CHECK_ALPHA_DEG:
+            raise PolarError(f"the polar's steady glide at {launch.name} ({trim.altitude_ft:.0f} ft, Mach "
+                             f"{trim.mach:.3f}) has alpha {glide.alpha_deg:.5f} deg, glider-trim "
+                             f"{trim.alpha_deg:.5f} deg")
+    return polar
+
+
+def _grid_point(polar: Polar, i: int, j: int) -> str:
+    return f"alpha {polar.alpha_deg[i]:g} deg, Mach {polar.mach[j]:g}"
+
+
 def load_polar(sim: GliderSim | None = None, config: PolarConfig | None = None, cache: Path | None = None) -> Polar:
-    """The polar of ``sim``'s aircraft from the cache, computed and stored there when missing or stale."""
+    """The polar of ``sim``'s aircraft (its root and name; its state is never read) from the cache, computed on a
+    private calm sim, checked and stored there when missing, stale or unreadable."""
     sim, cfg = sim or GliderSim(), config or PolarConfig()
     key = cache_key(sim, cfg)
     path = (cache or cache_dir()) / f"polar-{sim.aircraft}-{key}.npz"
@@ -250,12 +290,13 @@ def load_polar(sim: GliderSim | None = None, config: PolarConfig | None = None, 
                          key=key)
         except (OSError, ValueError, KeyError, TypeError):
             pass  # an unreadable cache file is recomputed and replaced
-    polar = compute_polar(sim, cfg)
+    private = GliderSim(sim.root, sim.aircraft)
+    polar = check_polar(compute_polar(private, cfg), GliderSim(sim.root, sim.aircraft))
 
     def save(f) -> None:
         buffer = io.BytesIO()
         np.savez(buffer, **polar.table())
         f.write(buffer.getvalue())
 
-    atomic_write(path, save)
+    store(path, save)
     return polar

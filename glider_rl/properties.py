@@ -42,6 +42,7 @@ IC_R_RAD_SEC = "ic/r-rad_sec"
 # Fin commands and positions (vtail_glider.xml FCS)
 RCF_CMD_NORM = "fcs/rcf-cmd-norm"
 LCF_CMD_NORM = "fcs/lcf-cmd-norm"
+REQUIRED_INPUTS = (RCF_CMD_NORM, LCF_CMD_NORM)  # what an aircraft must define for GliderSim to fly it
 PITCH_CMD_NORM = "fcs/pitch-cmd-norm"
 YAW_CMD_NORM = "fcs/yaw-cmd-norm"
 RCF_POS_RAD = "fcs/rcf-pos-rad"

@@ -45,6 +45,18 @@ def write_json(path: str | Path, obj: Any) -> Path:
     return write_text(path, json.dumps(obj, indent=2, default=str) + "\n")
 
 
+def read_json(path: str | Path, what: str = "JSON file") -> Any:
+    """A JSON file's value, or ValueError naming the file and where its syntax breaks."""
+    path = Path(path)
+    try:
+        return json.loads(path.read_text())
+    except json.JSONDecodeError as error:
+        raise ValueError(f"{what} {path} is not valid JSON ({error.msg} at line {error.lineno}, column "
+                         f"{error.colno})") from None
+    except UnicodeDecodeError:
+        raise ValueError(f"{what} {path} is not a text file") from None
+
+
 def package_versions() -> dict[str, str]:
     versions = {"python": platform.python_version()}
     for name in PACKAGES:
@@ -76,12 +88,28 @@ class OutputDirectoryError(ValueError):
     """An output directory that cannot be used: a file, unwritable, busy, or holding other results."""
 
 
+def _check_not_precious(where: Path, option: str) -> None:
+    """OutputDirectoryError for an empty path, ``/``, the home directory, or the current directory or an ancestor."""
+    if str(where) in ("", "."):  # Path("") is Path("."): --out "$UNSET"
+        raise OutputDirectoryError(f"{option} is empty or '.': name a folder for the run's files")
+    resolved = where.expanduser().resolve()
+    here = Path.cwd().resolve()
+    if resolved == Path(resolved.anchor) or resolved == Path.home().resolve():
+        raise OutputDirectoryError(f"{option} {where} is {'/' if resolved == Path(resolved.anchor) else 'the home'} "
+                                   "directory: name a folder for the run's files")
+    if resolved == here or resolved in here.parents:
+        raise OutputDirectoryError(f"{option} {where} is the current directory or one above it: name a folder "
+                                   "for the run's files")
+
+
 class RunDirectory:
     """An output directory, checked before any work and locked while a run writes into it.
 
-    ``prepare`` makes sure it is a writable directory, takes an exclusive lock
-    (``.lock``, holding the owner's pid; released when the process exits, however it exits), and
-    refuses one with results in it unless ``force`` (clear it) or ``resume`` (keep them).
+    ``prepare`` makes sure it is a writable directory that is neither the current directory nor
+    one above it (nor ``/`` or the home directory: what an unset shell variable or a typo names),
+    takes an exclusive lock (``.lock``, holding the owner's pid; released when the process exits,
+    however it exits), and refuses one with results in it unless ``force`` (clear it) or ``resume``
+    (keep them). ``force`` clears only a folder a glider-rl run wrote: one holding its ``.lock``.
     """
 
     LOCK = ".lock"
@@ -92,8 +120,15 @@ class RunDirectory:
 
     def prepare(self, force: bool = False, resume: bool = False, option: str = "--out") -> None:
         where = self.path
+        _check_not_precious(where, option)
+        if where.is_symlink() and not where.exists():
+            raise OutputDirectoryError(f"{option} {where} is a dangling symbolic link (to {os.readlink(where)})")
         if where.exists() and not where.is_dir():
             raise OutputDirectoryError(f"{option} {where} is a file, not a directory")
+        ours = (where / self.LOCK).is_file()  # before this run writes its own
+        if force and not ours and where.is_dir() and any(where.iterdir()):
+            raise OutputDirectoryError(f"{option} {where} holds files that no glider-rl run wrote (no {self.LOCK}); "
+                                       "--force clears only a run's own folder: choose another or empty it yourself")
         try:
             where.mkdir(parents=True, exist_ok=True)
             probe = tempfile.NamedTemporaryFile(dir=where, prefix=".probe-", delete=True)

@@ -13,6 +13,7 @@ or the new one, never half of one, so ``last.pt`` is always one consistent unit.
 
 from __future__ import annotations
 
+import io
 from pathlib import Path
 from typing import Any
 
@@ -41,8 +42,14 @@ class RunFiles:
         return self.last.is_file()
 
     def save(self, path: Path, state: dict[str, Any]) -> None:
-        """A checkpoint (``last`` or ``best``), atomically."""
-        atomic_write(path, lambda f: torch.save(state, f))
+        """A checkpoint (``last`` or ``best``), atomically.
+
+        Serialised in memory first: torch's zip writer turns a full disk into ``unexpected pos``,
+        where a plain write raises the ``OSError`` (``ENOSPC``) that names it.
+        """
+        buffer = io.BytesIO()
+        torch.save(state, buffer)
+        atomic_write(path, lambda f: f.write(buffer.getbuffer()))
 
     def load_last(self) -> dict[str, Any]:
         """``last.pt``, or CheckpointError if it is missing, damaged or from a glider-train that cannot resume it."""

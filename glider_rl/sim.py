@@ -48,13 +48,23 @@ class GliderSim:
         """A fresh ``FGFDMExec`` with the aircraft loaded, and the property nodes read every step."""
         self.fdm = jsbsim.FGFDMExec(str(self.root), None)
         self.fdm.set_debug_level(0)
-        if not self.fdm.load_model(self.aircraft):
+        try:
+            loaded = self.fdm.load_model(self.aircraft)
+        except Exception as error:  # jsbsim's LogExceptionError and friends: a malformed XML file
+            reason = " ".join(str(error).split())
+            raise SimulationError(f"JSBSim could not load aircraft {self.aircraft!r} from {self.root}: {reason}"
+                                  ) from None
+        if not loaded:
             raise SimulationError(f"JSBSim could not load aircraft {self.aircraft!r} from {self.root}")
         self.fdm.set_dt(1.0 / self.rate_hz)
         if self.output_directive is not None and not self.fdm.set_output_directive(str(self.output_directive)):
             raise SimulationError(f"JSBSim refused the output directive {self.output_directive}")
         manager = self.fdm.get_property_manager()
         self._node = manager.get_node
+        missing = [name for name in prop.REQUIRED_INPUTS if self._node(name) is None]
+        if missing:
+            raise SimulationError(f"aircraft {self.aircraft!r} has no {', '.join(missing)} property: glider-rl flies "
+                                  "an aircraft through the fin inputs fcs/rcf-cmd-norm and fcs/lcf-cmd-norm")
         self._state_nodes = [self._node(p.name) for p in prop.STATE[:10]]
         self._lat = self._node(prop.LAT_GEOD_RAD)
         self._lon = self._node(prop.LONG_GC_RAD)

@@ -65,8 +65,37 @@ def parse_grid(specs: Sequence[str]) -> dict[str, list[Any]]:
         key, sep, values = spec.partition("=")
         if not sep or not key or not values:
             raise SweepError(f"--grid {spec!r}: expected key=value1,value2 (e.g. agent.actor_lr=1e-4,3e-4)")
+        if key in grid:
+            raise SweepError(f"--grid names {key!r} twice; give its values once, comma-separated")
         grid[key] = [_value(v) for v in values.split(",")]
+        repeated = [v for i, v in enumerate(grid[key]) if v in grid[key][:i]]
+        if repeated:
+            raise SweepError(f"--grid {spec!r} gives {repeated[0]!r} twice; each value is one grid point (more "
+                             "repeats: --seeds)")
     return grid
+
+
+RECORD = "sweep_config.json"  # what the sweep's results depend on, compared by --resume
+
+
+def check_resume(out: Path, identity: dict[str, Any]) -> None:
+    """SweepError unless ``out`` holds a sweep started with the same base config, seeds, grid and matrix."""
+    from glider_rl.records import read_json
+
+    record = out / RECORD
+    if not record.is_file():
+        raise SweepError(f"--resume: {out} holds no sweep to continue ({RECORD} missing)")
+    stored = read_json(record, "--resume:")
+    if not isinstance(stored, dict):
+        raise SweepError(f"--resume: {record} is not a sweep's record")
+    changed = sorted(k for k in identity if stored.get(k) != json.loads(json.dumps(identity[k])))
+    if "config" in changed:
+        was, now = stored.get("config") or {}, identity["config"]
+        keys = sorted(k for k in {*was, *now} if was.get(k) != now.get(k))
+        changed = [f"--config ({', '.join(keys)})" if k == "config" else k for k in changed]
+    if changed:
+        raise SweepError(f"--resume: {out} holds a sweep started otherwise; it differs in "
+                         f"{', '.join(k if k.startswith('--') else '--' + k.replace('_', '-') for k in changed)}")
 
 
 def _value(text: str) -> Any:

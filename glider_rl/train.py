@@ -30,6 +30,7 @@ import copy
 import dataclasses
 import json
 import math
+import os
 import signal
 import sys
 import threading
@@ -43,6 +44,7 @@ from typing import Any
 import numpy as np
 import torch
 
+from glider_rl.assets import aircraft_digest
 from glider_rl.buffer import Feeder, NStep, ReplayBuffer, Step
 from glider_rl.calibration import Calibration
 from glider_rl.collector import Collector, EpisodeEnd, make_env
@@ -146,9 +148,27 @@ class TrainConfig:
         low, high = self.handover_energy_ft
         if not 0.0 <= low <= high:
             raise ValueError(f"handover_energy_ft must be (low, high) with 0 <= low <= high, got {low}, {high}")
-        for name in ("exploration_steps", "chunk_size", "eval_interval", "checkpoint_interval", "torch_threads"):
-            if getattr(self, name) < (0 if name == "exploration_steps" else 1):
+        for name in ("exploration_steps", "pretrain_steps", "chunk_size", "eval_interval", "eval_episodes",
+                     "checkpoint_interval", "torch_threads"):
+            if getattr(self, name) < (0 if name in ("exploration_steps", "pretrain_steps") else 1):
                 raise ValueError(f"{name} must be positive, got {getattr(self, name)}")
+        for name, ok, expected in (("updates_per_step", self.updates_per_step > 0.0, "> 0"),
+                                   ("max_flight_time_s", self.max_flight_time_s > 0.0, "> 0"),
+                                   ("calibration_share", 0.0 < self.calibration_share <= 1.0, "in (0, 1]"),
+                                   ("demo_noise", self.demo_noise >= 0.0, ">= 0")):
+            if not ok:
+                raise ValueError(f"config field {name} must be {expected}, got {getattr(self, name)!r}")
+        self.agent.validate()
+        self._check_buffer_fits()
+
+    def _check_buffer_fits(self) -> None:
+        """A replay buffer larger than half this machine's memory is refused before it is allocated."""
+        inputs = len(feature_names(self.observation))
+        need = ReplayBuffer.bytes_per_transition(inputs, 2) * self.agent.buffer_size
+        memory = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+        if need > memory / 2:
+            raise ValueError(f"config field agent.buffer_size {self.agent.buffer_size} needs {need / 2**30:.1f} GiB "
+                             f"of replay buffer; this machine has {memory / 2**30:.1f} GiB (at most half is allowed)")
 
     def training_launches(self) -> tuple[str, ...]:
         """The launches episodes are flown from, in turn."""
@@ -206,8 +226,20 @@ def check_field_types(cls: type, data: dict[str, Any], prefix: str = "") -> None
     hints = typing.get_type_hints(cls)
     for name, value in data.items():
         if not _matches(hints[name], value):
-            kind = str(hints[name]).replace("typing.", "")
-            raise ValueError(f"config field {prefix}{name} must be {kind}, got {value!r}")
+            raise ValueError(f"config field {prefix}{name} must be {_spoken(hints[name])}, got {value!r}")
+
+
+def _spoken(kind: Any) -> str:
+    """A field's annotation as a JSON user reads it: ``a number``, ``a list of 2 integers``, ``... or null``."""
+    origin, args = typing.get_origin(kind), typing.get_args(kind)
+    if origin in (typing.Union, types.UnionType):
+        return " or ".join(_spoken(k) for k in args)
+    if origin is tuple:
+        if len(args) == 2 and args[1] is Ellipsis:
+            return f"a list of {_spoken(args[0]).removeprefix('a ').removeprefix('an ')}s"
+        return f"a list of {len(args)} {_spoken(args[0]).removeprefix('a ').removeprefix('an ')}s"
+    names = {float: "a number", int: "an integer", str: "a string", bool: "true or false", type(None): "null"}
+    return names.get(kind, str(kind))
 
 
 class Interrupted(Exception):
@@ -492,7 +524,7 @@ class Trainer:
         state = {"agent": agent, "episode": self.episode, "env_steps": self.env_steps, "best_score": self.best_score,
                  "reward_weights": self.reward_weights, "wall_s": self.wall_s,
                  "explore_rng": self.explore_rng.bit_generator.state, "course_deg": math.degrees(self.course_rad),
-                 "train_config": json.dumps(asdict(self.config)),
+                 "train_config": json.dumps(asdict(self.config)), "aircraft_sha256": aircraft_digest(),
                  "env": {"observation": self.config.observation, "control_hz": CONTROL_HZ}}  # what it was trained on
         if with_optimisers:
             feeder, calibration = self.feeder.state_dict(), self.calibration.state_dict()
@@ -506,6 +538,7 @@ class Trainer:
     def resume(self) -> None:
         """Continue from ``last.pt``: the run exactly as it was at that episode boundary."""
         state = self.files.load_last()
+        self._check_same_run(state)
         self.agent.load_state_dict(state["agent"])
         self.episode, self.env_steps = int(state["episode"]), int(state["env_steps"])
         self.best_score, self.wall_s = float(state["best_score"]), float(state["wall_s"])
@@ -523,10 +556,32 @@ class Trainer:
             print(f"glider-train: warning: {self.files.last} holds no replay buffer (--no-save-buffer): the "
                   "resumed run starts from an empty buffer and will not equal an uninterrupted one", file=sys.stderr)
 
+    def _check_same_run(self, state: dict[str, Any]) -> None:
+        """ValueError naming what differs between ``last.pt``'s run and this config (the budget may grow)."""
+        saved = state.get("train_config")
+        if saved is None:
+            return  # a checkpoint from before the config was stored in it
+        was, now = _flat(json.loads(saved)), _flat(json.loads(json.dumps(asdict(self.config))))
+        changed = sorted(k for k in {*was, *now} - {"episodes", "steps"} if was.get(k) != now.get(k))
+        if changed:
+            shown = ", ".join(f"{k} ({was.get(k)!r} in last.pt, {now.get(k)!r} now)" for k in changed[:3])
+            raise ValueError(f"cannot resume {self.files.last}: it is another run's checkpoint; differs in {shown}")
+        digest = aircraft_digest()
+        if state.get("aircraft_sha256", digest) != digest:
+            raise ValueError(f"cannot resume {self.files.last}: the aircraft's XML files changed since it was written")
+
     def write_config(self) -> None:
         names = feature_names(self.config.observation)
         self.files.write_config({"train": asdict(self.config), "features": names, "reward_weights": self.reward_weights,
                                  **run_metadata(self.config.seed)})
+
+
+def _flat(record: dict[str, Any], prefix: str = "") -> dict[str, Any]:
+    """A nested config as dotted keys (``agent.tau``)."""
+    out: dict[str, Any] = {}
+    for key, value in record.items():
+        out.update(_flat(value, f"{prefix}{key}.") if isinstance(value, dict) else {f"{prefix}{key}": value})
+    return out
 
 
 def _tensors(arrays: dict[str, Any]) -> dict[str, Any]:

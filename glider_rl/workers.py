@@ -5,9 +5,10 @@ the OOM killer, a crash inside JSBSim) the tasks that fail with it are the ones 
 really running. Those are flown again one at a time in a fresh pool; a task that kills its
 worker alone as well is reported through ``on_lost`` instead of hanging the run.
 
-Workers ignore SIGINT (the terminal sends Ctrl-C to the whole process group; the parent
-decides), run torch on one thread (the workers are the parallelism), and watch their parent:
-when it is gone they exit within ``PARENT_POLL_S``, so a killed comparison stops writing.
+Workers ignore SIGINT and SIGTERM (the terminal sends Ctrl-C, and ``timeout`` or Slurm SIGTERM, to
+the whole process group; the parent decides), run torch on one thread (the workers are the
+parallelism), and watch their parent: when it is gone they exit within ``PARENT_POLL_S``, so a
+killed comparison stops writing.
 
 In the parent, Ctrl-C while a pool runs only sets a flag; the pool loop raises
 ``KeyboardInterrupt`` itself at its next poll (``INTERRUPT_POLL_S``), where it holds none of
@@ -27,11 +28,14 @@ import os
 import signal
 import threading
 import time
+import warnings
 from collections import deque
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
+
+from glider_rl.cache import CacheWarning
 
 PARENT_POLL_S = 0.5
 INTERRUPT_POLL_S = 0.5  # how often the pool loop looks at the Ctrl-C flag
@@ -63,6 +67,9 @@ def _watch_parent(pid: int) -> None:
 def _init_worker(parent_pid: int) -> None:
     os.environ["OMP_NUM_THREADS"] = "1"  # before torch is imported here
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    # SIGTERM to the process group (timeout, Slurm) is the parent's to handle, as Ctrl-C is: it stops the pool
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    warnings.simplefilter("ignore", CacheWarning)  # the command has said it once (cache.probe)
     try:  # Linux: killed with the forkserver, which exits with the parent
         ctypes.CDLL(None).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL)
     except (OSError, AttributeError):

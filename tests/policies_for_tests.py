@@ -41,3 +41,15 @@ class KillsItsProcess:
 
         os.kill(os.getpid(), signal.SIGKILL)
         return np.zeros(2, dtype=np.float32)
+
+
+class ExitsTheProcess:
+    """Calls sys.exit(0) mid-glide: the comparison records an error, it does not end."""
+
+    def reset(self) -> None:
+        pass
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        import sys
+
+        sys.exit(0)

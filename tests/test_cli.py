@@ -83,10 +83,22 @@ def test_glider_train_bad_inputs_are_one_line_exit_2(tmp_path, capsys):
     assert train_main([*TINY_TRAIN, *_tiny_config(tmp_path), "--out", str(out)]) == 0
     assert train_main([*TINY_TRAIN, "--out", str(out)]) == 2
     assert "is not empty" in capsys.readouterr().err
+    for argv, message in [(["--launch", "LC1"], "it cannot change --launch (the run has 'LC2')"),
+                          (["--reward", "paper"], "it cannot change --reward (the run has 'range')"),
+                          (["--seed", "3", "--condition", "wind"],
+                           "it cannot change --condition (the run has 'calm'), --seed (the run has 0)")]:
+        assert train_main(["--out", str(out), "--resume", "--quiet", *argv]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and message in err[0], (argv, err)
     (out / "last.pt").write_bytes(b"garbage")
     assert train_main(["--out", str(out), "--resume", "--episodes", "3"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "corrupt" in err[0]
+    assert err == [f"glider-train: error: checkpoint {out / 'last.pt'} is corrupt or not a glider-train checkpoint "
+                   "(not a torch zip archive)"]
+    (out / "config.json").write_text('{"argv": [], "controllers": ["lqr"]}')  # a comparison's folder
+    assert train_main(["--out", str(out), "--resume"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "is not a glider-train run's config (no 'train' entry" in err[0], err
 
 
 def test_trim_refuses_a_launch_outside_the_envelope(capsys):

@@ -104,8 +104,15 @@ def test_cep50_on_a_known_pattern():
     assert cep50(np.array([[0.0, 0.0], [0.0, 4.0], [3.0, 0.0]]), center=[0.0, 0.0]) == pytest.approx(3.0)
 
 
-def test_bad_inputs_are_one_line_exit_2(tmp_path, capsys):
+def test_bad_inputs_are_one_line_exit_2(tmp_path, capsys, monkeypatch):
     out = str(tmp_path / "bad")
+    users = tmp_path / "users"  # module:attr policies import from the current directory
+    users.mkdir()
+    (users / "broken_policies.py").write_text("class SyntaxBroken:\n    def reset(self)\n")
+    (users / "raising_policies.py").write_text("class Raises:\n    def __init__(self):\n"
+                                                "        raise RuntimeError('no fins today')\n")
+    (users / "exiting_on_import.py").write_text("import sys\nsys.exit(3)\n")
+    monkeypatch.chdir(users)
     cases = [
         (["--controllers", "ddpg", "--out", out], "needs --policy"),
         (["--controllers", "lqr", "--policy", str(SHIPPED), "--out", out], "need 'learned' in --controllers"),
@@ -131,6 +138,17 @@ def test_bad_inputs_are_one_line_exit_2(tmp_path, capsys):
         (["--controllers", "lqr", "--launch", "LC5", "--out", out], "unknown launch condition 'LC5'"),
         (["--controllers", "lqr", "--condition", "snow", "--out", out], "unknown condition 'snow'"),
         (["--controllers", "ddpg", "--policy", "os:path", "--out", out], "is not a Policy"),
+        (["--controllers", "lqr", "lqr", "--out", out], "--controllers names 'lqr' twice"),
+        (["--controllers", "lqr", "--launch", "LC1", "lc1", "--out", out], "--launch names 'LC1' twice"),
+        (["--controllers", "lqr", "--condition", "calm", "calm", "--out", out], "--condition names 'calm' twice"),
+        (["--controllers", "ddpg", "--policy", "broken_policies:SyntaxBroken", "--out", out],
+         "syntax error in"),
+        (["--controllers", "ddpg", "--policy", "broken_policies:Anything", "--out", out], "syntax error in"),
+        (["--controllers", "ddpg", "--policy", "raising_policies:Raises", "--out", out],
+         "could not be built: RuntimeError: no fins today"),
+        (["--controllers", "ddpg", "--policy", "exiting_on_import:Policy", "--out", out],
+         "cannot import policy 'exiting_on_import:Policy': it called sys.exit(3)"),
+        (["--controllers", "lqr", "--out", ""], "--out is empty or '.'"),
     ]
     for argv, message in cases:
         assert compare_main(argv) == 2, argv
@@ -208,3 +226,41 @@ def test_random_wind_per_run_shared_by_controllers_and_in_the_limit(tmp_path):
     launched = replace(get_launch("LC2"), altitude_ft=first.launch_h_ft, mach=first.launch_mach)
     expected = limit(launched, SteadyWind.from_speed(first.wind_kt * KT_TO_FPS, first.wind_from_deg)).schedule
     pd.testing.assert_frame_equal(_reference(args, summary, "LC2", "random-wind"), expected, rtol=1e-9)
+
+
+def test_a_policy_that_exits_is_an_error_row_not_the_end(tmp_path, capsys):
+    out = tmp_path / "exits"
+    argv = ["--controllers", "learned", "lqr", "--policy", "policies_for_tests:ExitsTheProcess", *SHORT,
+            "--figures", "none", "--out", str(out), "--jobs", "1"]
+    assert compare_main(argv) == 1
+    summary = pd.read_csv(out / "summary.csv")
+    exits = summary[summary.controller == "exitstheprocess"]
+    assert len(exits) == 3 and (exits.termination == "error: the policy called sys.exit(0)").all()
+    assert (summary[summary.controller == "lqr"].termination == "truncated").all()
+
+
+def test_resume_compares_the_policy_file_and_reflies_damaged_runs(tmp_path, capsys):
+    import shutil
+
+    policy = tmp_path / "policy.pt"
+    shutil.copy(SHIPPED, policy)
+    out = tmp_path / "cmp"
+    argv = ["--controllers", "learned", "--policy", str(policy), *SHORT, "--runs", "1", "--figures", "none",
+            "--out", str(out), "--jobs", "1"]
+    assert compare_main(argv) == 0
+    whole = (out / "summary.csv").read_text()
+    runs = sorted((out / "runs").glob("*.json"))
+    runs[0].write_text(runs[0].read_text()[:40])  # truncated by a full disk
+    runs[1].write_text("[]")
+    capsys.readouterr()
+    assert compare_main([*argv, "--resume"]) == 0
+    assert "0 runs kept, 2 to fly (2 damaged run files flown again)" in capsys.readouterr().err
+    assert (out / "summary.csv").read_text() == whole
+
+    shutil.copy(SHIPPED.with_name("ddpg.pt"), policy)  # another policy under the same name
+    assert compare_main([*argv, "--resume"]) == 2
+    assert "differs in the --policy file's content" in capsys.readouterr().err
+    (out / "comparison.json").write_text("{not json")
+    assert compare_main([*argv, "--resume"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "comparison.json is not valid JSON" in err[0], err

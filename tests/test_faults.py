@@ -133,6 +133,29 @@ def test_ctrl_c_stops_within_seconds_with_one_line(tmp_path: Path) -> None:
     assert not running(worker)
 
 
+@pytest.mark.parametrize("to_group", [False, True])
+def test_sigterm_stops_as_ctrl_c_does_with_status_143(tmp_path: Path, to_group: bool) -> None:
+    """What Slurm, Kubernetes (the parent alone) and ``timeout`` (the process group) send."""
+    hook = tmp_path / "hook"
+    hook.mkdir()
+    proc = start([*SMALL, "--out", str(tmp_path / "out"), "--jobs", "2"], "compare.fly", hook)
+    worker = int(wait_for(hook / "paused"))
+    (os.killpg if to_group else os.kill)(proc.pid, signal.SIGTERM)
+    _, err = communicate(proc, timeout=30)
+    assert proc.returncode == 143
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("glider-compare: terminated (SIGTERM);") and "--resume" in lines[0]
+    assert not running(worker)
+
+
+def test_a_closed_pipe_ends_quietly(tmp_path: Path) -> None:
+    """``glider-compare --list | head -0``: the reader is gone before the first line is written."""
+    proc = subprocess.Popen([COMPARE, "--list"], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    proc.stdout.close()  # long before the interpreter has imported glider_rl
+    err = proc.stderr.read().decode()
+    assert proc.wait(timeout=60) == 141 and err == ""
+
+
 def test_a_second_run_into_a_busy_out_is_refused(tmp_path: Path, capsys) -> None:
     hook = tmp_path / "hook"
     hook.mkdir()
@@ -184,6 +207,9 @@ def test_force_clears_stale_results_and_resume_refuses_another_comparison(tmp_pa
     out = tmp_path / "out"
     out.mkdir()
     (out / "stale_figure.png").write_bytes(b"old")
+    assert compare_main([*SMALL, "--out", str(out), "--force"]) == 2  # not a run's folder: never cleared
+    assert "holds files that no glider-rl run wrote" in capsys.readouterr().err
+    (out / ".lock").write_text("")  # an earlier run's folder
     (out / ".summary.csv.abc.tmp").write_bytes(b"")  # a kill during an atomic write leaves these
     assert compare_main([*SMALL, "--out", str(out)]) == 2
     assert "is not empty; use --force" in capsys.readouterr().err
@@ -249,7 +275,7 @@ def uninterrupted(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]
 @pytest.mark.parametrize(("point", "sig"), [("train.explore", signal.SIGKILL), ("train.pretrain", signal.SIGINT),
                                             ("train.learn", signal.SIGKILL), ("train.learn", signal.SIGINT),
                                             ("train.save", signal.SIGKILL), ("train.evaluate", signal.SIGINT),
-                                            ("train.handover", signal.SIGINT)])
+                                            ("train.handover", signal.SIGINT), ("train.learn", signal.SIGTERM)])
 def test_train_resumes_to_the_uninterrupted_result(tmp_path: Path, uninterrupted, point: str, sig: int) -> None:
     import torch
 
@@ -264,6 +290,9 @@ def test_train_resumes_to_the_uninterrupted_result(tmp_path: Path, uninterrupted
     if sig == signal.SIGINT:
         assert proc.returncode == 130 and "Traceback" not in err, err
         assert err.strip().splitlines()[-1].startswith("glider-train: interrupted after")
+    elif sig == signal.SIGTERM:  # as Ctrl-C: the last whole episode saved, no episode lost
+        assert proc.returncode == 143 and "Traceback" not in err, err
+        assert err.strip().splitlines()[-1].startswith("glider-train: terminated (SIGTERM) after")
     else:
         assert proc.returncode == -signal.SIGKILL
     resumed = train_run(["--out", str(out), "--resume"])
@@ -300,11 +329,11 @@ def test_a_second_ctrl_c_is_clean_and_a_finished_run_is_not_extended(tmp_path: P
 
 
 @pytest.mark.parametrize(("field", "value", "message"), [
-    ("steps", "100", "config field steps must be int | None, got '100'"),
-    ("steps", 100.5, "config field steps must be int | None, got 100.5"),
-    ("steps", True, "config field steps must be int | None, got True"),
-    ("demo_alpha_deg", 3, "config field demo_alpha_deg must be tuple[float, ...], got 3"),
-    ("agent", {"hidden": 400}, "config field agent.hidden must be tuple[int, int], got 400"),
+    ("steps", "100", "config field steps must be an integer or null, got '100'"),
+    ("steps", 100.5, "config field steps must be an integer or null, got 100.5"),
+    ("steps", True, "config field steps must be an integer or null, got True"),
+    ("demo_alpha_deg", 3, "config field demo_alpha_deg must be a list of numbers, got 3"),
+    ("agent", {"hidden": 400}, "config field agent.hidden must be a list of 2 integers, got 400"),
 ])
 def test_train_config_types_are_checked_before_anything_starts(tmp_path: Path, capsys, field, value,
                                                                message) -> None:
@@ -326,6 +355,7 @@ def test_train_force_clears_and_resume_refuses_a_new_config(tmp_path: Path, caps
     config, _ = uninterrupted
     out = tmp_path / "run"
     out.mkdir()
+    (out / ".lock").write_text("")  # an earlier run's folder, which --force may clear
     (out / "best.pt").write_bytes(b"another run's model")
     (out / ".last.pt.x1.tmp").write_bytes(b"")
     assert train_main(["--config", str(config), "--out", str(out), "--quiet"]) == 2

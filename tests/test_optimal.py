@@ -111,6 +111,17 @@ def test_cli_errors_are_one_line(capsys, argv, code, message) -> None:
     assert len(err) == 1 and err[0].startswith(message), err
 
 
+def test_cli_out_that_cannot_be_written_is_one_line(tmp_path, capsys) -> None:
+    taken = tmp_path / "taken"
+    taken.write_text("a file")
+    assert optimal_main(["--launch", "LC2", "--out", str(taken)]) == 2
+    assert capsys.readouterr().err.strip().splitlines() == [f"glider-optimal: error: --out {taken} is a file, "
+                                                            "not a folder"]
+    assert optimal_main(["--launch", "LC2", "--out", str(taken / "under")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith(f"glider-optimal: error: cannot write --out {taken / 'under'}"), err
+
+
 def test_cli_wind_options_override_the_condition(capsys) -> None:
     assert optimal_main(["--launch", "LC2", "--condition", "wind", "--wind-from-deg", "0", "--json"]) == 0
     headwind = json.loads(capsys.readouterr().out)

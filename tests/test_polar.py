@@ -80,3 +80,24 @@ def test_effective_gravity_is_what_a_jsbsim_trim_balances(sim: GliderSim, launch
     _, _, g_eff = polar.atmosphere(trim.altitude_ft)
     assert air_force == pytest.approx(polar.mass_slugs * g_eff, rel=1e-5)
     assert 1.0 - g_eff / sim.get(prop.GRAVITY_FT_SEC2) == pytest.approx(0.00347, abs=5e-5)
+
+
+def test_a_polar_that_cannot_be_trusted_is_an_error_naming_the_grid_point(sim: GliderSim) -> None:
+    from dataclasses import replace
+
+    from glider_rl.polar import check_polar
+
+    polar = load_polar(sim)
+    assert check_polar(polar, GliderSim()) is polar
+    i, j = int(np.flatnonzero(polar.alpha_deg == -1.75)[0]), int(np.flatnonzero(np.isclose(polar.mach, 0.79))[0])
+    holed = polar.fin_norm.copy()
+    holed[i, j] = np.nan  # a failed trim on the best-glide path, as a turbulent sim left one
+    with pytest.raises(PolarError, match=r"no trim fin at alpha -1\.75 deg, Mach 0\.79, between trimmed alphas"):
+        check_polar(replace(polar, fin_norm=holed), GliderSim())
+    cd = polar.cd.copy()
+    cd[3, 4] = np.inf
+    with pytest.raises(PolarError, match=rf"CD is not finite at alpha {polar.alpha_deg[3]:g} deg, Mach "
+                                         rf"{polar.mach[4]:g}"):
+        check_polar(replace(polar, cd=cd), GliderSim())
+    with pytest.raises(PolarError, match=r"steady glide at LC1 .* has alpha .* deg, glider-trim .* deg"):
+        check_polar(replace(polar, cd=polar.cd * 1.2), GliderSim())

@@ -86,3 +86,17 @@ def test_glider_jsbsim_streams_to_flightgear(tmp_path) -> None:
         proc.communicate(timeout=120)
     assert proc.returncode == 0 and version == 24
     assert 0.0 < altitude_m <= 35_000.0 * 0.3048 + 1.0
+
+
+def test_replay_errors_are_one_line(tmp_path, capsys) -> None:
+    csv = tmp_path / "lqr_LC1_calm_0.csv"
+    csv.write_text("t_s,north_ft,east_ft,h_ft,phi_deg,theta_deg,psi_deg\n0,0,0,1000,0,0,0\n0.1,10,0,999,0,zero,0\n")
+    assert replay_main([str(csv), "--acmi"]) == 2
+    assert capsys.readouterr().err.strip().splitlines() == [
+        "glider-replay: error: not a glider-rl trajectory: column theta_deg holds 'zero' (row 2), not a number"]
+    csv.write_text("t_s,north_ft,east_ft,h_ft,phi_deg,theta_deg,psi_deg\n0,0,0,1000,0,0,0\n")
+    taken = tmp_path / "taken"
+    taken.write_text("a file")
+    assert replay_main([str(csv), "--acmi", "--out", str(taken)]) == 2
+    assert capsys.readouterr().err.strip().splitlines() == [f"glider-replay: error: --out {taken} is a file, not a "
+                                                            "folder"]

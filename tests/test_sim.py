@@ -60,3 +60,22 @@ def test_missing_aircraft_names_the_path(tmp_path):
 def test_unknown_launch_lists_valid_ones(sim):
     with pytest.raises(UnknownLaunchConditionError, match="valid: LC1, LC2"):
         sim.apply_launch("LC9")
+
+
+@pytest.mark.parametrize(("edit", "message"), [
+    (lambda xml: xml[: len(xml) // 2], r"JSBSim could not load aircraft 'vtail_glider' from .*: In file .*"
+                                       r"vtail_glider\.xml: line \d+ XML parse error"),
+    (lambda xml: xml.replace("fcs/rcf-cmd-norm", "fcs/right-cmd-norm").replace("fcs/lcf-cmd-norm", "fcs/left-cmd-norm"),
+     r"aircraft 'vtail_glider' has no fcs/rcf-cmd-norm, fcs/lcf-cmd-norm property"),
+])
+def test_an_aircraft_that_cannot_be_flown_is_a_simulation_error(tmp_path, edit, message) -> None:
+    import shutil
+
+    from glider_rl.assets import jsbsim_root
+    from glider_rl.sim import SimulationError
+
+    shutil.copytree(jsbsim_root() / "aircraft", tmp_path / "aircraft")
+    xml = tmp_path / "aircraft" / "vtail_glider" / "vtail_glider.xml"
+    xml.write_text(edit(xml.read_text()))
+    with pytest.raises(SimulationError, match=message):
+        GliderSim(root=tmp_path)

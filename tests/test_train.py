@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import signal
@@ -88,6 +89,35 @@ def test_paper_reward_is_calibrated_from_exploration(tmp_path: Path) -> None:
 def test_bad_budgets_raise(tmp_path: Path, bad: dict, message: str) -> None:
     with pytest.raises(ValueError, match=message):
         Trainer(replace(TINY, **bad), tmp_path)
+
+
+@pytest.mark.parametrize(("field", "value", "message"), [
+    ("eval_episodes", 0, "eval_episodes must be positive, got 0"),
+    ("updates_per_step", -1.0, r"updates_per_step must be > 0, got -1.0"),
+    ("agent.policy_delay", 0, "agent.policy_delay must be >= 1, got 0"),
+    ("agent.tau", -1.0, r"agent.tau must be in \(0, 1\], got -1.0"),
+    ("agent.batch_size", 0, "agent.batch_size must be >= 1, got 0"),
+    ("agent.hidden", [0, 0], r"agent.hidden must be layer widths >= 1, got \(0, 0\)"),
+    ("agent.gamma", 5.0, r"agent.gamma must be in \[0, 1\), got 5.0"),
+    ("agent.buffer_size", 10**13, r"agent.buffer_size 10000000000000 needs \d+\.\d GiB of replay buffer"),
+])
+def test_config_values_are_range_checked_before_anything_is_built(field: str, value, message: str) -> None:
+    """Each of these used to start a run (and fail mid-run, or run to NaN actions, or exhaust the memory)."""
+    data = json.loads(json.dumps(dataclasses.asdict(TINY)))
+    *parent, leaf = field.split(".")
+    (data[parent[0]] if parent else data)[leaf] = value
+    config = TrainConfig.from_dict(data)
+    with pytest.raises(ValueError, match=message):
+        config.validate()
+
+
+def test_resume_refuses_another_runs_checkpoint(tmp_path: Path) -> None:
+    first = Trainer(TINY, tmp_path)
+    first.run(progress=False)
+    with pytest.raises(ValueError, match=r"another run's checkpoint; differs in reward \('range' in last.pt, "
+                                         r"'paper' now\)"):
+        Trainer(replace(TINY, reward="paper"), tmp_path).resume()
+    Trainer(replace(TINY, episodes=(TINY.episodes or 0) + 1), tmp_path).resume()  # a longer budget continues it
 
 
 def test_sigint_saves_a_loadable_checkpoint(tmp_path: Path) -> None:

@@ -1,0 +1,98 @@
+"""The README's numbers are their sources' numbers: the demo table is what `make demo` writes, the shipped policy's
+tables are its matrix and sweep files."""
+
+from __future__ import annotations
+
+import re
+import shlex
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+README = (REPO / "README.md").read_text()
+POLICY = REPO / "results" / "policies" / "ddpg"
+DDPG_TOLERANCE_PCT = 1.5  # the torch policy's glide lands elsewhere on another CPU; the LQR rows must match exactly
+
+
+def table_after(marker: str) -> list[list[str]]:
+    """The cells of the first Markdown table after the line holding ``marker`` (header and rule left out)."""
+    lines = README[README.index(marker):].splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith("|"))
+    rows = []
+    for line in lines[start + 2:]:
+        if not line.startswith("|"):
+            break
+        rows.append([cell.strip() for cell in re.split(r"(?<!\\)\|", line.strip())[1:-1]])
+    return rows
+
+
+def demo_command(out: Path) -> list[str]:
+    """The Makefile's demo comparison, into ``out`` (its figures left out: they are not in summary.md)."""
+    recipe = (REPO / "Makefile").read_text().replace("\\\n", " ")
+    line = next(row for row in recipe.splitlines() if "glider-compare" in row)
+    argv = shlex.split(line.replace("$(BIN)/", ""))
+    argv[argv.index("--out") + 1] = str(out)
+    return [str(Path(sys.executable).parent / argv[0]), *argv[1:], "--figures", "none", "--quiet"]
+
+
+@pytest.fixture(scope="module")
+def demo_summary(tmp_path_factory: pytest.TempPathFactory) -> list[list[str]]:
+    out = tmp_path_factory.mktemp("demo") / "demo"
+    done = subprocess.run(demo_command(out), cwd=REPO, capture_output=True, text=True, timeout=1200)
+    assert done.returncode == 0, done.stderr
+    lines = (out / "summary.md").read_text().splitlines()[2:]
+    return [[cell.strip() for cell in re.split(r"(?<!\\)\|", line.strip())[1:-1]] for line in lines]
+
+
+def test_the_demo_table_is_what_make_demo_writes(demo_summary) -> None:
+    shown = table_after("What it wrote to `results/demo/summary.md`")
+    assert [row[:4] for row in shown] == [row[:4] for row in demo_summary]
+    for readme, written in zip(shown, demo_summary, strict=True):
+        if readme[0] == "ddpg":  # success and failures as written, % of limit to the tolerance
+            assert readme[4] == written[4] and readme[-1] == written[-1], (readme, written)
+            assert float(readme[6]) == pytest.approx(float(written[6]), abs=DDPG_TOLERANCE_PCT), (readme, written)
+        else:
+            assert readme == written
+
+
+def test_the_matrix_table_is_matrix_stats_csv() -> None:
+    stats = pd.read_csv(POLICY / "matrix_stats.csv").set_index(["controller", "launch", "condition"])
+    shown = table_after("**The shipped policy on the issue-11 matrix**")
+    controllers = ("ddpg", "lqr-integral", "lqr-glide", "lqr-optimal")
+    assert len(shown) == 10
+    for row in shown:
+        launch, condition = row[0].split(" ", 1)
+        for controller, cell in zip(controllers, row[1:], strict=True):
+            s = stats.loc[(controller, launch, condition)]
+            assert cell == f"{s.success_rate:.0%}".replace("%", " %") + \
+                f" · {s.range_mean_km:.1f} ({s.range_pct_of_limit_mean:.1f})", (row[0], controller)
+
+
+def test_the_seed_table_is_sweep_csv() -> None:
+    sweep = pd.read_csv(POLICY / "sweep.csv").set_index("seed")
+    shown = table_after("The same recipe, all five seeds")
+    assert [int(row[0]) for row in shown] == list(sweep.index)
+    for row in shown:
+        trial = sweep.loc[int(row[0])]
+        for column, launch in ((2, "LC1"), (3, "LC2")):
+            km, pct = trial[f"range_km_{launch}_calm"], trial[f"pct_of_limit_{launch}_calm"]
+            assert row[column] == f"{km:.1f} / {pct:.1f}", (row[0], launch)
+        ranges = trial[[c for c in sweep.columns if c.startswith("range_km_")]]
+        assert row[5] == f"{ranges.min():.1f}"
+        assert row[6:9] == [f"{trial[c] / 60:.1f}" for c in ("wall_s", "time_to_policy_s", "time_to_best_s")]
+
+
+def test_the_matrix_bullets_are_read_off_matrix_stats_csv() -> None:
+    stats = pd.read_csv(POLICY / "matrix_stats.csv").set_index(["controller", "launch", "condition"])
+    ahead = (stats.loc["ddpg"].range_mean_km - stats.loc["lqr-glide"].range_mean_km).sort_values()
+    assert f"by {ahead.iloc[0]:.1f} km (LC2 `random-wind+turbulence`) to\n  {ahead.iloc[-1]:.1f} km" in README
+    pct = stats.range_pct_of_limit_mean
+    short = [pct[("lqr-optimal", launch, "calm")] - pct[("ddpg", launch, "calm")] for launch in ("LC1", "LC2")]
+    assert f"{min(short):.1f}–{max(short):.1f} points short of\n  `lqr-optimal`" in README
+    winds = [(launch, wind) for launch in ("LC1", "LC2") for wind in ("random-wind", "random-wind+turbulence")]
+    ddpg, optimal = ([pct[(c, *cell)] for cell in winds] for c in ("ddpg", "lqr-optimal"))
+    assert f"({min(ddpg):.1f}–{max(ddpg):.1f} % against\n  {min(optimal):.1f}–{max(optimal):.1f} %)" in README
