@@ -269,7 +269,6 @@ def _train_config(args: argparse.Namespace):
     return config
 
 
-@_command("glider-compare")
 def _resumed_train_config(saved: Path):
     """The TrainConfig a run directory was started with, or an error saying why it is not a training run."""
     from glider_rl.records import read_json
@@ -284,6 +283,7 @@ def _resumed_train_config(saved: Path):
     return TrainConfig.from_dict(record["train"])
 
 
+@_command("glider-compare")
 def compare_main(argv: list[str] | None = None) -> int:
     """``glider-compare``: fly controllers on identical seeded scenarios; write CSVs, stats and figures.
 

@@ -220,6 +220,33 @@ def test_force_clears_stale_results_and_resume_refuses_another_comparison(tmp_pa
     assert "holds a different comparison (differs in --seed)" in capsys.readouterr().err
 
 
+@pytest.fixture
+def small_disk(tmp_path: Path):
+    """A 64 KiB tmpfs (root only: CI runs as root), grown by ``grow()`` to free the space."""
+    disk = tmp_path / "disk"
+    disk.mkdir()
+    if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64k", "tmpfs", str(disk)], capture_output=True).returncode:
+        pytest.skip("mounting a tmpfs needs root")
+
+    def grow() -> None:
+        subprocess.run(["mount", "-o", "remount,size=16m", str(disk)], check=True)
+
+    yield disk, grow
+    subprocess.run(["umount", "-l", str(disk)], check=False)
+
+
+def test_a_full_disk_is_one_line_exit_1_and_resumes(tmp_path: Path, small_disk, capsys) -> None:
+    disk, grow = small_disk
+    argv = [*SMALL, "--max-flight-time-s", "60", "--jobs", "1"]
+    assert compare_main([*argv, "--out", str(tmp_path / "whole")]) == 0
+    assert compare_main([*argv, "--out", str(disk / "out")]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "No space left on device" in err[0] and "(free the space, then --resume)" in err[0], err
+    grow()
+    assert compare_main([*argv, "--out", str(disk / "out"), "--resume"]) == 0
+    assert (disk / "out" / "summary.csv").read_text() == (tmp_path / "whole" / "summary.csv").read_text()
+
+
 def test_jobs_beyond_the_cores_are_capped_once(tmp_path: Path, capsys) -> None:
     assert compare_main([*SMALL, "--out", str(tmp_path / "out"), "--jobs", "1000000000"]) == 0
     err = capsys.readouterr().err
@@ -365,6 +392,17 @@ def test_train_force_clears_and_resume_refuses_a_new_config(tmp_path: Path, caps
     assert train_main(["--config", str(config), "--out", str(out), "--force", "--quiet", "--steps", "30"]) == 0
     assert not list(out.glob(".*.tmp"))
     assert (out / "best.pt").read_bytes() != b"another run's model"
+
+
+def test_train_on_a_full_disk_is_one_line_exit_1(small_disk, uninterrupted) -> None:
+    disk, _ = small_disk
+    config, _ = uninterrupted
+    proc = train_run(["--config", str(config), "--out", str(disk / "run")])
+    _, err = communicate(proc, timeout=120)
+    assert proc.returncode == 1, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("glider-train: error:") and "No space left" in lines[0], err
+    assert not list((disk / "run").glob(".*.tmp"))  # no half-written checkpoint left behind
 
 
 def test_a_stopped_sweep_resumes_to_the_uninterrupted_trials(tmp_path: Path, uninterrupted) -> None:
