@@ -3,7 +3,8 @@
 Every entry is named by a content hash of everything its value depends on, so an entry is
 either the right answer or absent. A cache that cannot be written (a read-only mount, a path
 that is a file, a full disk) costs time, not results: one :class:`CacheWarning` per
-process, and the value is used uncached.
+process, and the value is kept in this process's memory instead (:func:`remembered`), under
+the same content-hashed name, so a worker does not solve it again for every glide.
 """
 
 from __future__ import annotations
@@ -12,12 +13,13 @@ import os
 import warnings
 from collections.abc import Callable
 from pathlib import Path
-from typing import IO
+from typing import IO, Any
 
 from glider_rl.records import atomic_write
 
 CACHE_ENV = "GLIDER_RL_CACHE"
 _warned: set[str] = set()
+_memory: dict[Path, Any] = {}  # entries that could not be written, by their cache path
 
 
 class CacheWarning(UserWarning):
@@ -53,6 +55,16 @@ def _warn(folder: str, error: OSError) -> None:
     reason = error.strerror or type(error).__name__
     warnings.warn(f"cannot write the glider-rl cache in {folder} ({reason}): working uncached "
                   f"(set {CACHE_ENV} to a writable folder to keep results between runs)", CacheWarning, stacklevel=3)
+
+
+def remembered(path: Path) -> Any | None:
+    """The value of an entry that could not be written to ``path`` earlier in this process, or None."""
+    return _memory.get(path)
+
+
+def keep(path: Path, value: Any) -> None:
+    """Hold ``value`` in memory as the entry ``path`` (after :func:`store` returned False)."""
+    _memory[path] = value
 
 
 def store(path: Path, write: Callable[[IO[bytes]], None]) -> bool:

@@ -38,7 +38,7 @@ import pandas as pd
 
 from glider_rl.conditions import Conditions, get_conditions
 from glider_rl.launch import LaunchCondition, get_launch
-from glider_rl.cache import cache_dir, store_text
+from glider_rl.cache import cache_dir, keep, remembered, store_text
 from glider_rl.polar import Polar, load_polar
 from glider_rl.units import DEG_TO_RAD, EARTH_RADIUS_FT, FT_TO_M, KT_TO_FPS, RAD_TO_DEG
 
@@ -265,6 +265,8 @@ def limit(launch: str | LaunchCondition, wind: SteadyWind | None = None, polar: 
     key = hashlib.sha256(text.encode()).hexdigest()[:20]
     folder = cache_dir() / f"optimal-{key}"
     report, table = folder / "report.json", folder / "schedule.csv"
+    if (kept := remembered(folder)) is not None:
+        return kept
     if report.is_file() and table.is_file():
         try:
             return OptimalGlide(**json.loads(report.read_text()), schedule=_read_schedule(table))
@@ -272,10 +274,11 @@ def limit(launch: str | LaunchCondition, wind: SteadyWind | None = None, polar: 
             pass  # unreadable: solved again and replaced
     glide = solve(lc, wind, polar, cfg)
     text = glide.schedule.to_csv(index=False)  # every digit (repr): a cached glide is the solved one, bit for bit
-    if store_text(table, text):
-        store_text(report, json.dumps(glide.report(), indent=2) + "\n")
     # what a later reader of the cache gets, so the first process to solve flies the same plan as the others
-    return replace(glide, schedule=_read_schedule(io.StringIO(text)))
+    glide = replace(glide, schedule=_read_schedule(io.StringIO(text)))
+    if not (store_text(table, text) and store_text(report, json.dumps(glide.report(), indent=2) + "\n")):
+        keep(folder, glide)
+    return glide
 
 
 def _read_schedule(path: Path | io.StringIO) -> pd.DataFrame:

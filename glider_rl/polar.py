@@ -43,7 +43,7 @@ from scipy.optimize import brentq, minimize_scalar
 from glider_rl import properties as prop
 from glider_rl.envelope import Envelope
 from glider_rl.assets import aircraft_digest
-from glider_rl.cache import cache_dir, store
+from glider_rl.cache import cache_dir, keep, remembered, store
 from glider_rl.launch import LAUNCH_CONDITIONS, LaunchCondition
 from glider_rl.sim import GliderSim, launch_ic
 from glider_rl.trim import TrimError, trim_glide
@@ -281,6 +281,8 @@ def load_polar(sim: GliderSim | None = None, config: PolarConfig | None = None, 
     sim, cfg = sim or GliderSim(), config or PolarConfig()
     key = cache_key(sim, cfg)
     path = (cache or cache_dir()) / f"polar-{sim.aircraft}-{key}.npz"
+    if (kept := remembered(path)) is not None:
+        return kept
     if path.is_file():
         try:
             with np.load(path) as data:
@@ -298,5 +300,6 @@ def load_polar(sim: GliderSim | None = None, config: PolarConfig | None = None, 
         np.savez(buffer, **polar.table())
         f.write(buffer.getvalue())
 
-    store(path, save)
+    if not store(path, save):
+        keep(path, polar)
     return polar

@@ -16,11 +16,12 @@ from glider_rl import cache
 from glider_rl.cache import CacheWarning
 from glider_rl.env import GliderEnv
 from glider_rl.lqr import VARIANTS, make_lqr
-from glider_rl.optimal import SteadyWind, limit
+from glider_rl.optimal import OptimalConfig, SteadyWind, limit
 from glider_rl.polar import load_polar
 from glider_rl.sim import GliderSim
 
 BIN = Path(sys.executable).parent
+COARSE = OptimalConfig(nodes=20)  # a limit solved in about a second: these tests are about the cache, not the mesh
 
 
 @pytest.fixture(scope="module")
@@ -55,7 +56,7 @@ def test_polar_limit_and_gains_through_a_flown_sim_equal_a_fresh_sims(flown, tmp
 
 
 def test_an_unwritable_cache_warns_once_and_gives_the_same_results(tmp_path, monkeypatch) -> None:
-    writable, _, _ = _models(None, tmp_path / "good", monkeypatch)
+    writable = load_polar()  # the session's cache
     blocked = tmp_path / "a-file"
     blocked.write_text("not a folder\n")
     monkeypatch.setattr(cache, "_warned", set())
@@ -63,21 +64,22 @@ def test_an_unwritable_cache_warns_once_and_gives_the_same_results(tmp_path, mon
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         polar = load_polar()
-        glide = limit("LC2", SteadyWind(), polar)
+        glide = limit("LC2", SteadyWind(), polar, COARSE)
     said = [w for w in caught if issubclass(w.category, CacheWarning)]
     assert len(said) == 1 and "working uncached" in str(said[0].message) and str(blocked) in str(said[0].message)
     np.testing.assert_array_equal(polar.cd, writable.cd)
-    assert glide.range_km == limit("LC2", SteadyWind(), writable).range_km
+    monkeypatch.setenv(cache.CACHE_ENV, str(tmp_path / "good"))
+    assert glide.range_km == limit("LC2", SteadyWind(), writable, COARSE).range_km
 
 
 def test_an_unreadable_cache_entry_is_recomputed(tmp_path, monkeypatch) -> None:
     monkeypatch.setenv(cache.CACHE_ENV, str(tmp_path))
-    glide = limit("LC2", SteadyWind(), load_polar())
+    glide = limit("LC2", SteadyWind(), load_polar(), COARSE)
     (schedule,) = tmp_path.glob("optimal-*/schedule.csv")
     header = "t_s,downrange_m,h_ft,tas_fps,mach,alpha_deg,gamma_deg\n"
     for garbage in ("a,b\n1,2\n", header + "0,1,x,3,4,5,6\n1,2,3,4,5,6,7\n", header):
         schedule.write_text(garbage)
-        again = limit("LC2", SteadyWind(), load_polar())
+        again = limit("LC2", SteadyWind(), load_polar(), COARSE)
         assert again.range_km == glide.range_km and list(again.schedule.columns) == list(glide.schedule.columns)
         assert pd.read_csv(schedule).shape == glide.schedule.shape  # replaced by the solution
     (polar_file,) = tmp_path.glob("polar-*.npz")
@@ -85,39 +87,34 @@ def test_an_unreadable_cache_entry_is_recomputed(tmp_path, monkeypatch) -> None:
     np.testing.assert_array_equal(load_polar().cl, load_polar(cache=tmp_path).cl)
 
 
-def _compare(out: Path, cache_folder: Path, conditions: list[str], jobs: int) -> bytes:
-    """glider-compare as a user runs it (its own process, its own cache), lqr-glide and lqr-optimal first in line."""
-    argv = [str(BIN / "glider-compare"), "--controllers", "lqr-glide", "lqr-optimal", "--launch", "LC2",
-            "--condition", *conditions, "--runs", "1", "--seed", "31", "--max-flight-time-s", "30",
-            "--figures", "none", "--quiet", "--jobs", str(jobs), "--out", str(out)]
+def _compare(out: Path, cache_folder: Path, conditions: list[str], jobs: int,
+             controllers: tuple[str, ...] = ("lqr-glide", "lqr-optimal")) -> tuple[bytes, str]:
+    """glider-compare as a user runs it, in its own process with its own cache.
+
+    From the nominal launch (one range limit to solve): what is tested is the history of the sims
+    the models are computed on, which turbulent glides used to leave in the polar and the designs.
+    """
+    argv = [str(BIN / "glider-compare"), "--controllers", *controllers, "--launch", "LC2", "--condition", *conditions,
+            "--runs", "1", "--seed", "31", "--max-flight-time-s", "30", "--no-dispersion", "--figures", "none",
+            "--quiet", "--jobs", str(jobs), "--out", str(out)]
     env = {**os.environ, cache.CACHE_ENV: str(cache_folder)}
     done = subprocess.run(argv, env=env, capture_output=True, text=True, timeout=600)
     assert done.returncode == 0, done.stderr
-    return (out / "summary.csv").read_bytes()
+    return (out / "summary.csv").read_bytes(), done.stderr
 
 
-def test_the_summary_does_not_depend_on_what_flew_first(tmp_path) -> None:
-    """Turbulence first or calm first, 1 or 2 jobs, an empty cache or a warm one: the same bytes."""
-    turbulent_first = _compare(tmp_path / "a", tmp_path / "cache-a", ["turbulence", "calm"], 1)
-    calm_first = _compare(tmp_path / "b", tmp_path / "cache-b", ["calm", "turbulence"], 2)
-    warm = _compare(tmp_path / "c", tmp_path / "cache-a", ["calm", "turbulence"], 1)
-    warm_two_jobs = _compare(tmp_path / "d", tmp_path / "cache-b", ["turbulence", "calm"], 2)
-    assert turbulent_first == calm_first == warm == warm_two_jobs
-    summary = pd.read_csv(tmp_path / "a" / "summary.csv")
-    assert summary.limit_km.notna().all() and not summary.termination.str.startswith("error").any()
-
-
-def test_a_comparison_with_an_unwritable_cache_warns_once_and_keeps_every_run(tmp_path) -> None:
+def test_the_summary_does_not_depend_on_what_flew_first_nor_on_the_cache(tmp_path) -> None:
+    """After a turbulent glide filled the cache (the issue's recipe), from an empty cache on 2 jobs with the
+    conditions the other way round, and with an unwritable cache: the same bytes."""
+    _compare(tmp_path / "first", tmp_path / "turbulent", ["turbulence"], 1, ("lqr",))
+    after_turbulence, _ = _compare(tmp_path / "a", tmp_path / "turbulent", ["turbulence", "calm"], 1)
+    from_empty, _ = _compare(tmp_path / "b", tmp_path / "empty", ["calm", "turbulence"], 2)
     blocked = tmp_path / "a-file"
     blocked.write_text("not a folder\n")
-    argv = [str(BIN / "glider-compare"), "--controllers", "lqr-glide", "--launch", "LC2", "--condition", "calm",
-            "--runs", "2", "--max-flight-time-s", "10", "--figures", "none", "--quiet", "--jobs", "2",
-            "--out", str(tmp_path / "out")]
-    done = subprocess.run(argv, env={**os.environ, cache.CACHE_ENV: str(blocked / "cache")}, capture_output=True,
-                          text=True, timeout=600)
-    assert done.returncode == 0, done.stderr
-    assert done.stderr.strip().splitlines() == [
+    uncached, said = _compare(tmp_path / "c", blocked / "cache", ["turbulence", "calm"], 2)
+    assert after_turbulence == from_empty == uncached
+    summary = pd.read_csv(tmp_path / "a" / "summary.csv")
+    assert summary.limit_km.notna().all() and not summary.termination.str.startswith("error").any()
+    assert said.strip().splitlines() == [  # once, by the command; its workers stay quiet
         f"glider-compare: warning: cannot write the glider-rl cache in {blocked / 'cache'} (Not a directory): "
         f"working uncached (set {cache.CACHE_ENV} to a writable folder to keep results between runs)"]
-    summary = pd.read_csv(tmp_path / "out" / "summary.csv")
-    assert len(summary) == 3 and summary.limit_km.notna().all()
