@@ -10,7 +10,8 @@ import pandas as pd
 import pytest
 
 from glider_rl.assets import AIRCRAFT_NAME
-from glider_rl.cli import _reference, compare_main
+from glider_rl.cli import compare_main
+from glider_rl.cli.compare import reference_schedule
 from glider_rl.compare import JUDGEMENT_COLUMNS, SUMMARY_COLUMNS, cep50, scenario_seed
 from glider_rl.rollout import TRAJECTORY_COLUMNS
 
@@ -225,7 +226,7 @@ def test_random_wind_per_run_shared_by_controllers_and_in_the_limit(tmp_path):
     first = runs[runs.run == 0].iloc[0]
     launched = replace(get_launch("LC2"), altitude_ft=first.launch_h_ft, mach=first.launch_mach)
     expected = limit(launched, SteadyWind.from_speed(first.wind_kt * KT_TO_FPS, first.wind_from_deg)).schedule
-    pd.testing.assert_frame_equal(_reference(args, summary, "LC2", "random-wind"), expected, rtol=1e-9)
+    pd.testing.assert_frame_equal(reference_schedule(args, summary, "LC2", "random-wind"), expected, rtol=1e-9)
 
 
 def test_a_policy_that_exits_is_an_error_row_not_the_end(tmp_path, capsys):

@@ -1,0 +1,372 @@
+"""``glider-compare``: the options checked, the comparison flown and resumed, and its files and figures written."""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import math
+import sys
+from pathlib import Path
+
+from glider_rl.assets import AircraftNotFoundError
+from glider_rl.cli.runner import airframe, airframe_arguments, check_folder_and_backend, command, fail, plain
+from glider_rl.env import OBSERVATIONS
+from glider_rl.launch import (
+    LAUNCH_CONDITIONS,
+    UnknownLaunchConditionError,
+    get_launch,
+)
+from glider_rl.lqr import VARIANTS
+from glider_rl.sim import GliderSim, SimulationError
+from glider_rl.termination import stopped_by
+
+
+@command("glider-compare")
+def main(argv: list[str] | None = None) -> int:
+    """``glider-compare``: fly controllers on identical seeded scenarios; write CSVs, stats and figures.
+
+    Exit status: 0 when every run was flown, 1 when some ended in an error (the summary is still
+    written and the errors are listed), 2 for bad input, 130 when interrupted (143 after SIGTERM; the runs flown so
+    far are kept in --out; ``--resume`` flies the rest).
+    """
+    from glider_rl import compare
+    from glider_rl.cluster import BackendError
+    from glider_rl.conditions import UnknownConditionError
+    from glider_rl.ddpg import CheckpointError
+    from glider_rl.records import OutputDirectoryError, RunDirectory
+    from glider_rl.workers import available_cores
+
+    parser = argparse.ArgumentParser(prog="glider-compare", description=plain(main.__doc__),
+                                     formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    parser.add_argument("--list", action="store_true", help="list the launches, conditions and controllers, and exit")
+    parser.add_argument("--policy", default=None,
+                        help="the learned controller: a glider-train checkpoint (.pt), a Stable-Baselines3 model "
+                             "(.zip: TD3, SAC, DDPG, PPO or A2C trained on a GliderEnv observation), or "
+                             "module:attr naming a Policy (reset(), __call__(obs) -> action), a class or a factory")
+    parser.add_argument("--label", default=None,
+                        help="the learned controller's name in tables and files (default: the model's algorithm, "
+                             "e.g. ddpg, td3, sac; for module:attr the attr)")
+    parser.add_argument("--vecnormalize", default=None, metavar="FILE",
+                        help="an SB3 VecNormalize statistics file saved with the .zip model: observations are "
+                             "normalised as in training")
+    parser.add_argument("--observation", default=None, choices=OBSERVATIONS,
+                        help="the observation the model was trained on (default: from the model)")
+    parser.add_argument("--control-hz", type=float, default=None,
+                        help="the control rate the model was trained at (default: from a .pt checkpoint, else 10)")
+    parser.add_argument("--controllers", nargs="+", default=list(VARIANTS),
+                        help=f"any of {', '.join(compare.CONTROLLERS)} ('learned' or 'ddpg' is the --policy)")
+    parser.add_argument("--launch", nargs="+", default=["LC1", "LC2"], help="launch conditions")
+    parser.add_argument("--condition", nargs="+", default=["calm"],
+                        help="calm, wind, random-wind (0-30 kt drawn per run), turbulence, gusts or a + mix")
+    parser.add_argument("--runs", type=int, default=5,
+                        help=f"dispersed runs per launch and condition (at most {compare.MAX_RUNS})")
+    parser.add_argument("--seed", type=int, default=0, help="base seed of the scenarios (non-negative)")
+    parser.add_argument("--out", type=Path, default=None, help="output directory, required (locked while the run "
+                                                                "writes)")
+    parser.add_argument("--force", action="store_true", help="clear a non-empty --out first")
+    parser.add_argument("--resume", action="store_true",
+                        help="keep the runs an interrupted comparison flew into --out and fly the rest")
+    parser.add_argument("--jobs", type=int, default=available_cores(), help="worker processes (capped at the cores)")
+    parser.add_argument("--backend", default="pool", choices=compare.BACKENDS,
+                        help="pool: processes on this machine (--jobs); ray: Ray tasks, one CPU each, on a local "
+                             "Ray instance or the cluster at --address (needs the ray extra)")
+    parser.add_argument("--address", default=None, help="with --backend ray: a running cluster, e.g. HOST:6379")
+    parser.add_argument("--no-dispersion", action="store_true", help="fly every run from the nominal launch")
+    parser.add_argument("--figure-run", type=int, default=0, help="the run whose trajectories the figures show")
+    parser.add_argument("--max-flight-time-s", type=float, default=None, help="truncate glides (default: the env's)")
+    parser.add_argument("--limit", default="run", choices=compare.LIMITS,
+                        help="range limit per run: from its own launch state (run, about 5 s of IPOPT per new "
+                             "launch state, cached), from the nominal launch (nominal), or not at all (none)")
+    parser.add_argument("--course-tolerance-km", type=float, default=compare.COURSE_TOLERANCE_KM,
+                        help="a run is on course when abs(cross-track) at the end is under this; success = reached "
+                             "the ground inside the envelope and on course")
+    parser.add_argument("--figures", nargs="+", default=["all"], metavar="LAUNCH:CONDITION",
+                        help="the cells to draw, each in figures/<launch>_<condition>/: all, none, or e.g. LC1:calm")
+    parser.add_argument("--acmi", action="store_true",
+                        help="also write each trajectory as Tacview ACMI (trajectories/*.acmi)")
+    airframe_arguments(parser)
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    args = parser.parse_args(argv)
+    if args.list:
+        print(_listing())
+        return 0
+    if args.out is None:
+        return fail("glider-compare", ValueError("--out is required (the output directory)"))
+    folder = RunDirectory(args.out)
+    try:
+        learner = _check_compare_args(args)
+        folder.prepare(force=args.force, resume=args.resume)
+        return _run_comparison(args, argv, learner)
+    except (compare.CompareError, CheckpointError, UnknownLaunchConditionError, UnknownConditionError,
+            OutputDirectoryError, BackendError, AircraftNotFoundError, SimulationError) as error:
+        return fail("glider-compare", error)
+    except KeyboardInterrupt:
+        print(f"glider-compare: {stopped_by()}; {_kept(args.out)} runs kept in {args.out} (continue with --resume)",
+              file=sys.stderr)
+        return 130
+    except OSError as error:  # a full disk, a vanished folder: what was written stays
+        print(f"glider-compare: error: {error}; {_kept(args.out)} runs kept in {args.out} (free the space, then "
+              "--resume)", file=sys.stderr)
+        return 1
+    finally:
+        folder.release()
+
+
+def _kept(out: Path) -> int:
+    return len(list((out / "runs").glob("*.json"))) if out.is_dir() else 0
+
+
+def _listing() -> str:
+    from glider_rl import compare
+    from glider_rl.conditions import PRESETS
+
+    launches = "\n".join(f"  {lc.name:<6} {lc.altitude_ft:.0f} ft, Mach {lc.mach:g}, alpha {lc.alpha_deg:g} deg"
+                         for lc in LAUNCH_CONDITIONS.values())
+    conditions = ", ".join(PRESETS) + " (combine with +, e.g. wind+turbulence)"
+    controllers = ", ".join(VARIANTS) + "; learned (alias ddpg): the --policy"
+    return f"launches:\n{launches}\nconditions: {conditions}\ncontrollers: {controllers}\n" + \
+        f"limits: {', '.join(compare.LIMITS)}"
+
+
+def _check_compare_args(args: argparse.Namespace) -> tuple[str, object] | None:
+    """Every option checked before anything is flown (CompareError names the option); the learner
+    (its label and PolicySource) if a learned controller is compared."""
+
+    from glider_rl import compare
+    from glider_rl.learned import PolicyError, PolicySource
+    from glider_rl.workers import available_cores
+
+    compare.check_inputs(args.controllers, args.launch, args.condition, args.runs, args.policy, args.limit)
+    if not (math.isfinite(args.course_tolerance_km) and args.course_tolerance_km > 0):
+        raise compare.CompareError(f"--course-tolerance-km must be a positive number, got {args.course_tolerance_km}")
+    args.env_kwargs = airframe(args)
+    if args.max_flight_time_s is not None:
+        args.env_kwargs["max_flight_time_s"] = args.max_flight_time_s
+    args.cells = _figure_cells(args.figures, [a.upper() for a in args.launch], args.condition)
+    learner = None
+    if any(c in compare.LEARNED for c in args.controllers):
+        source = PolicySource(args.policy, args.vecnormalize, args.observation, args.control_hz)
+        try:
+            label, _ = compare.learned_controller(source, args.label)
+        except PolicyError as error:
+            raise compare.CompareError(str(error)) from None
+        learner = (label, source)
+        args.controllers = list(dict.fromkeys(label if c in compare.LEARNED else c for c in args.controllers))
+    elif args.policy or args.label or args.vecnormalize:
+        raise compare.CompareError("--policy, --label and --vecnormalize need 'learned' in --controllers")
+    if args.seed < 0:
+        raise compare.CompareError(f"--seed must be a non-negative integer, got {args.seed}")
+    if args.jobs < 1:
+        raise compare.CompareError(f"--jobs must be at least 1, got {args.jobs}")
+    if args.max_flight_time_s is not None and not (math.isfinite(args.max_flight_time_s)
+                                                   and args.max_flight_time_s > 0):
+        raise compare.CompareError(f"--max-flight-time-s must be a positive number, got {args.max_flight_time_s}")
+    if not 0 <= args.figure_run < args.runs:
+        raise compare.CompareError(f"--figure-run must be between 0 and --runs - 1 = {args.runs - 1}, "
+                                   f"got {args.figure_run}")
+    check_folder_and_backend(args, compare.CompareError)
+    cores = available_cores()
+    if args.jobs > cores:
+        print(f"glider-compare: --jobs {args.jobs} capped at the {cores} cores available", file=sys.stderr)
+        args.jobs = cores
+    return learner
+
+
+def _figure_cells(figures: list[str], launches: list[str], conditions: list[str]) -> list[tuple[str, str]]:
+    """--figures as (launch, condition) cells of the comparison."""
+    from glider_rl import compare
+
+    every = [(launch, condition) for launch in launches for condition in conditions]
+    if figures == ["all"]:
+        return every
+    if figures == ["none"]:
+        return []
+    cells = []
+    for item in figures:
+        launch, _, condition = item.partition(":")
+        if (launch.upper(), condition) not in every:
+            raise compare.CompareError(f"--figures {item!r} is not a cell of this comparison; use all, none or "
+                                       f"LAUNCH:CONDITION with {', '.join(f'{a}:{b}' for a, b in every)}")
+        cells.append((launch.upper(), condition))
+    return cells
+
+
+def _run_comparison(args: argparse.Namespace, argv: list[str] | None, learner) -> int:
+
+    from tqdm import tqdm
+
+    from glider_rl import cache, compare, plots
+    from glider_rl.records import run_metadata, write_json, write_text
+
+    cache.probe()  # an unwritable cache is said here, once; the workers stay quiet about it
+    identity = _comparison_identity(args, learner)
+    record = args.out / "comparison.json"
+    if args.resume:
+        _check_same_comparison(record, identity)
+    write_json(record, identity)
+    if learner is not None:
+        import torch
+
+        torch.set_num_threads(1)  # as in every pool worker: --jobs 1 and --jobs N fly the same numbers
+    launches = [a.upper() for a in args.launch]
+    todo = compare.scenarios(args.controllers, launches, args.condition, args.runs, args.seed)
+    runs_dir = args.out / "runs"
+    done, damaged = {}, 0
+    for scenario in todo:
+        path = runs_dir / f"{scenario.name}.json"
+        if path.is_file():
+            row = _kept_row(path, scenario)
+            if row is None:
+                damaged += 1
+            else:
+                done[scenario.name] = row
+    remaining = [s for s in todo if s.name not in done]
+    if done or damaged:
+        note = f" ({damaged} damaged run files flown again)" if damaged else ""
+        print(f"glider-compare: resuming: {len(done)} runs kept, {len(remaining)} to fly{note}", file=sys.stderr)
+
+    def bar(it):
+        return tqdm(it, total=len(remaining), unit="glide", disable=args.quiet, dynamic_ncols=True)
+
+    def keep(row: dict) -> None:
+        write_json(runs_dir / f"{compare.scenario_of(row).name}.json", row)
+
+    nodes: dict[str, int] = {}
+    summary = compare.run_all(remaining, learner, args.out / "trajectories", args.jobs,
+                              disperse=not args.no_dispersion, progress=bar, env_kwargs=args.env_kwargs,
+                              limit_mode=args.limit, on_row=keep, done=list(done.values()),
+                              backend=args.backend, address=args.address, nodes=nodes)
+    if nodes:
+        write_json(args.out / "ray_nodes.json", nodes)
+    summary = compare.judge(summary, args.course_tolerance_km)
+    stats = compare.statistics(summary)
+    write_text(args.out / "summary.csv", summary.to_csv(index=False))
+    write_text(args.out / "stats.csv", stats.to_csv(index=False))
+    write_text(args.out / "summary.md", compare.markdown(stats))
+    write_json(args.out / "config.json", {"argv": argv if argv is not None else sys.argv[1:],
+                                          "scenarios": len(todo), "learned": learner[0] if learner else None,
+                                          **run_metadata(args.seed)})
+    if args.acmi:
+        _write_acmi(todo, args.out / "trajectories")
+    drawn = _compare_figures(args, summary, args.out, plots)
+    print(compare.text_table(stats), end="")
+    print(f"glider-compare: wrote {args.out}/: summary.csv, stats.csv, summary.md, trajectories/"
+          f"{' (with .acmi)' if args.acmi else ''}{f', figures/ ({drawn} cells)' if drawn else ''}")
+    errors = summary[summary.termination.astype(str).str.startswith("error")]
+    if len(errors):
+        print(f"glider-compare: {len(errors)} of {len(summary)} runs ended in an error:", file=sys.stderr)
+        for row in errors.head(5).itertuples():
+            print(f"  {row.controller} {row.launch} {row.condition} run {row.run}: {row.termination}", file=sys.stderr)
+        return 1
+    return 0
+
+
+_IDENTITY = ("controllers", "launch", "condition", "runs", "seed", "policy", "vecnormalize", "observation",
+             "control_hz", "no_dispersion", "max_flight_time_s", "limit", "root", "aircraft")
+
+
+def _comparison_identity(args: argparse.Namespace, learner) -> dict:
+    """Everything a comparison's rows depend on: its options, and the content of the policy and aircraft files."""
+    from glider_rl.assets import aircraft_digest
+    from glider_rl.learned import source_digests
+
+    identity = {k: getattr(args, k) for k in _IDENTITY}
+    identity.update(source_digests(learner[1]) if learner is not None else {})
+    identity["aircraft_sha256"] = aircraft_digest(args.env_kwargs.get("root"), args.aircraft)
+    return identity
+
+
+def _check_same_comparison(record: Path, identity: dict) -> None:
+    """CompareError unless ``record`` (comparison.json) describes the same comparison as ``identity``."""
+    from glider_rl import compare
+    from glider_rl.records import read_json
+
+    if not record.is_file():
+        raise compare.CompareError(f"--resume: {record.parent} holds no comparison to continue ({record.name} "
+                                   "missing)")
+    try:
+        stored = read_json(record, "--resume:")
+    except ValueError as error:
+        raise compare.CompareError(str(error)) from None
+    if not isinstance(stored, dict):
+        raise compare.CompareError(f"--resume: {record} is not a comparison's record")
+    changed = sorted(k for k in identity if stored.get(k) != identity[k])
+    if changed:
+        names = {"policy_sha256": "the --policy file's content", "vecnormalize_sha256": "the --vecnormalize file's "
+                 "content", "aircraft_sha256": "the aircraft's XML files"}
+        raise compare.CompareError(f"--resume: {record.parent} holds a different comparison (differs in "
+                                   f"{', '.join(names.get(k, '--' + k.replace('_', '-')) for k in changed)})")
+
+
+def _kept_row(path: Path, scenario) -> dict | None:
+    """A run file of an interrupted comparison, if it holds that scenario's whole row (else None: fly it again)."""
+    from glider_rl import compare
+
+    try:
+        row = json.loads(path.read_text())
+    except (ValueError, OSError):
+        return None
+    if not isinstance(row, dict) or set(row) != set(compare.SUMMARY_COLUMNS):
+        return None
+    try:
+        return row if compare.scenario_of(row) == scenario else None
+    except (KeyError, TypeError, ValueError):
+        return None
+
+
+def _write_acmi(todo, folder: Path) -> None:
+    from glider_rl.acmi import write_acmi
+
+    for scenario in todo:
+        csv = folder / f"{scenario.name}.csv"
+        if csv.is_file():
+            write_acmi(csv, get_launch(scenario.launch), name=scenario.controller)
+
+
+def _compare_figures(args: argparse.Namespace, summary, out: Path, plots) -> int:
+    """The figures of each --figures cell in figures/<launch>_<condition>/; the number of cells drawn."""
+    import pandas as pd
+
+    from glider_rl import compare
+
+    progress = [Path(args.policy).parent / "progress.csv"] if args.policy and args.policy.endswith(".pt") else []
+    drawn = 0
+    for launch, condition in args.cells:
+        trajectories = {}
+        for controller in args.controllers:
+            name = compare.Scenario(controller, launch, condition, args.figure_run, seed=0).name
+            path = out / "trajectories" / f"{name}.csv"
+            if path.is_file():
+                trajectories[controller] = pd.read_csv(path)
+        if not trajectories:
+            continue
+        cell = summary[(summary.launch == launch) & ((summary.condition == condition) | (summary.run == -1))]
+        plots.all_figures(trajectories, cell, condition, out / "figures" / f"{launch}_{condition.replace('+', '-')}",
+                          f"{launch} {condition} run {args.figure_run}", [p for p in progress if p.is_file()],
+                          reference_schedule(args, summary, launch, condition))
+        drawn += 1
+    return drawn
+
+
+def reference_schedule(args: argparse.Namespace, summary, launch: str, condition: str):
+    """The optimal schedule for the figure run's launch state (cached by the comparison) in its steady wind (the
+    run's own, where the condition draws one per run), or None."""
+    from glider_rl import compare
+    from glider_rl.conditions import Wind, get_conditions
+    from glider_rl.units import KT_TO_FPS
+
+    if args.limit == "none":
+        return None
+    rows = summary[(summary.launch == launch) & (summary.condition == condition) & (summary.run == args.figure_run)
+                   ].dropna(subset=["launch_h_ft"])
+    lc, conditions = get_launch(launch), get_conditions(condition)
+    if args.limit == "run" and len(rows):
+        lc = dataclasses.replace(lc, altitude_ft=float(rows.launch_h_ft.iloc[0]), mach=float(rows.launch_mach.iloc[0]))
+    if conditions.wind is not None and conditions.wind.max_speed_fps is not None:  # drawn per run
+        if not len(rows):
+            return None
+        wind = Wind(float(rows.wind_kt.iloc[0]) * KT_TO_FPS, float(rows.wind_from_deg.iloc[0]))
+        conditions = dataclasses.replace(conditions, wind=wind)
+    optimum = compare.range_limit(lc, conditions, GliderSim(args.env_kwargs.get("root"), args.aircraft))
+    return optimum.schedule if optimum is not None else None

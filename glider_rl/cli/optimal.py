@@ -1,0 +1,83 @@
+"""``glider-optimal``: the range limit from a launch state, printed or written with its figure."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from glider_rl.cli.runner import command, fail, plain
+from glider_rl.launch import (
+    LAUNCH_CONDITIONS,
+    UnknownLaunchConditionError,
+    get_launch,
+)
+
+
+@command("glider-optimal")
+def main(argv: list[str] | None = None) -> int:
+    """``glider-optimal``: the maximum-range glide (the range limit) from a launch, by direct collocation."""
+    from glider_rl import optimal
+    from glider_rl.conditions import UnknownConditionError, get_conditions
+    from glider_rl.records import run_metadata, write_json, write_text
+
+    parser = argparse.ArgumentParser(prog="glider-optimal", description=plain(main.__doc__),
+                                     formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    parser.add_argument("--launch", default="LC1", help=f"launch condition: {', '.join(LAUNCH_CONDITIONS)}")
+    parser.add_argument("--condition", default="calm", help="its steady wind is used: calm, wind, ...")
+    parser.add_argument("--wind-kt", type=float, default=None, help="steady wind speed, kt (default: the condition's)")
+    parser.add_argument("--wind-from-deg", type=float, default=None,
+                        help="where the wind blows from, deg off the course: 0 headwind, 90 from the right, "
+                             "180 tailwind (default: the condition's)")
+    parser.add_argument("--nodes", type=int, default=optimal.OptimalConfig.nodes, help="collocation intervals")
+    parser.add_argument("--max-iterations", type=int, default=optimal.OptimalConfig.max_iterations,
+                        help="IPOPT's iteration limit")
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument("--out", type=Path, default=None, help="write schedule.csv, report.json and optimal_glide.png")
+    args = parser.parse_args(argv)
+    try:
+        launch = get_launch(args.launch)
+        get_conditions(args.condition)
+        if args.nodes < 10:
+            raise ValueError(f"--nodes must be at least 10, got {args.nodes}")
+        if args.max_iterations < 1:
+            raise ValueError(f"--max-iterations must be at least 1, got {args.max_iterations}")
+        if args.wind_kt is not None and not 0.0 <= args.wind_kt < 200.0:
+            raise ValueError(f"--wind-kt must be in [0, 200), got {args.wind_kt}")
+        if args.out is not None and args.out.exists() and not args.out.is_dir():
+            raise ValueError(f"--out {args.out} is a file, not a folder")
+        wind = optimal.wind_for(args.condition, args.wind_kt, args.wind_from_deg)
+    except (UnknownLaunchConditionError, UnknownConditionError, ValueError) as error:
+        return fail("glider-optimal", error)
+    try:
+        config = optimal.OptimalConfig(nodes=args.nodes, max_iterations=args.max_iterations)
+        glide = optimal.limit(launch, wind, config=config)
+    except optimal.OptimalControlError as error:
+        print(f"glider-optimal: error: {error}", file=sys.stderr)
+        return 1
+    report = glide.report()
+    if args.out is not None:
+        from glider_rl import plots
+
+        try:
+            write_text(args.out / "schedule.csv", glide.schedule.to_csv(index=False, float_format="%.6g"))
+            write_json(args.out / "report.json", {**report, "argv": argv if argv is not None else sys.argv[1:],
+                                                  **run_metadata(None)})
+            plots.optimal_glide(glide.schedule, args.out / "optimal_glide.png", f"{launch.name}, {args.condition}")
+        except OSError as error:
+            return fail("glider-optimal", OSError(f"cannot write --out {args.out}: {error.strerror or error}"))
+    if args.json:
+        print(json.dumps(report, indent=2))
+        return 0
+    print(f"Maximum-range glide from {launch.name} ({launch.altitude_ft:.0f} ft, Mach {launch.mach:.2f}), wind "
+          f"{wind.along_fps:+.1f} ft/s along, {wind.cross_fps:+.1f} ft/s across the course:")
+    print(f"  range_km        {glide.range_km:10.3f}")
+    print(f"  flight_time_s   {glide.flight_time_s:10.1f}")
+    print(f"  flare_share     {glide.flare_share:10.3f}   (range flown after the final pull-up starts, "
+          f"at {glide.flare_start_km:.1f} km)")
+    print(f"  solver          {glide.status} ({glide.iterations} iterations, {glide.solve_time_s:.1f} s, "
+          f"{glide.nodes} intervals)")
+    if args.out is not None:
+        print(f"  wrote {args.out}/schedule.csv, report.json, optimal_glide.png")
+    return 0

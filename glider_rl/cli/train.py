@@ -1,0 +1,143 @@
+"""``glider-train``: train the DDPG agent, resume a run, and the run config from --config or the run directory."""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import sys
+from pathlib import Path
+
+from glider_rl.cli.runner import check_force_or_resume, command, fail, plain
+from glider_rl.launch import (
+    LAUNCH_CONDITIONS,
+    UnknownLaunchConditionError,
+    get_launch,
+)
+from glider_rl.termination import stopped_by
+
+
+@command("glider-train")
+def main(argv: list[str] | None = None) -> int:
+    """``glider-train``: train the DDPG agent (Sec. 2.3) on the glider env and keep the best model.
+
+    Exit status: 0 finished, 2 bad input, 130 interrupted (143 after SIGTERM; ``last.pt`` holds the run up to the last
+    whole episode; ``--resume`` continues it to the same result).
+    """
+    from glider_rl.conditions import UnknownConditionError
+    from glider_rl.ddpg import CheckpointError
+    from glider_rl.records import OutputDirectoryError, RunDirectory
+    from glider_rl.reward import UnknownRewardError
+
+    parser = argparse.ArgumentParser(prog="glider-train", description=plain(main.__doc__),
+                                     formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    parser.add_argument("--launch", default=None, help=f"launch condition: {', '.join(LAUNCH_CONDITIONS)} (LC1)")
+    parser.add_argument("--condition", default=None,
+                        help="calm, wind, random-wind, turbulence, gusts or a + combination (calm)")
+    parser.add_argument("--reward", default=None, help="paper (eqs. 7-8) or range (paper)")
+    budget = parser.add_mutually_exclusive_group()
+    budget.add_argument("--episodes", type=int, default=None, help="training budget in episodes")
+    budget.add_argument("--steps", type=int, default=None, help="training budget in env steps")
+    parser.add_argument("--seed", type=int, default=None, help="seed of the env, the networks and the noise (0)")
+    parser.add_argument("--out", type=Path, required=True, help="run directory (locked while the run writes)")
+    parser.add_argument("--resume", action="store_true", help="continue the run in --out from its last.pt")
+    parser.add_argument("--force", action="store_true", help="clear a non-empty run directory first")
+    parser.add_argument("--config", type=Path, default=None, help="JSON file of TrainConfig fields (agent: DDPGConfig)")
+    parser.add_argument("--no-save-buffer", action="store_true",
+                        help="leave the replay buffer out of last.pt (about 100 bytes per transition); a resume "
+                             "then starts from an empty buffer and is not a continuation")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    args = parser.parse_args(argv)
+    folder = RunDirectory(args.out)
+    try:
+        if args.resume and args.config is not None:
+            raise ValueError("--resume continues the run with its own config.json; --config cannot change it")
+        check_force_or_resume(args, ValueError)
+        config = _train_config(args)
+        folder.prepare(force=args.force, resume=args.resume)
+    except (UnknownLaunchConditionError, UnknownConditionError, UnknownRewardError, CheckpointError,
+            OutputDirectoryError, ValueError, OSError) as error:
+        folder.release()
+        return fail("glider-train", error)
+    try:
+        return _train(args, config)
+    except OSError as error:  # a full disk, a vanished folder: the run failed; last.pt is the last whole one
+        print(f"glider-train: error: {error}", file=sys.stderr)
+        return 1
+    except (UnknownLaunchConditionError, UnknownConditionError, UnknownRewardError, CheckpointError,
+            ValueError) as error:
+        return fail("glider-train", error)
+    except KeyboardInterrupt:  # before the loop took over Ctrl-C (building the env, loading a checkpoint)
+        print(f"glider-train: {stopped_by()} before training started; nothing was changed", file=sys.stderr)
+        return 130
+    finally:
+        folder.release()
+
+
+def _train(args: argparse.Namespace, config) -> int:
+    from glider_rl.train import Trainer, configure_torch
+
+    configure_torch(config.torch_threads)
+    trainer = Trainer(config, args.out, save_buffer=not args.no_save_buffer)
+    if args.resume:
+        trainer.resume()
+        if trainer.finished():
+            print(f"glider-train: {args.out} already finished ({trainer.episode} episodes); nothing to do")
+            return 0
+    trainer.write_config()
+    outcome = trainer.run(progress=not args.quiet)
+    trainer.write_config()  # now with the calibrated reward weights
+    where = args.out / "last.pt"
+    if outcome == "interrupted":
+        print(f"glider-train: {stopped_by()} after {trainer.episode} episodes; saved {where} (continue with --resume)",
+              file=sys.stderr)
+        return 130
+    print(f"glider-train: {trainer.episode} episodes, {trainer.env_steps} env steps in {trainer.wall_s:.0f} s; "
+          f"best evaluation return {trainer.best_score:.6g} in {args.out / 'best.pt'}")
+    return 0
+
+
+def _train_config(args: argparse.Namespace):
+    from glider_rl.conditions import get_conditions
+    from glider_rl.records import read_json
+    from glider_rl.reward import make_reward
+    from glider_rl.train import TrainConfig
+
+    if args.resume:
+        base = _resumed_train_config(args.out / "config.json")
+    elif args.config is not None:
+        base = TrainConfig.from_dict(read_json(args.config, "--config"))
+    else:
+        base = TrainConfig(episodes=None, steps=None)
+    overrides = {k: getattr(args, k) for k in ("launch", "condition", "reward", "seed") if getattr(args, k) is not None}
+    if args.resume:  # the task is the run's own: only the budget may be extended
+        started = {"launch": ",".join(base.training_launches()), "condition": base.condition, "reward": base.reward,
+                   "seed": base.seed}
+        changed = [f"--{k} (the run has {started[k]!r})" for k, v in overrides.items()
+                   if str(v).upper() != str(started[k]).upper()]
+        if changed:
+            raise ValueError(f"--resume continues {args.out} as it was started: it cannot change {', '.join(changed)}")
+        overrides = {}
+    if args.launch is not None:  # one launch asked for replaces a config's several
+        overrides["launches"] = ()
+    if args.episodes is not None or args.steps is not None:  # a budget given replaces the other kind
+        overrides.update(episodes=args.episodes, steps=args.steps)
+    config = dataclasses.replace(base, **overrides)
+    for name in config.training_launches():  # name errors first
+        get_launch(name)
+    get_conditions(config.condition), make_reward(config.reward)
+    config.validate()
+    return config
+
+
+def _resumed_train_config(saved: Path):
+    """The TrainConfig a run directory was started with, or an error saying why it is not a training run."""
+    from glider_rl.records import read_json
+    from glider_rl.train import TrainConfig
+
+    if not saved.is_file():
+        raise FileNotFoundError(f"cannot resume: {saved} does not exist")
+    record = read_json(saved, "the run's config")
+    if not isinstance(record, dict) or not isinstance(record.get("train"), dict):
+        raise ValueError(f"cannot resume: {saved} is not a glider-train run's config (no 'train' entry; is "
+                         f"{saved.parent} a comparison's or a sweep's folder?)")
+    return TrainConfig.from_dict(record["train"])
