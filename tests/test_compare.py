@@ -265,3 +265,22 @@ def test_resume_compares_the_policy_file_and_reflies_damaged_runs(tmp_path, caps
     assert compare_main([*argv, "--resume"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "comparison.json is not valid JSON" in err[0], err
+
+
+def test_resume_refuses_an_aircraft_edited_since(tmp_path, capsys):
+    import shutil
+
+    from glider_rl.assets import jsbsim_root
+
+    root = tmp_path / "root"
+    shutil.copytree(jsbsim_root() / "aircraft", root / "aircraft")
+    out = tmp_path / "cmp"
+    argv = ["--controllers", "lqr", *SHORT, "--runs", "1", "--limit", "none", "--figures", "none", "--root",
+            str(root), "--out", str(out), "--jobs", "1"]
+    assert compare_main(argv) == 0
+    xml = root / "aircraft" / AIRCRAFT_NAME / f"{AIRCRAFT_NAME}.xml"
+    xml.write_text(xml.read_text().replace("<emptywt unit=\"KG\"> 600.0 </emptywt>", "<emptywt unit=\"KG\"> 700.0 "
+                                                                                    "</emptywt>"))
+    capsys.readouterr()
+    assert compare_main([*argv, "--resume"]) == 2
+    assert "differs in the aircraft's XML files" in capsys.readouterr().err
