@@ -67,17 +67,17 @@ def keep(path: Path, value: Any) -> None:
     _memory[path] = value
 
 
-def store(path: Path, write: Callable[[IO[bytes]], None]) -> bool:
-    """Write a cache entry atomically; on an ``OSError`` warn once (per cache folder) and return False."""
+def store(root: Path, path: Path, write: Callable[[IO[bytes]], None]) -> bool:
+    """Write the entry ``path`` of the cache folder ``root`` atomically; on an ``OSError`` warn once (per
+    cache folder) and return False."""
     try:
         atomic_write(path, write)
     except OSError as error:
-        folder = path.parent.parent if path.parent.name.startswith("optimal-") else path.parent
-        _warn(str(folder), error)
+        _warn(str(root), error)
         return False
     return True
 
 
-def store_text(path: Path, text: str) -> bool:
+def store_text(root: Path, path: Path, text: str) -> bool:
     """:func:`store` of a text file."""
-    return store(path, lambda f: f.write(text.encode()))
+    return store(root, path, lambda f: f.write(text.encode()))

@@ -263,7 +263,8 @@ def limit(launch: str | LaunchCondition, wind: SteadyWind | None = None, polar: 
     state = [lc.altitude_ft, lc.mach, lc.gamma_deg, lc.latitude_deg]
     text = json.dumps([OPTIMAL_FORMAT, polar.key, state, asdict(wind), asdict(cfg)], sort_keys=True)
     key = hashlib.sha256(text.encode()).hexdigest()[:20]
-    folder = cache_dir() / f"optimal-{key}"
+    root = cache_dir()
+    folder = root / f"optimal-{key}"
     report, table = folder / "report.json", folder / "schedule.csv"
     if (kept := remembered(folder)) is not None:
         return kept
@@ -276,7 +277,7 @@ def limit(launch: str | LaunchCondition, wind: SteadyWind | None = None, polar: 
     text = glide.schedule.to_csv(index=False)  # every digit (repr): a cached glide is the solved one, bit for bit
     # what a later reader of the cache gets, so the first process to solve flies the same plan as the others
     glide = replace(glide, schedule=_read_schedule(io.StringIO(text)))
-    if not (store_text(table, text) and store_text(report, json.dumps(glide.report(), indent=2) + "\n")):
+    if not (store_text(root, table, text) and store_text(root, report, json.dumps(glide.report(), indent=2) + "\n")):
         keep(folder, glide)
     return glide
 

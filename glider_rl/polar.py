@@ -41,9 +41,9 @@ from scipy.interpolate import RegularGridInterpolator
 from scipy.optimize import brentq, minimize_scalar
 
 from glider_rl import properties as prop
-from glider_rl.envelope import Envelope
 from glider_rl.assets import aircraft_digest
 from glider_rl.cache import cache_dir, keep, remembered, store
+from glider_rl.envelope import Envelope
 from glider_rl.launch import LAUNCH_CONDITIONS, LaunchCondition
 from glider_rl.sim import GliderSim, launch_ic
 from glider_rl.trim import TrimError, trim_glide
@@ -179,13 +179,8 @@ class Polar:
 
 
 # ---------------------------------------------------------------------------- computing it from JSBSim
-def aircraft_hash(sim: GliderSim) -> str:
-    """SHA-256 of every XML file of the loaded aircraft (path and content), in path order."""
-    return aircraft_digest(sim.root, sim.aircraft)
-
-
 def cache_key(sim: GliderSim, config: PolarConfig) -> str:
-    text = f"{POLAR_FORMAT}|{aircraft_hash(sim)}|{sim.aircraft}|{asdict(config)}"
+    text = f"{POLAR_FORMAT}|{aircraft_digest(sim.root, sim.aircraft)}|{sim.aircraft}|{asdict(config)}"
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
@@ -280,7 +275,8 @@ def load_polar(sim: GliderSim | None = None, config: PolarConfig | None = None, 
     private calm sim, checked and stored there when missing, stale or unreadable."""
     sim, cfg = sim or GliderSim(), config or PolarConfig()
     key = cache_key(sim, cfg)
-    path = (cache or cache_dir()) / f"polar-{sim.aircraft}-{key}.npz"
+    root = cache or cache_dir()
+    path = root / f"polar-{sim.aircraft}-{key}.npz"
     if (kept := remembered(path)) is not None:
         return kept
     if path.is_file():
@@ -300,6 +296,6 @@ def load_polar(sim: GliderSim | None = None, config: PolarConfig | None = None, 
         np.savez(buffer, **polar.table())
         f.write(buffer.getvalue())
 
-    if not store(path, save):
+    if not store(root, path, save):
         keep(path, polar)
     return polar

@@ -57,6 +57,22 @@ def read_json(path: str | Path, what: str = "JSON file") -> Any:
         raise ValueError(f"{what} {path} is not a text file") from None
 
 
+def read_record(record: Path, what: str) -> dict[str, Any]:
+    """The run record a ``--resume`` continues from (``comparison.json``, ``sweep_config.json``), or ValueError
+    naming the file when it is missing or is not one."""
+    if not record.is_file():
+        raise ValueError(f"--resume: {record.parent} holds no {what} to continue ({record.name} missing)")
+    stored = read_json(record, "--resume:")
+    if not isinstance(stored, dict):
+        raise ValueError(f"--resume: {record} is not a {what}'s record")
+    return stored
+
+
+def changed_keys(stored: dict[str, Any], identity: dict[str, Any]) -> list[str]:
+    """The keys of ``identity`` whose value differs from ``stored``'s as JSON (``write_json``) keeps it, sorted."""
+    return sorted(k for k in identity if stored.get(k) != json.loads(json.dumps(identity[k], default=str)))
+
+
 def package_versions() -> dict[str, str]:
     versions = {"python": platform.python_version()}
     for name in PACKAGES:

@@ -80,15 +80,13 @@ RECORD = "sweep_config.json"  # what the sweep's results depend on, compared by 
 
 def check_resume(out: Path, identity: dict[str, Any]) -> None:
     """SweepError unless ``out`` holds a sweep started with the same base config, seeds, grid and matrix."""
-    from glider_rl.records import read_json
+    from glider_rl.records import changed_keys, read_record
 
-    record = out / RECORD
-    if not record.is_file():
-        raise SweepError(f"--resume: {out} holds no sweep to continue ({RECORD} missing)")
-    stored = read_json(record, "--resume:")
-    if not isinstance(stored, dict):
-        raise SweepError(f"--resume: {record} is not a sweep's record")
-    changed = sorted(k for k in identity if stored.get(k) != json.loads(json.dumps(identity[k])))
+    try:
+        stored = read_record(out / RECORD, "sweep")
+    except ValueError as error:
+        raise SweepError(str(error)) from None
+    changed = changed_keys(stored, identity)
     if "config" in changed:
         was, now = stored.get("config") or {}, identity["config"]
         keys = sorted(k for k in {*was, *now} if was.get(k) != now.get(k))

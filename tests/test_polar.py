@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from glider_rl import properties as prop
-from glider_rl.assets import jsbsim_root
-from glider_rl.polar import PolarConfig, PolarError, aircraft_hash, load_polar
+from glider_rl.assets import aircraft_digest, jsbsim_root
+from glider_rl.polar import PolarConfig, PolarError, load_polar
 from glider_rl.sim import GliderSim
 from glider_rl.trim import trim_glide
 
@@ -63,7 +63,7 @@ def test_cache_is_reused_and_an_edited_aircraft_gets_its_own_polar(tmp_path: Pat
     xml.write_text(xml.read_text().replace("<emptywt unit=\"KG\"> 600.0 </emptywt>",
                                            "<emptywt unit=\"KG\"> 700.0 </emptywt>"))
     heavier = GliderSim(root=root)
-    assert aircraft_hash(heavier) != aircraft_hash(sim)
+    assert aircraft_digest(heavier.root) != aircraft_digest(sim.root)
     edited = load_polar(heavier, config, cache=tmp_path / "cache")
     assert edited.key != first.key and len(list((tmp_path / "cache").iterdir())) == 2
     assert edited.mass_slugs == pytest.approx(first.mass_slugs * 7.0 / 6.0, rel=1e-6)

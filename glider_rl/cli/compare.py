@@ -280,18 +280,12 @@ def _comparison_identity(args: argparse.Namespace, learner) -> dict:
 def _check_same_comparison(record: Path, identity: dict) -> None:
     """CompareError unless ``record`` (comparison.json) describes the same comparison as ``identity``."""
     from glider_rl import compare
-    from glider_rl.records import read_json
+    from glider_rl.records import changed_keys, read_record
 
-    if not record.is_file():
-        raise compare.CompareError(f"--resume: {record.parent} holds no comparison to continue ({record.name} "
-                                   "missing)")
     try:
-        stored = read_json(record, "--resume:")
+        changed = changed_keys(read_record(record, "comparison"), identity)
     except ValueError as error:
         raise compare.CompareError(str(error)) from None
-    if not isinstance(stored, dict):
-        raise compare.CompareError(f"--resume: {record} is not a comparison's record")
-    changed = sorted(k for k in identity if stored.get(k) != identity[k])
     if changed:
         names = {"policy_sha256": "the --policy file's content", "vecnormalize_sha256": "the --vecnormalize file's "
                  "content", "aircraft_sha256": "the aircraft's XML files"}
