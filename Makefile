@@ -19,7 +19,7 @@ demo: $(STAMP)
 		--controllers ddpg lqr lqr-decoupled lqr-glide lqr-optimal \
 		--launch LC1 LC2 --condition calm turbulence --runs 3 --seed 0 --out results/demo --force
 	$(BIN)/glider-jsbsim vtail_glider_lc2 --out results/demo > /dev/null
-	$(BIN)/python -m glider_rl.script_summary results/demo/vtail_glider_lc2.csv
+	$(BIN)/python -m glider_rl.cli.script_summary results/demo/vtail_glider_lc2.csv
 
 test: $(STAMP)
 	$(BIN)/python -m pytest
@@ -29,6 +29,7 @@ faults: $(STAMP)
 
 lint: $(STAMP)
 	$(BIN)/ruff check glider_rl tests benchmarks
+	$(BIN)/lint-imports
 
 clean:
 	rm -rf $(VENV) results/demo

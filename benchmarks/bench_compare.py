@@ -11,7 +11,7 @@ from pathlib import Path
 
 from common import save
 
-from glider_rl.compare import run_all, scenarios
+from glider_rl.evaluation.compare import run_all, scenarios
 
 RUNS = 4  # per launch and condition: 2 controllers x 2 launches x (4 + nominal) = 20 glides
 

@@ -10,8 +10,8 @@ from __future__ import annotations
 import numpy as np
 from common import best_of, save
 
-from glider_rl.env import GliderEnv
-from glider_rl.trim import trim_glide
+from glider_rl.dynamics.trim import trim_glide
+from glider_rl.envs.glider_env import GliderEnv
 
 AGENT_STEPS = 1500  # 150 s: the open-loop Dutch roll diverges later (glider-trim)
 

@@ -9,9 +9,9 @@ import time
 
 from common import save
 
-from glider_rl.env import GliderEnv
-from glider_rl.lqr import LQRConfig, make_lqr
-from glider_rl.rollout import fly
+from glider_rl.controllers.lqr import LQRConfig, make_lqr
+from glider_rl.envs.glider_env import GliderEnv
+from glider_rl.evaluation.rollout import fly
 
 SEED = 0
 

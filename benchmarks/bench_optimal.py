@@ -8,9 +8,9 @@ from __future__ import annotations
 
 from common import save
 
-from glider_rl.optimal import OptimalConfig, SteadyWind, solve
-from glider_rl.polar import load_polar
-from glider_rl.units import KT_TO_FPS
+from glider_rl.common.units import KT_TO_FPS
+from glider_rl.dynamics.optimal import OptimalConfig, SteadyWind, solve
+from glider_rl.dynamics.polar import load_polar
 
 WINDS = {"calm": SteadyWind(), "headwind 20 kt": SteadyWind.from_speed(20 * KT_TO_FPS, 0.0),
          "tailwind 20 kt": SteadyWind.from_speed(20 * KT_TO_FPS, 180.0),

@@ -7,8 +7,8 @@ from __future__ import annotations
 
 from common import best_of, save
 
-from glider_rl.sim import GliderSim
-from glider_rl.trim import trim_glide
+from glider_rl.dynamics.trim import trim_glide
+from glider_rl.sim.simulator import GliderSim
 
 SUBSTEPS = 12  # one 10 Hz agent step at 120 Hz
 AGENT_STEPS = 3000

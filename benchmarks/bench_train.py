@@ -31,9 +31,9 @@ import numpy as np
 import torch
 from common import save
 
-from glider_rl.ddpg import DDPGConfig, features
-from glider_rl.env import GliderEnv
-from glider_rl.train import TrainConfig, Trainer, configure_torch
+from glider_rl.envs.glider_env import GliderEnv
+from glider_rl.rl.ddpg import DDPGConfig, features
+from glider_rl.training.train import TrainConfig, Trainer, configure_torch
 
 WARMUP = 1000  # random steps before learning
 TIMED = 4000  # learning steps timed

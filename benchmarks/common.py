@@ -8,7 +8,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from glider_rl.records import run_metadata, write_json
+from glider_rl.common.records import run_metadata, write_json
 
 RESULTS = Path(__file__).resolve().parents[1] / "results" / "benchmarks"
 

@@ -10,4 +10,4 @@ except PackageNotFoundError:  # a source tree that was never installed
     __version__ = "0+unknown"
 
 ENV_ID = "glider_rl/VTailGlider-v0"
-register(id=ENV_ID, entry_point="glider_rl.env:GliderEnv")
+register(id=ENV_ID, entry_point="glider_rl.envs.glider_env:GliderEnv")

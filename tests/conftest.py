@@ -6,7 +6,7 @@ import os
 
 import pytest
 
-from glider_rl.sim import GliderSim
+from glider_rl.sim.simulator import GliderSim
 
 
 @pytest.fixture(scope="session", autouse=True)

@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from glider_rl.polar import Polar
-from glider_rl.units import FT_TO_M, G0_FT_S2
+from glider_rl.common.units import FT_TO_M, G0_FT_S2
+from glider_rl.dynamics.polar import Polar
 
 
 def energy_range_km(polar: Polar, h_ft: np.ndarray, mach: np.ndarray, speed_fps: np.ndarray | None = None) -> float:

@@ -8,11 +8,11 @@ import re
 import numpy as np
 import pytest
 
-from glider_rl import properties as prop
-from glider_rl.assets import aircraft_xml
+from glider_rl.sim import properties as prop
+from glider_rl.sim.assets import aircraft_xml
 
 pytest.importorskip("aerosandbox", reason="the aero extra is part of the dev install")
-from glider_rl import aero
+from glider_rl.dynamics import aero
 
 
 def _numbers(text: str) -> np.ndarray:

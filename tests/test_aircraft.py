@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from glider_rl import properties as prop
+from glider_rl.sim import properties as prop
 
 TABLE1_J = np.array([[41.0, 0.16, -12.4], [0.16, 690.0, 0.0037], [-12.4, 0.0037, 716.0]])
 

@@ -11,9 +11,9 @@ from pathlib import Path
 
 import pytest
 
-from glider_rl.assets import AircraftNotFoundError, aircraft_xml, jsbsim_root
-from glider_rl.sim import GliderSim
-from glider_rl.trim import trim_glide
+from glider_rl.dynamics.trim import trim_glide
+from glider_rl.sim.assets import AircraftNotFoundError, aircraft_xml, jsbsim_root
+from glider_rl.sim.simulator import GliderSim
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -43,9 +43,10 @@ def test_wheel_carries_the_jsbsim_root_and_flies_from_it(tmp_path):
                    "glider_rl/jsbsim_root/aircraft/vtail_glider/lc2.xml",
                    "glider_rl/jsbsim_root/scripts/vtail_glider_lc2.xml"):
         assert member in names
-    code = ("import sys, glider_rl; from glider_rl.assets import jsbsim_root; from glider_rl.trim import trim_glide; "
-            "from glider_rl.sim import GliderSim; from glider_rl.cli import jsbsim_main; "
-            "from glider_rl.learned import PolicySource, load; print(jsbsim_root()); "
+    code = ("import sys, glider_rl; from glider_rl.sim.assets import jsbsim_root; "
+            "from glider_rl.dynamics.trim import trim_glide; "
+            "from glider_rl.sim.simulator import GliderSim; from glider_rl.cli import jsbsim_main; "
+            "from glider_rl.controllers.learned import PolicySource, load; print(jsbsim_root()); "
             "print(trim_glide(GliderSim(), 'LC2').alpha_deg); print(glider_rl.__version__); "
             "print(load(PolicySource('ddpg_lc1'), 0.0).label); "
             "sys.exit(jsbsim_main(['vtail_glider_lc2', '--out', 'script_out']))")

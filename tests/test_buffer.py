@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from glider_rl.buffer import Feeder, NStep, ReplayBuffer, Step, Transition
+from glider_rl.rl.buffer import Feeder, NStep, ReplayBuffer, Step, Transition
 
 
 def t(i: float) -> Transition:

@@ -12,13 +12,13 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from glider_rl import cache
-from glider_rl.cache import CacheWarning
-from glider_rl.env import GliderEnv
-from glider_rl.lqr import VARIANTS, make_lqr
-from glider_rl.optimal import OptimalConfig, SteadyWind, limit
-from glider_rl.polar import load_polar
-from glider_rl.sim import GliderSim
+from glider_rl.common import cache
+from glider_rl.common.cache import CacheWarning
+from glider_rl.controllers.lqr import VARIANTS, make_lqr
+from glider_rl.dynamics.optimal import OptimalConfig, SteadyWind, limit
+from glider_rl.dynamics.polar import load_polar
+from glider_rl.envs.glider_env import GliderEnv
+from glider_rl.sim.simulator import GliderSim
 
 BIN = Path(sys.executable).parent
 COARSE = OptimalConfig(nodes=20)  # a limit solved in about a second: these tests are about the cache, not the mesh

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from glider_rl.buffer import Step
-from glider_rl.calibration import Calibration
-from glider_rl.env import GliderEnv
-from glider_rl.reward import PAPER_PENALTY_TERMS, calibrate_paper_weights
+from glider_rl.envs.glider_env import GliderEnv
+from glider_rl.envs.reward import PAPER_PENALTY_TERMS, calibrate_paper_weights
+from glider_rl.rl.buffer import Step
+from glider_rl.training.calibration import Calibration
 
 
 def held(calibration: Calibration, reward: str, steps: int = 30) -> tuple[list[dict[str, float]], list[Step]]:

@@ -14,8 +14,8 @@ def test_json_report_has_the_trim_and_modes(capsys):
     report = json.loads(capsys.readouterr().out)
     for key in ("alpha_deg", "theta_deg", "gamma_deg", "l_over_d", "rcf_deg", "lcf_deg", "residual"):
         assert key in report
-    from glider_rl.sim import GliderSim
-    from glider_rl.trim import trim_glide
+    from glider_rl.dynamics.trim import trim_glide
+    from glider_rl.sim.simulator import GliderSim
 
     assert report["alpha_deg"] == pytest.approx(trim_glide(GliderSim(), "LC2").alpha_deg, abs=1e-12)
     assert {m["name"] for m in report["modes"]} >= {"short period", "phugoid", "Dutch roll", "roll", "spiral"}
@@ -116,8 +116,8 @@ def test_your_own_aircraft_through_trim_lqr_and_compare(tmp_path, capsys) -> Non
 
     import pandas as pd
 
-    from glider_rl.assets import jsbsim_root
     from glider_rl.cli import compare_main, trim_main
+    from glider_rl.sim.assets import jsbsim_root
 
     root = tmp_path / "root"
     shutil.copytree(jsbsim_root() / "aircraft", root / "aircraft")

@@ -11,9 +11,9 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from glider_rl import compare
 from glider_rl.cli import compare_main, sweep_main
-from glider_rl.hooks import ENV_VAR
+from glider_rl.common.pause import ENV_VAR
+from glider_rl.evaluation import compare
 
 ray = pytest.importorskip("ray")
 SMALL = ["--controllers", "lqr", "--launch", "LC2", "--condition", "calm", "turbulence", "--runs", "2",

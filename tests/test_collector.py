@@ -5,12 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from glider_rl.buffer import Step
-from glider_rl.collector import Collector, episode_seed
-from glider_rl.ddpg import features
-from glider_rl.env import GliderEnv
-from glider_rl.lqr import make_lqr
-from glider_rl.train import TrainConfig
+from glider_rl.controllers.lqr import make_lqr
+from glider_rl.envs.glider_env import GliderEnv
+from glider_rl.rl.buffer import Step
+from glider_rl.rl.ddpg import features
+from glider_rl.training.collector import Collector, episode_seed
+from glider_rl.training.train import TrainConfig
 
 CONFIG = TrainConfig(launch="LC2", reward="range", steps=10_000, exploration_steps=0, exploration="lqr",
                      demonstrator="lqr-glide", demonstrator_labels=True, max_flight_time_s=3.0)

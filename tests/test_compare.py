@@ -9,11 +9,11 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from glider_rl.assets import AIRCRAFT_NAME
 from glider_rl.cli import compare_main
 from glider_rl.cli.compare import reference_schedule
-from glider_rl.compare import JUDGEMENT_COLUMNS, SUMMARY_COLUMNS, cep50, scenario_seed
-from glider_rl.rollout import TRAJECTORY_COLUMNS
+from glider_rl.evaluation.compare import JUDGEMENT_COLUMNS, SUMMARY_COLUMNS, cep50, scenario_seed
+from glider_rl.evaluation.rollout import TRAJECTORY_COLUMNS
+from glider_rl.sim.assets import AIRCRAFT_NAME
 
 SHIPPED = Path(__file__).resolve().parents[1] / "results" / "policies" / "ddpg_lc1.pt"
 SHORT = ["--launch", "LC2", "--condition", "turbulence", "--runs", "2", "--max-flight-time-s", "20", "--quiet"]
@@ -175,8 +175,8 @@ def test_failed_runs_are_recorded_not_fatal(tmp_path, policy, termination):
 def test_every_run_is_measured_against_its_own_range_limit(tmp_path):
     from dataclasses import replace
 
-    from glider_rl.launch import get_launch
-    from glider_rl.optimal import limit
+    from glider_rl.dynamics.optimal import limit
+    from glider_rl.sim.launch import get_launch
 
     out = tmp_path / "limit"
     assert compare_main(["--controllers", "lqr", *SHORT, "--out", str(out), "--jobs", "1"]) == 0
@@ -204,9 +204,9 @@ def test_every_run_is_measured_against_its_own_range_limit(tmp_path):
 def test_random_wind_per_run_shared_by_controllers_and_in_the_limit(tmp_path):
     from dataclasses import replace
 
-    from glider_rl.launch import get_launch
-    from glider_rl.optimal import SteadyWind, limit
-    from glider_rl.units import KT_TO_FPS
+    from glider_rl.common.units import KT_TO_FPS
+    from glider_rl.dynamics.optimal import SteadyWind, limit
+    from glider_rl.sim.launch import get_launch
 
     out = tmp_path / "rw"
     assert compare_main(["--controllers", "lqr", "lqr-integral", "--launch", "LC2", "--condition", "random-wind",
@@ -270,7 +270,7 @@ def test_resume_compares_the_policy_file_and_reflies_damaged_runs(tmp_path, caps
 def test_resume_refuses_an_aircraft_edited_since(tmp_path, capsys):
     import shutil
 
-    from glider_rl.assets import jsbsim_root
+    from glider_rl.sim.assets import jsbsim_root
 
     root = tmp_path / "root"
     shutil.copytree(jsbsim_root() / "aircraft", root / "aircraft")

@@ -6,9 +6,9 @@ import math
 
 import pytest
 
-from glider_rl import properties as prop
-from glider_rl.conditions import Conditions, UnknownConditionError, Wind, get_conditions
-from glider_rl.sim import GliderSim
+from glider_rl.sim import properties as prop
+from glider_rl.sim.conditions import Conditions, UnknownConditionError, Wind, get_conditions
+from glider_rl.sim.simulator import GliderSim
 
 
 def test_presets_and_combinations() -> None:
@@ -42,9 +42,9 @@ def test_turbulence_writes_milspec_properties(sim: GliderSim) -> None:
 def test_random_wind_is_drawn_per_episode_from_the_seed() -> None:
     import math
 
-    from glider_rl import properties as prop
-    from glider_rl.env import GliderEnv
-    from glider_rl.units import KT_TO_FPS
+    from glider_rl.common.units import KT_TO_FPS
+    from glider_rl.envs.glider_env import GliderEnv
+    from glider_rl.sim import properties as prop
 
     env = GliderEnv(launch="LC2", condition="random-wind+turbulence")
     draws = {}
@@ -61,7 +61,7 @@ def test_random_wind_is_drawn_per_episode_from_the_seed() -> None:
 
 
 def test_a_random_wind_has_no_single_steady_wind() -> None:
-    from glider_rl.optimal import SteadyWind
+    from glider_rl.dynamics.optimal import SteadyWind
 
     with pytest.raises(ValueError, match="random-wind draws its wind per run"):
         SteadyWind.of("random-wind")

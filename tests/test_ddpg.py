@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 import torch
 
-from glider_rl.buffer import ReplayBuffer, Transition
-from glider_rl.ddpg import (
+from glider_rl.rl.buffer import ReplayBuffer, Transition
+from glider_rl.rl.ddpg import (
     DDPG,
     Actor,
     CheckpointError,
@@ -127,8 +127,8 @@ def test_shipped_policy_is_small_and_glides_to_the_ground(name: str, observation
     above lqr-glide's: it holds only if the policy pulls up and floats near the ground)."""
     from pathlib import Path
 
-    from glider_rl.env import GliderEnv
-    from glider_rl.rollout import fly
+    from glider_rl.envs.glider_env import GliderEnv
+    from glider_rl.evaluation.rollout import fly
 
     shipped = Path(__file__).resolve().parents[1] / "results" / "policies" / f"{name}.pt"
     assert shipped.stat().st_size < 5 * 2**20

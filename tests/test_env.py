@@ -13,13 +13,13 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import glider_rl
-from glider_rl import properties as prop
-from glider_rl.conditions import Conditions, Gust
-from glider_rl.env import Dispersion, GliderEnv
-from glider_rl.lqr import make_lqr
-from glider_rl.units import M_TO_FT, RAD_TO_DEG
-from glider_rl.sim import GliderSim
-from glider_rl.trim import trim_glide
+from glider_rl.common.units import M_TO_FT, RAD_TO_DEG
+from glider_rl.controllers.lqr import make_lqr
+from glider_rl.dynamics.trim import trim_glide
+from glider_rl.envs.glider_env import Dispersion, GliderEnv
+from glider_rl.sim import properties as prop
+from glider_rl.sim.conditions import Conditions, Gust
+from glider_rl.sim.simulator import GliderSim
 
 
 @pytest.fixture(scope="module")
@@ -284,7 +284,7 @@ def test_make_vec_env_with_the_id_and_subprocesses(tmp_path) -> None:
 
 def _ground_share(frame: np.ndarray) -> float:
     """The ground's share of the attitude view (the frame's left third): ground / (ground + sky) pixels."""
-    from glider_rl.render import GROUND_RGB, SKY_RGB
+    from glider_rl.envs.render import GROUND_RGB, SKY_RGB
 
     view = frame[:, : frame.shape[1] // 3].reshape(-1, 3)
     ground = np.all(view == GROUND_RGB, axis=1).sum()
@@ -294,7 +294,7 @@ def _ground_share(frame: np.ndarray) -> float:
 
 def test_render_frame_shows_the_attitude() -> None:
     """Level: the horizon halves the view; 20 deg nose down: it rises 2/3 of a half-height (ground 5/6)."""
-    from glider_rl.render import FRAME_SHAPE
+    from glider_rl.envs.render import FRAME_SHAPE
 
     level = GliderEnv(launch="LC2", render_mode="rgb_array")
     level.reset(seed=0)
@@ -328,8 +328,8 @@ def test_record_video_writes_an_mp4(tmp_path) -> None:
 
 def test_reset_replays_a_seed_bit_for_bit_after_other_flights() -> None:
     """Dispersion and turbulence on: the reused env flies seed 3 exactly as a fresh one does."""
-    from glider_rl.lqr import make_lqr
-    from glider_rl.rollout import fly as fly_policy
+    from glider_rl.controllers.lqr import make_lqr
+    from glider_rl.evaluation.rollout import fly as fly_policy
 
     policy = make_lqr("lqr", "LC1")
     kwargs = dict(dispersion=Dispersion(), condition="turbulence", max_flight_time_s=30.0)

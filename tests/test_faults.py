@@ -1,6 +1,6 @@
 """Faults with real processes and real signals: dead workers, a killed or interrupted parent, busy and bad --out.
 
-A test-only hook (``glider_rl.hooks``, ``GLIDER_RL_PAUSE_AT``) pauses one process at a named point
+A test-only hook (``glider_rl.common.pause``, ``GLIDER_RL_PAUSE_AT``) pauses one process at a named point
 so that the kill or the signal lands exactly there, not by timing luck.
 """
 
@@ -17,7 +17,7 @@ import pandas as pd
 import pytest
 
 from glider_rl.cli import compare_main
-from glider_rl.hooks import ENV_VAR
+from glider_rl.common.pause import ENV_VAR
 
 pytestmark = pytest.mark.faults  # `make faults` (CI runs it after `make test`): 2-4 minutes
 
@@ -276,7 +276,7 @@ def train_run(argv: list[str], pause_at: str | None = None, hook_dir: Path | Non
 def finished_state(out: Path) -> tuple[pd.DataFrame, dict]:
     import torch
 
-    from glider_rl.ddpg import load_checkpoint
+    from glider_rl.rl.ddpg import load_checkpoint
 
     progress = pd.read_csv(out / "progress.csv").drop(columns="wall_s")
     last = load_checkpoint(out / "last.pt")

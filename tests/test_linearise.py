@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 from scipy.linalg import expm
 
-from glider_rl.launch import get_launch
-from glider_rl.linearise import derivatives, linearise, modes
-from glider_rl.sim import launch_ic
+from glider_rl.dynamics.linearise import derivatives, linearise, modes
+from glider_rl.sim.launch import get_launch
+from glider_rl.sim.simulator import launch_ic
 
 CHECKED = [0, 2, 4, 7, 1, 3, 6, 8]  # U, W, theta, Q; V, phi, P, R
 

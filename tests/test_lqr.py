@@ -6,17 +6,17 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from glide_energy import energy_range_km
 import scipy.linalg
+from glide_energy import energy_range_km
 
-from glider_rl.env import GliderEnv
-from glider_rl.launch import get_launch
-from glider_rl.lqr import DECOUPLED_STATES, FULL_STATES, LQRConfig, UnknownControllerError, design, make_lqr
-from glider_rl.optimal import limit
-from glider_rl.polar import load_polar
-from glider_rl.policy import Policy
-from glider_rl.rollout import Episode, fly
-from glider_rl.sim import GliderSim
+from glider_rl.controllers.lqr import DECOUPLED_STATES, FULL_STATES, LQRConfig, UnknownControllerError, design, make_lqr
+from glider_rl.controllers.policy import Policy
+from glider_rl.dynamics.optimal import limit
+from glider_rl.dynamics.polar import load_polar
+from glider_rl.envs.glider_env import GliderEnv
+from glider_rl.evaluation.rollout import Episode, fly
+from glider_rl.sim.launch import get_launch
+from glider_rl.sim.simulator import GliderSim
 
 
 @pytest.mark.parametrize("course_hold", [True, False])

@@ -9,7 +9,8 @@ import pandas as pd
 import pytest
 
 from glider_rl.cli import optimal_main
-from glider_rl.optimal import (
+from glider_rl.common.units import KT_TO_FPS
+from glider_rl.dynamics.optimal import (
     SCHEDULE_COLUMNS,
     OptimalConfig,
     OptimalControlError,
@@ -18,7 +19,6 @@ from glider_rl.optimal import (
     limit,
     solve,
 )
-from glider_rl.units import KT_TO_FPS
 
 TWENTY_KT = 20.0 * KT_TO_FPS
 

@@ -9,11 +9,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from glider_rl import properties as prop
-from glider_rl.assets import aircraft_digest, jsbsim_root
-from glider_rl.polar import PolarConfig, PolarError, load_polar
-from glider_rl.sim import GliderSim
-from glider_rl.trim import trim_glide
+from glider_rl.dynamics.polar import PolarConfig, PolarError, load_polar
+from glider_rl.dynamics.trim import trim_glide
+from glider_rl.sim import properties as prop
+from glider_rl.sim.assets import aircraft_digest, jsbsim_root
+from glider_rl.sim.simulator import GliderSim
 
 
 @pytest.mark.parametrize("launch", ["LC1", "LC2"])
@@ -85,7 +85,7 @@ def test_effective_gravity_is_what_a_jsbsim_trim_balances(sim: GliderSim, launch
 def test_a_polar_that_cannot_be_trusted_is_an_error_naming_the_grid_point(sim: GliderSim) -> None:
     from dataclasses import replace
 
-    from glider_rl.polar import check_polar
+    from glider_rl.dynamics.polar import check_polar
 
     polar = load_polar(sim)
     assert check_polar(polar, GliderSim()) is polar

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from glider_rl.records import OutputDirectoryError, RunDirectory, read_json
+from glider_rl.common.records import OutputDirectoryError, RunDirectory, read_json
 
 
 @pytest.mark.parametrize("name", ["", ".", "..", "/", "~", "HOME"])

@@ -8,13 +8,13 @@ import pandas as pd
 import pytest
 from pyacmi import Acmi
 
-from glider_rl import properties as prop
-from glider_rl.acmi import to_acmi
 from glider_rl.cli import compare_main, jsbsim_main, replay_main
-from glider_rl.env import GliderEnv
-from glider_rl.launch import LaunchCondition
-from glider_rl.lqr import make_lqr
-from glider_rl.rollout import fly
+from glider_rl.controllers.lqr import make_lqr
+from glider_rl.envs.glider_env import GliderEnv
+from glider_rl.evaluation.rollout import fly
+from glider_rl.sim import properties as prop
+from glider_rl.sim.launch import LaunchCondition
+from glider_rl.viz.acmi import to_acmi
 
 
 def test_acmi_positions_and_attitudes_match_the_sim(tmp_path) -> None:

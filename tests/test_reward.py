@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from glider_rl.reward import (
+from glider_rl.envs.reward import (
     FT_TO_M,
     PAPER_PENALTY_TERMS,
     Flight,

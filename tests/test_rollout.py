@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from glider_rl.env import GliderEnv
-from glider_rl.lqr import make_lqr
-from glider_rl.rollout import TRAJECTORY_COLUMNS, fly
+from glider_rl.controllers.lqr import make_lqr
+from glider_rl.envs.glider_env import GliderEnv
+from glider_rl.evaluation.rollout import TRAJECTORY_COLUMNS, fly
 
 
 def test_trajectory_and_summary_agree() -> None:

@@ -8,8 +8,8 @@ import pandas as pd
 import pytest
 import torch
 
-from glider_rl.ddpg import CheckpointError
-from glider_rl.run_files import PROGRESS_COLUMNS, RunFiles
+from glider_rl.rl.ddpg import CheckpointError
+from glider_rl.training.run_files import PROGRESS_COLUMNS, RunFiles
 
 
 def test_last_pt_round_trips_and_leaves_no_temp_file(tmp_path: Path) -> None:

@@ -11,7 +11,7 @@ import pandas as pd
 import pytest
 from glide_energy import energy_range_km
 
-from glider_rl.polar import load_polar
+from glider_rl.dynamics.polar import load_polar
 
 ROOT = Path(__file__).resolve().parents[1]
 JSBSIM = shutil.which("jsbsim", path=str(Path(sys.executable).parent))

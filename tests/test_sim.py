@@ -7,10 +7,10 @@ import math
 import numpy as np
 import pytest
 
-from glider_rl import properties as prop
-from glider_rl.assets import AircraftNotFoundError
-from glider_rl.launch import LaunchCondition, UnknownLaunchConditionError
-from glider_rl.sim import GliderSim
+from glider_rl.sim import properties as prop
+from glider_rl.sim.assets import AircraftNotFoundError
+from glider_rl.sim.launch import LaunchCondition, UnknownLaunchConditionError
+from glider_rl.sim.simulator import GliderSim
 
 
 def test_launch_state_matches_the_launch_condition(sim):
@@ -71,8 +71,8 @@ def test_unknown_launch_lists_valid_ones(sim):
 def test_an_aircraft_that_cannot_be_flown_is_a_simulation_error(tmp_path, edit, message) -> None:
     import shutil
 
-    from glider_rl.assets import jsbsim_root
-    from glider_rl.sim import SimulationError
+    from glider_rl.sim.assets import jsbsim_root
+    from glider_rl.sim.simulator import SimulationError
 
     shutil.copytree(jsbsim_root() / "aircraft", tmp_path / "aircraft")
     xml = tmp_path / "aircraft" / "vtail_glider" / "vtail_glider.xml"

@@ -6,7 +6,7 @@ import math
 
 import pandas as pd
 
-from glider_rl.sweep import time_to_policy
+from glider_rl.training.sweep import time_to_policy
 
 
 def rows(*evaluations: tuple[int, float]) -> pd.DataFrame:
@@ -46,8 +46,8 @@ def test_repeated_seeds_and_grid_values_are_refused(tmp_path, capsys) -> None:
 def test_resume_refuses_a_sweep_started_with_another_config(tmp_path, capsys) -> None:
     import json
 
-    from glider_rl.records import RunDirectory
-    from glider_rl.sweep import RECORD
+    from glider_rl.common.records import RunDirectory
+    from glider_rl.training.sweep import RECORD
 
     out, config = tmp_path / "sweep", tmp_path / "c.json"
     config.write_text(json.dumps({"steps": 1200, "agent": {"actor_lr": 3e-4}}))

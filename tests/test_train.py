@@ -17,10 +17,10 @@ import pandas as pd
 import pytest
 import torch
 
-from glider_rl.collector import episode_seed
-from glider_rl.ddpg import DDPGConfig, DDPGPolicy, load_checkpoint
-from glider_rl.env import GliderEnv
-from glider_rl.train import TrainConfig, Trainer
+from glider_rl.envs.glider_env import GliderEnv
+from glider_rl.rl.ddpg import DDPGConfig, DDPGPolicy, load_checkpoint
+from glider_rl.training.collector import episode_seed
+from glider_rl.training.train import TrainConfig, Trainer
 
 REPO = Path(__file__).resolve().parents[1]
 TINY = TrainConfig(launch="LC2", reward="range", episodes=2, exploration_steps=40, chunk_size=16,
@@ -154,12 +154,12 @@ def test_lqr_demonstrations_pretrain_the_actor(tmp_path: Path) -> None:
 def test_pretraining_has_its_own_batch_and_annealed_rate(tmp_path: Path, monkeypatch) -> None:
     """pretrain_batch_size and pretrain_lr: the cloning steps sample that many, at a rate falling from pretrain_lr
     to 0 (cosine); the critic warm-up and learning use the agent's batch, and the actor goes on at actor_lr."""
-    from glider_rl.buffer import ReplayBuffer
+    from glider_rl.rl.buffer import ReplayBuffer
 
     sizes, rates = [], []
     sample = ReplayBuffer.sample
     monkeypatch.setattr(ReplayBuffer, "sample", lambda self, n, rng: sizes.append(n) or sample(self, n, rng))
-    from glider_rl.ddpg import DDPG
+    from glider_rl.rl.ddpg import DDPG
 
     pretrain = DDPG.pretrain_actor
     monkeypatch.setattr(DDPG, "pretrain_actor",
@@ -190,7 +190,7 @@ def test_the_trainer_leaves_torch_process_settings_alone(tmp_path: Path) -> None
 
 def test_the_demonstrator_flies_the_exploration(tmp_path: Path) -> None:
     """exploration "lqr" with demonstrator lqr-glide: the stored fins are that controller's (no noise)."""
-    from glider_rl.lqr import make_lqr
+    from glider_rl.controllers.lqr import make_lqr
 
     config = replace(TINY, episodes=1, exploration="lqr", demonstrator="lqr-glide", demo_noise=0.0,
                      exploration_steps=30, max_flight_time_s=3.0)
@@ -204,7 +204,7 @@ def test_the_demonstrator_flies_the_exploration(tmp_path: Path) -> None:
 def test_launches_are_taken_in_turn_with_each_launchs_optimal_demonstrator(tmp_path: Path, monkeypatch) -> None:
     """launches LC1, LC2: episode i flies from launches[i % 2], the demonstrations are lqr-optimal's for that launch
     (its plan of the nominal launch), and the evaluation covers both launches."""
-    from glider_rl.lqr import make_lqr
+    from glider_rl.controllers.lqr import make_lqr
 
     config = replace(TINY, launches=("LC1", "LC2"), episodes=2, exploration="lqr", demonstrator="lqr-optimal",
                      demo_noise=0.0, exploration_steps=40, max_flight_time_s=2.0, eval_episodes=2)
@@ -217,7 +217,7 @@ def test_launches_are_taken_in_turn_with_each_launchs_optimal_demonstrator(tmp_p
         np.testing.assert_allclose(trainer.buffer.action[first], np.clip(make_lqr("lqr-optimal", launch)(obs),
                                                                         -1.0, 1.0), atol=1e-6)
     assert [env.launch.name for env in trainer.eval_envs] == ["LC1", "LC2"]
-    from glider_rl.launch import LAUNCH_CONDITIONS, LaunchCondition
+    from glider_rl.sim.launch import LAUNCH_CONDITIONS, LaunchCondition
 
     east = LaunchCondition("EAST", altitude_ft=35_500.0, mach=0.85, alpha_deg=0.0, heading_deg=90.0)
     monkeypatch.setitem(LAUNCH_CONDITIONS, "EAST", east)
@@ -229,7 +229,7 @@ def test_the_demonstrator_labels_every_state_the_agent_visits(tmp_path: Path) ->
     """demonstrator_labels: after exploration the agent flies, and each transition's advice is the demonstrator's
     noise-free action at that state (DAgger), its integral reset at each glide; exploration transitions carry it
     too, beside the noisy action taken."""
-    from glider_rl.lqr import make_lqr
+    from glider_rl.controllers.lqr import make_lqr
 
     config = replace(TINY, episodes=None, steps=160, exploration="lqr", demonstrator="lqr-glide", exploration_steps=40,
                      demo_noise=0.05, max_flight_time_s=8.0, demonstrator_labels=True, chunk_size=8)
@@ -253,7 +253,7 @@ def test_the_demonstrator_labels_every_state_the_agent_visits(tmp_path: Path) ->
 def test_handover_episodes_start_where_the_demonstrator_left_the_glide(tmp_path: Path) -> None:
     """handover_share: after exploration the demonstrator flies the glide, unrecorded, down to the energy height drawn
     for the episode, and the agent's first stored state is just below it; the glide's time includes the handover."""
-    from glider_rl.ddpg import EXTENDED_FEATURE_NAMES
+    from glider_rl.rl.ddpg import EXTENDED_FEATURE_NAMES
 
     config = replace(TINY, episodes=3, observation="extended", exploration="lqr", demonstrator="lqr-glide",
                      handover_share=0.9, handover_energy_ft=(30_000.0, 36_000.0), chunk_size=1)
@@ -275,7 +275,7 @@ def test_handover_episodes_start_where_the_demonstrator_left_the_glide(tmp_path:
 
 
 def features_of(obs: np.ndarray) -> np.ndarray:
-    from glider_rl.ddpg import features
+    from glider_rl.rl.ddpg import features
 
     return features(obs, 0.0)
 
@@ -285,7 +285,7 @@ def test_extended_observation_trains_and_flies_in_compare(tmp_path: Path, observ
     """The 16 extended features (18 with navigation) in the buffer and the checkpoint; glider-compare builds the
     matching env."""
     from glider_rl.cli import compare_main
-    from glider_rl.ddpg import feature_names, features
+    from glider_rl.rl.ddpg import feature_names, features
 
     trainer = train(tmp_path / "run", replace(TINY, observation=observation, condition="random-wind"))
     assert trainer.buffer.obs.shape[1] == len(feature_names(observation)) == inputs

@@ -6,9 +6,9 @@ import math
 
 import pytest
 
-from glider_rl import properties as prop
-from glider_rl.polar import load_polar
-from glider_rl.trim import TrimError, trim_glide
+from glider_rl.dynamics.polar import load_polar
+from glider_rl.dynamics.trim import TrimError, trim_glide
+from glider_rl.sim import properties as prop
 
 
 @pytest.mark.parametrize("launch", ["LC1", "LC2"])

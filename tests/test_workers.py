@@ -9,7 +9,7 @@ import time
 
 import pytest
 
-from glider_rl import workers
+from glider_rl.parallel import workers
 
 
 def test_ctrl_c_raises_at_the_next_poll_and_leaves_no_worker_or_manager_thread(monkeypatch) -> None:

@@ -9,17 +9,17 @@ import math
 import sys
 from pathlib import Path
 
-from glider_rl.assets import AircraftNotFoundError
 from glider_rl.cli.runner import airframe, airframe_arguments, check_folder_and_backend, command, fail, plain
-from glider_rl.env import OBSERVATIONS
-from glider_rl.launch import (
+from glider_rl.common.termination import stopped_by
+from glider_rl.controllers.lqr import VARIANTS
+from glider_rl.envs.glider_env import OBSERVATIONS
+from glider_rl.sim.assets import AircraftNotFoundError
+from glider_rl.sim.launch import (
     LAUNCH_CONDITIONS,
     UnknownLaunchConditionError,
     get_launch,
 )
-from glider_rl.lqr import VARIANTS
-from glider_rl.sim import GliderSim, SimulationError
-from glider_rl.termination import stopped_by
+from glider_rl.sim.simulator import GliderSim, SimulationError
 
 
 @command("glider-compare")
@@ -30,12 +30,12 @@ def main(argv: list[str] | None = None) -> int:
     written and the errors are listed), 2 for bad input, 130 when interrupted (143 after SIGTERM; the runs flown so
     far are kept in --out; ``--resume`` flies the rest).
     """
-    from glider_rl import compare
-    from glider_rl.cluster import BackendError
-    from glider_rl.conditions import UnknownConditionError
-    from glider_rl.ddpg import CheckpointError
-    from glider_rl.records import OutputDirectoryError, RunDirectory
-    from glider_rl.workers import available_cores
+    from glider_rl.common.records import OutputDirectoryError, RunDirectory
+    from glider_rl.evaluation import compare
+    from glider_rl.parallel.cluster import BackendError
+    from glider_rl.parallel.workers import available_cores
+    from glider_rl.rl.ddpg import CheckpointError
+    from glider_rl.sim.conditions import UnknownConditionError
 
     parser = argparse.ArgumentParser(prog="glider-compare", description=plain(main.__doc__),
                                      formatter_class=argparse.ArgumentDefaultsHelpFormatter)
@@ -118,8 +118,8 @@ def _kept(out: Path) -> int:
 
 
 def _listing() -> str:
-    from glider_rl import compare
-    from glider_rl.conditions import PRESETS
+    from glider_rl.evaluation import compare
+    from glider_rl.sim.conditions import PRESETS
 
     launches = "\n".join(f"  {lc.name:<6} {lc.altitude_ft:.0f} ft, Mach {lc.mach:g}, alpha {lc.alpha_deg:g} deg"
                          for lc in LAUNCH_CONDITIONS.values())
@@ -133,9 +133,9 @@ def _check_compare_args(args: argparse.Namespace) -> tuple[str, object] | None:
     """Every option checked before anything is flown (CompareError names the option); the learner
     (its label and PolicySource) if a learned controller is compared."""
 
-    from glider_rl import compare
-    from glider_rl.learned import PolicyError, PolicySource
-    from glider_rl.workers import available_cores
+    from glider_rl.controllers.learned import PolicyError, PolicySource
+    from glider_rl.evaluation import compare
+    from glider_rl.parallel.workers import available_cores
 
     compare.check_inputs(args.controllers, args.launch, args.condition, args.runs, args.policy, args.limit)
     if not (math.isfinite(args.course_tolerance_km) and args.course_tolerance_km > 0):
@@ -175,8 +175,7 @@ def _check_compare_args(args: argparse.Namespace) -> tuple[str, object] | None:
 
 def _figure_cells(figures: list[str], launches: list[str], conditions: list[str]) -> list[tuple[str, str]]:
     """--figures as (launch, condition) cells of the comparison."""
-    from glider_rl import compare
-
+    from glider_rl.evaluation import compare
     every = [(launch, condition) for launch in launches for condition in conditions]
     if figures == ["all"]:
         return every
@@ -196,8 +195,10 @@ def _run_comparison(args: argparse.Namespace, argv: list[str] | None, learner) -
 
     from tqdm import tqdm
 
-    from glider_rl import cache, compare, plots
-    from glider_rl.records import run_metadata, write_json, write_text
+    from glider_rl.common import cache
+    from glider_rl.common.records import run_metadata, write_json, write_text
+    from glider_rl.evaluation import compare
+    from glider_rl.viz import plots
 
     cache.probe()  # an unwritable cache is said here, once; the workers stay quiet about it
     identity = _comparison_identity(args, learner)
@@ -268,8 +269,8 @@ _IDENTITY = ("controllers", "launch", "condition", "runs", "seed", "policy", "ve
 
 def _comparison_identity(args: argparse.Namespace, learner) -> dict:
     """Everything a comparison's rows depend on: its options, and the content of the policy and aircraft files."""
-    from glider_rl.assets import aircraft_digest
-    from glider_rl.learned import source_digests
+    from glider_rl.controllers.learned import source_digests
+    from glider_rl.sim.assets import aircraft_digest
 
     identity = {k: getattr(args, k) for k in _IDENTITY}
     identity.update(source_digests(learner[1]) if learner is not None else {})
@@ -279,8 +280,8 @@ def _comparison_identity(args: argparse.Namespace, learner) -> dict:
 
 def _check_same_comparison(record: Path, identity: dict) -> None:
     """CompareError unless ``record`` (comparison.json) describes the same comparison as ``identity``."""
-    from glider_rl import compare
-    from glider_rl.records import changed_keys, read_record
+    from glider_rl.common.records import changed_keys, read_record
+    from glider_rl.evaluation import compare
 
     try:
         changed = changed_keys(read_record(record, "comparison"), identity)
@@ -295,8 +296,7 @@ def _check_same_comparison(record: Path, identity: dict) -> None:
 
 def _kept_row(path: Path, scenario) -> dict | None:
     """A run file of an interrupted comparison, if it holds that scenario's whole row (else None: fly it again)."""
-    from glider_rl import compare
-
+    from glider_rl.evaluation import compare
     try:
         row = json.loads(path.read_text())
     except (ValueError, OSError):
@@ -310,7 +310,7 @@ def _kept_row(path: Path, scenario) -> dict | None:
 
 
 def _write_acmi(todo, folder: Path) -> None:
-    from glider_rl.acmi import write_acmi
+    from glider_rl.viz.acmi import write_acmi
 
     for scenario in todo:
         csv = folder / f"{scenario.name}.csv"
@@ -322,8 +322,7 @@ def _compare_figures(args: argparse.Namespace, summary, out: Path, plots) -> int
     """The figures of each --figures cell in figures/<launch>_<condition>/; the number of cells drawn."""
     import pandas as pd
 
-    from glider_rl import compare
-
+    from glider_rl.evaluation import compare
     progress = [Path(args.policy).parent / "progress.csv"] if args.policy and args.policy.endswith(".pt") else []
     drawn = 0
     for launch, condition in args.cells:
@@ -346,9 +345,9 @@ def _compare_figures(args: argparse.Namespace, summary, out: Path, plots) -> int
 def reference_schedule(args: argparse.Namespace, summary, launch: str, condition: str):
     """The optimal schedule for the figure run's launch state (cached by the comparison) in its steady wind (the
     run's own, where the condition draws one per run), or None."""
-    from glider_rl import compare
-    from glider_rl.conditions import Wind, get_conditions
-    from glider_rl.units import KT_TO_FPS
+    from glider_rl.common.units import KT_TO_FPS
+    from glider_rl.evaluation import compare
+    from glider_rl.sim.conditions import Wind, get_conditions
 
     if args.limit == "none":
         return None

@@ -5,9 +5,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from glider_rl.assets import AircraftNotFoundError
 from glider_rl.cli.runner import command, fail, plain
-from glider_rl.sim import SimulationError
+from glider_rl.sim.assets import AircraftNotFoundError
+from glider_rl.sim.simulator import SimulationError
 
 
 @command("glider-jsbsim")
@@ -17,7 +17,7 @@ def main(argv: list[str] | None = None) -> int:
     What ``jsbsim --root <root> scripts/SCRIPT.xml`` does from a checkout, for an installed package: the
     script runs in JSBSim against the bundled root, and its output files land in --out.
     """
-    from glider_rl.assets import jsbsim_root, run_script, stock_scripts
+    from glider_rl.sim.assets import jsbsim_root, run_script, stock_scripts
 
     parser = argparse.ArgumentParser(prog="glider-jsbsim", description=plain(main.__doc__),
                                      formatter_class=argparse.ArgumentDefaultsHelpFormatter)

@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 from glider_rl.cli.runner import command, fail, plain
-from glider_rl.launch import (
+from glider_rl.sim.launch import (
     LAUNCH_CONDITIONS,
     UnknownLaunchConditionError,
     get_launch,
@@ -18,9 +18,9 @@ from glider_rl.launch import (
 @command("glider-optimal")
 def main(argv: list[str] | None = None) -> int:
     """``glider-optimal``: the maximum-range glide (the range limit) from a launch, by direct collocation."""
-    from glider_rl import optimal
-    from glider_rl.conditions import UnknownConditionError, get_conditions
-    from glider_rl.records import run_metadata, write_json, write_text
+    from glider_rl.common.records import run_metadata, write_json, write_text
+    from glider_rl.dynamics import optimal
+    from glider_rl.sim.conditions import UnknownConditionError, get_conditions
 
     parser = argparse.ArgumentParser(prog="glider-optimal", description=plain(main.__doc__),
                                      formatter_class=argparse.ArgumentDefaultsHelpFormatter)
@@ -58,8 +58,7 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     report = glide.report()
     if args.out is not None:
-        from glider_rl import plots
-
+        from glider_rl.viz import plots
         try:
             write_text(args.out / "schedule.csv", glide.schedule.to_csv(index=False, float_format="%.6g"))
             write_json(args.out / "report.json", {**report, "argv": argv if argv is not None else sys.argv[1:],

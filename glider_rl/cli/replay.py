@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 
 from glider_rl.cli.runner import command, fail, plain
-from glider_rl.launch import (
+from glider_rl.sim.launch import (
     LAUNCH_CONDITIONS,
     UnknownLaunchConditionError,
     get_launch,
@@ -16,7 +16,7 @@ from glider_rl.launch import (
 @command("glider-replay")
 def main(argv: list[str] | None = None) -> int:
     """``glider-replay CSV... --acmi``: trajectory CSVs as Tacview ACMI files (open them in Tacview)."""
-    from glider_rl.acmi import ReplayError, write_acmi
+    from glider_rl.viz.acmi import ReplayError, write_acmi
 
     parser = argparse.ArgumentParser(prog="glider-replay", description=plain(main.__doc__),
                                      formatter_class=argparse.ArgumentDefaultsHelpFormatter)

@@ -13,7 +13,7 @@ import warnings
 from collections.abc import Callable
 from pathlib import Path
 
-from glider_rl.sim import GliderSim
+from glider_rl.sim.simulator import GliderSim
 
 
 def command(prog: str) -> Callable[[Callable[[list[str] | None], int]], Callable[[list[str] | None], int]]:
@@ -25,8 +25,7 @@ def command(prog: str) -> Callable[[Callable[[list[str] | None], int]], Callable
     def wrap(main: Callable[[list[str] | None], int]) -> Callable[[list[str] | None], int]:
         @functools.wraps(main)
         def run(argv: list[str] | None = None) -> int:
-            from glider_rl import termination
-
+            from glider_rl.common import termination
             previous_term = signal.getsignal(signal.SIGTERM)
             previous_show = warnings.showwarning
             termination.sigterm_as_interrupt()
@@ -58,7 +57,7 @@ def fail(prog: str, error: Exception) -> int:
 
 
 def airframe_arguments(parser: argparse.ArgumentParser) -> None:
-    from glider_rl.assets import AIRCRAFT_NAME
+    from glider_rl.sim.assets import AIRCRAFT_NAME
 
     parser.add_argument("--aircraft", default=AIRCRAFT_NAME,
                         help="the JSBSim aircraft to fly (aircraft/<name>/<name>.xml under --root)")
@@ -69,7 +68,7 @@ def airframe_arguments(parser: argparse.ArgumentParser) -> None:
 def airframe(args: argparse.Namespace) -> dict[str, str]:
     """The env keywords of --root/--aircraft, checked by loading the aircraft (AircraftNotFoundError,
     SimulationError)."""
-    from glider_rl.assets import AIRCRAFT_NAME
+    from glider_rl.sim.assets import AIRCRAFT_NAME
 
     if args.root is None and args.aircraft == AIRCRAFT_NAME:
         return {}
@@ -85,7 +84,7 @@ def check_force_or_resume(args: argparse.Namespace, error: type[Exception]) -> N
 
 def check_folder_and_backend(args: argparse.Namespace, error: type[Exception]) -> None:
     """--force with --resume, and --address without Ray, refused (``error`` names the command's own class)."""
-    from glider_rl.cluster import require_ray
+    from glider_rl.parallel.cluster import require_ray
 
     check_force_or_resume(args, error)
     if args.backend == "ray":

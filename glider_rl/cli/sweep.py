@@ -8,10 +8,10 @@ import sys
 from pathlib import Path
 
 from glider_rl.cli.runner import check_folder_and_backend, command, fail, plain
-from glider_rl.launch import (
+from glider_rl.common.termination import stopped_by
+from glider_rl.sim.launch import (
     UnknownLaunchConditionError,
 )
-from glider_rl.termination import stopped_by
 
 
 @command("glider-sweep")
@@ -21,10 +21,11 @@ def main(argv: list[str] | None = None) -> int:
     Exit status: 0 when every trial finished and was evaluated, 2 for bad input, 130 when
     interrupted (143 after SIGTERM; finished trials and every trial's last.pt are kept; ``--resume`` continues).
     """
-    from glider_rl import compare, sweep
-    from glider_rl.cluster import BackendError
-    from glider_rl.records import OutputDirectoryError, RunDirectory, read_json, run_metadata, write_json
-    from glider_rl.workers import available_cores
+    from glider_rl.common.records import OutputDirectoryError, RunDirectory, read_json, run_metadata, write_json
+    from glider_rl.evaluation import compare
+    from glider_rl.parallel.cluster import BackendError
+    from glider_rl.parallel.workers import available_cores
+    from glider_rl.training import sweep
 
     parser = argparse.ArgumentParser(prog="glider-sweep", description=plain(main.__doc__),
                                      formatter_class=argparse.ArgumentDefaultsHelpFormatter)

@@ -8,12 +8,12 @@ import sys
 from pathlib import Path
 
 from glider_rl.cli.runner import check_force_or_resume, command, fail, plain
-from glider_rl.launch import (
+from glider_rl.common.termination import stopped_by
+from glider_rl.sim.launch import (
     LAUNCH_CONDITIONS,
     UnknownLaunchConditionError,
     get_launch,
 )
-from glider_rl.termination import stopped_by
 
 
 @command("glider-train")
@@ -23,10 +23,10 @@ def main(argv: list[str] | None = None) -> int:
     Exit status: 0 finished, 2 bad input, 130 interrupted (143 after SIGTERM; ``last.pt`` holds the run up to the last
     whole episode; ``--resume`` continues it to the same result).
     """
-    from glider_rl.conditions import UnknownConditionError
-    from glider_rl.ddpg import CheckpointError
-    from glider_rl.records import OutputDirectoryError, RunDirectory
-    from glider_rl.reward import UnknownRewardError
+    from glider_rl.common.records import OutputDirectoryError, RunDirectory
+    from glider_rl.envs.reward import UnknownRewardError
+    from glider_rl.rl.ddpg import CheckpointError
+    from glider_rl.sim.conditions import UnknownConditionError
 
     parser = argparse.ArgumentParser(prog="glider-train", description=plain(main.__doc__),
                                      formatter_class=argparse.ArgumentDefaultsHelpFormatter)
@@ -74,7 +74,7 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _train(args: argparse.Namespace, config) -> int:
-    from glider_rl.train import Trainer, configure_torch
+    from glider_rl.training.train import Trainer, configure_torch
 
     configure_torch(config.torch_threads)
     trainer = Trainer(config, args.out, save_buffer=not args.no_save_buffer)
@@ -97,10 +97,10 @@ def _train(args: argparse.Namespace, config) -> int:
 
 
 def _train_config(args: argparse.Namespace):
-    from glider_rl.conditions import get_conditions
-    from glider_rl.records import read_json
-    from glider_rl.reward import make_reward
-    from glider_rl.train import TrainConfig
+    from glider_rl.common.records import read_json
+    from glider_rl.envs.reward import make_reward
+    from glider_rl.sim.conditions import get_conditions
+    from glider_rl.training.train import TrainConfig
 
     if args.resume:
         base = _resumed_train_config(args.out / "config.json")
@@ -131,8 +131,8 @@ def _train_config(args: argparse.Namespace):
 
 def _resumed_train_config(saved: Path):
     """The TrainConfig a run directory was started with, or an error saying why it is not a training run."""
-    from glider_rl.records import read_json
-    from glider_rl.train import TrainConfig
+    from glider_rl.common.records import read_json
+    from glider_rl.training.train import TrainConfig
 
     if not saved.is_file():
         raise FileNotFoundError(f"cannot resume: {saved} does not exist")

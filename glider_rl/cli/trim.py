@@ -6,19 +6,19 @@ import argparse
 import dataclasses
 import json
 
-from glider_rl.assets import AircraftNotFoundError
 from glider_rl.cli.runner import airframe_arguments, command, fail, plain
-from glider_rl.launch import (
+from glider_rl.controllers.lqr import VARIANTS, DesignPoint, design, loop_margins, variant_config
+from glider_rl.dynamics.linearise import linearise, modes
+from glider_rl.dynamics.trim import TrimError
+from glider_rl.sim.assets import AircraftNotFoundError
+from glider_rl.sim.launch import (
     LAUNCH_CONDITIONS,
     LaunchOutsideEnvelopeError,
     UnknownLaunchConditionError,
     check_launch,
     get_launch,
 )
-from glider_rl.linearise import linearise, modes
-from glider_rl.lqr import VARIANTS, DesignPoint, design, loop_margins, variant_config
-from glider_rl.sim import GliderSim, SimulationError
-from glider_rl.trim import TrimError
+from glider_rl.sim.simulator import GliderSim, SimulationError
 
 _TRIM_KEYS = ("alpha_deg", "theta_deg", "gamma_deg", "l_over_d", "rcf_deg", "lcf_deg", "residual")
 

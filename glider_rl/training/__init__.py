@@ -1,0 +1,5 @@
+"""Layer 10: learning a controller: the training config and loop, episode collection, reward
+calibration, run files and sweeps.
+
+See the README's "The package" for the layer order; ``make lint`` enforces it (import-linter).
+"""

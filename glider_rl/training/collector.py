@@ -1,0 +1,126 @@
+"""Flying one training episode: the env reset to the episode's seed, the demonstrator's handover and labels,
+each action from a callback, each step handed on as it is flown, the step budget's last step.
+
+:class:`~glider_rl.training.train.Trainer` flies every episode with :meth:`Collector.fly`, storing (and so
+learning from) each step as it comes; the collector holds the training envs and the
+demonstrators, and nothing of the learning.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any, NamedTuple
+
+import numpy as np
+
+from glider_rl.common.pause import pause_point
+from glider_rl.common.units import energy_height_ft
+from glider_rl.envs.glider_env import Dispersion, GliderEnv
+from glider_rl.rl.buffer import Step
+from glider_rl.rl.ddpg import features
+
+if TYPE_CHECKING:
+    from glider_rl.training.train import TrainConfig
+
+Act = Callable[[np.ndarray, np.ndarray | None, bool], np.ndarray]  # (features, advice, exploring) -> actor action
+Take = Callable[[Step, dict[str, float]], None]  # each step and its reward terms, as it is flown
+
+
+class EpisodeEnd(NamedTuple):
+    """How a training episode ended: its return and the env's last info."""
+
+    total_return: float
+    info: dict[str, Any]
+
+
+def make_env(config: TrainConfig, launch: str, dispersion: bool | None = None) -> GliderEnv:
+    """A training (``dispersion=None``: the config's dispersions) or evaluation env of a run."""
+    disperse = config.dispersion if dispersion is None else dispersion
+    return GliderEnv(launch=launch, condition=config.condition, reward=config.reward, observation=config.observation,
+                     max_flight_time_s=config.max_flight_time_s, dispersion=Dispersion() if disperse else None)
+
+
+def episode_seed(seed: int, episode: int) -> int:
+    """A well-mixed env seed per episode: a resumed run replays the same scenarios."""
+    return int(np.random.SeedSequence([seed, episode]).generate_state(1)[0])
+
+
+class Collector:
+    """The training envs (one per launch, episode i from launches[i % n]), the demonstrators, and the episode loop."""
+
+    def __init__(self, config: TrainConfig) -> None:
+        self.config = config
+        self.envs = [make_env(config, launch) for launch in config.training_launches()]
+        self.course_rad = self.envs[0].launch.heading_deg * math.pi / 180.0
+        self.action_scale = np.float32(config.agent.action_scale)
+        self._demonstrators: dict[tuple[str, float | None], Any] = {}
+
+    def env_for(self, episode: int) -> GliderEnv:
+        return self.envs[episode % len(self.envs)]
+
+    def fly(self, episode: int, env_steps: int, act: Act, take: Take, check: Callable[[], None]) -> EpisodeEnd:
+        """Fly training episode ``episode``, begun after ``env_steps`` env steps of the run.
+
+        ``act(x, advice, exploring)`` gives each action in the actor's units (``advice``: the
+        demonstrator's there, when it demonstrates or labels); ``take(step, reward_terms)``
+        receives each step as it is flown; ``check()`` runs before each step (Ctrl-C).
+        """
+        cfg, env = self.config, self.env_for(episode)
+        obs, info = env.reset(seed=episode_seed(cfg.seed, episode))
+        for demonstrator in self._demonstrators.values():
+            demonstrator.reset()  # its cross-range integral starts each glide at zero, resumed or not
+        ended = False
+        if env_steps >= cfg.exploration_steps:
+            obs, info, ended = self._hand_over(episode, obs, info, check)
+        x = features(obs, self.course_rad)
+        total = 0.0
+        while not ended:
+            check()
+            exploring = env_steps < cfg.exploration_steps
+            advice = self._demonstrate(episode, obs) if exploring or cfg.demonstrator_labels else None
+            if exploring:
+                pause_point("train.explore")
+            action = act(x, advice, exploring)
+            obs, reward, terminated, truncated, info = env.step(action * self.action_scale)
+            x_next = features(obs, self.course_rad)
+            env_steps += 1
+            truncated = truncated or env_steps == cfg.steps  # a step budget ends on its step, not later
+            total += reward
+            take(Step(x, action, reward, x_next, terminated, truncated, action if advice is None else advice),
+                 info["reward_terms"])
+            x = x_next
+            ended = terminated or truncated
+        return EpisodeEnd(total, info)
+
+    def _hand_over(self, episode: int, obs: np.ndarray, info: dict[str, Any],
+                   check: Callable[[], None]) -> tuple[np.ndarray, dict[str, Any], bool]:
+        """A handover episode (``handover_share``): the demonstrator flies, unrecorded, down to the drawn energy
+        height. Returns the observation and info there, and whether the glide already ended."""
+        cfg, env = self.config, self.env_for(episode)
+        draw = np.random.default_rng([cfg.seed, 2, episode])  # per episode: a resumed run draws the same
+        if draw.random() >= cfg.handover_share:
+            return obs, info, False
+        handover_ft = draw.uniform(*cfg.handover_energy_ft)
+        while energy_height_ft(float(obs[9]), float(np.linalg.norm(obs[:3]))) > handover_ft:
+            check()
+            pause_point("train.handover")
+            obs, _, terminated, truncated, info = env.step(self._demonstrate(episode, obs) * self.action_scale)
+            if terminated or truncated:
+                return obs, info, True
+        return obs, info, False
+
+    def _demonstrate(self, episode: int, obs: np.ndarray) -> np.ndarray | None:
+        """The demonstrator's noise-free action at ``obs`` in the actor's units (None with random exploration)."""
+        cfg = self.config
+        if cfg.exploration == "random":
+            return None
+        alphas = cfg.demo_alpha_deg or (None,)
+        key = (self.env_for(episode).launch.name, alphas[episode % len(alphas)])
+        if key not in self._demonstrators:
+            from glider_rl.controllers.lqr import LQRConfig, make_lqr
+
+            self._demonstrators[key] = make_lqr(cfg.demonstrator, self.env_for(episode).launch, LQRConfig(
+                alpha_deg=key[1], flare_clearance_ft=cfg.demo_flare_clearance_ft),
+                                                course_deg=math.degrees(self.course_rad))
+        return np.clip(self._demonstrators[key](obs) / self.action_scale, -1.0, 1.0).astype(np.float32)

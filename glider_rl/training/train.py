@@ -1,0 +1,595 @@
+"""The training loop behind ``glider-train``: explore, calibrate, pretrain, learn, evaluate.
+
+The run (Secs. 2.3, 2.4 and Fig. 8), one episode at a time (:meth:`Trainer._train_episode`
+flies it with the :class:`~glider_rl.training.collector.Collector`):
+
+1. **explore**: random actions (or a demonstrator's, ``exploration="lqr"``) for
+   ``exploration_steps``; the steps are held in a :class:`~glider_rl.training.calibration.Calibration`;
+2. **calibrate**: with the paper's reward that data sets the eq. (7) weights, then joins the buffer;
+3. **pretrain** (option): the actor clones the demonstrations, then the critic learns its values;
+4. **learn**: the agent acts with Gaussian noise (from the launch, or where the demonstrator hands
+   the glide over, ``handover_share``); the :class:`~glider_rl.rl.buffer.Feeder` moves its steps into
+   the buffer in chunks, each paying for ``updates_per_step`` updates per transition;
+5. **evaluate**: every ``eval_interval`` episodes, noise-free glides decide ``best.pt``.
+
+``last.pt`` is one consistent unit, written atomically at episode boundaries (every
+``checkpoint_interval`` episodes, at the end and on Ctrl-C; the files are
+:class:`~glider_rl.training.run_files.RunFiles`): the agent (weights, optimisers, targets, its RNGs),
+the exploration RNG, the counters, the progress rows, the replay buffer, the feeder's state
+(the partly filled chunk, the n-step window, the updates owed) and the exploration data awaiting
+calibration. ``progress.csv`` is a view of its rows, rewritten after it. Ctrl-C is honoured at
+the next env step, update, pretraining step or evaluation step: the episode in progress is
+discarded (the state returns to the snapshot taken at its start, buffer included), so a resumed
+run repeats it and ends where an uninterrupted one ends, bit for bit on one machine.
+``learning_curve.png`` (Fig. 8's analogue) when the run ends or is interrupted.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import json
+import math
+import os
+import signal
+import sys
+import threading
+import time
+import types
+import typing
+from dataclasses import asdict, dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+
+from glider_rl.common.pause import pause_point
+from glider_rl.common.records import run_metadata
+from glider_rl.envs.glider_env import CONTROL_HZ, OBSERVATIONS, GliderEnv
+from glider_rl.envs.reward import PaperReward
+from glider_rl.evaluation.rollout import COURSE_TOLERANCE_KM, fly
+from glider_rl.rl.buffer import Feeder, NStep, ReplayBuffer, Step
+from glider_rl.rl.ddpg import (
+    DDPG,
+    DDPGConfig,
+    DDPGPolicy,
+    config_from_dict,
+    feature_names,
+)
+from glider_rl.sim.assets import aircraft_digest
+from glider_rl.sim.launch import get_launch
+from glider_rl.training.calibration import Calibration
+from glider_rl.training.collector import Collector, EpisodeEnd, make_env
+from glider_rl.training.run_files import RunFiles
+
+EXPLORATIONS = ("random", "lqr")
+# LQR variants that demonstrate; "lqr-optimal" tracks the range limit of the nominal launch in calm air (one plan
+# per launch, solved once and cached), whatever the episode's dispersion and wind
+DEMONSTRATORS = ("lqr", "lqr-integral", "lqr-glide", "lqr-optimal")
+_RANGE_RANKS = 1_000.0  # km: more than any glide's range, so one more success outranks any range
+EVAL_SEED = 1_000_000  # evaluation episodes use seeds EVAL_SEED + i, never drawn in training
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    """One training run. Budget: ``episodes`` or ``steps`` (env steps), whichever is given."""
+
+    launch: str = "LC1"
+    launches: tuple[str, ...] = ()  # option: several launches, episode i (training and evaluation) from launches[i % n]
+    condition: str = "calm"
+    reward: str = "paper"  # eqs. (7)-(8)
+    observation: str = "state"  # eq. (2); "extended": alpha, beta, Mach, course error and energy height join it;
+    # "navigation": the cross-range integral too (so the lqr-integral family's labels are a function of the input), and
+    # the network also reads the altitude clipped at ddpg.LOW_ALTITUDE_FT (the float below 500 ft)
+    episodes: int | None = None
+    steps: int | None = None
+    seed: int = 0
+    exploration_steps: int = 10_000  # Sec. 3: random actions before learning; paper gives no count
+    exploration: str = "random"  # Sec. 3: "random"; option "lqr": the LQR's glides (plus demo_noise) as demonstrations
+    demo_noise: float = 0.02  # Gaussian noise on the LQR's fin commands (env units) during "lqr" exploration
+    demonstrator: str = "lqr"  # "lqr" exploration: which LQR variant demonstrates (DEMONSTRATORS)
+    demo_alpha_deg: tuple[float, ...] = ()  # "lqr" exploration: one LQR per alpha, in turn (empty: launch trim)
+    # demonstrator "lqr-optimal": the floor of its reference altitude (LQRConfig.flare_clearance_ft), so the float
+    # that ends the optimal glide is demonstrated at a height a cloned policy can hold without touching the ground
+    demo_flare_clearance_ft: float = 5.0
+    pretrain_steps: int = 0  # option: behaviour-cloning steps of the actor, then as many critic-only steps
+    pretrain_batch_size: int | None = None  # the cloning steps' minibatch (None: agent.batch_size)
+    pretrain_lr: float | None = None  # the cloning steps' learning rate, cosine-annealed to 0 (None: agent.actor_lr)
+    # option: after exploration too, the demonstrator labels every state the agent visits with its own action, and the
+    # cloning term (agent.bc_weight) regresses those labels (DAgger, Ross et al. 2011), not the agent's own actions
+    demonstrator_labels: bool = False
+    # option: in this share of the episodes after exploration the demonstrator flies the glide, unrecorded, down to
+    # an energy height drawn uniformly from handover_energy_ft, and the agent flies the rest: the end of the glide
+    # (the pull-up and float of lqr-optimal) is then flown, and labelled, many times per full glide's steps
+    handover_share: float = 0.0
+    handover_energy_ft: tuple[float, float] = (5_000.0, 15_000.0)
+    chunk_size: int = 1_000  # Sec. 2.3: "data ... fed to the neural nets in chunks"; size not given
+    updates_per_step: float = 1.0
+    calibration_share: float = 0.01  # each eq. (7) term's share of the mean reward after calibration
+    eval_interval: int = 10  # episodes between evaluations (Sec. 2.3: "the best model was saved")
+    eval_episodes: int = 1
+    best_metric: str = "return"  # best.pt by evaluation "return", or "range_km": most successes, then range
+    checkpoint_interval: int = 10  # episodes between last.pt writes
+    max_flight_time_s: float = 1500.0
+    dispersion: bool = False  # launch dispersions (env.Dispersion) in training episodes
+    torch_threads: int = 1  # 2 make an update ~18 % faster on 2 cores but leave none for a second run
+    agent: DDPGConfig = field(default_factory=DDPGConfig)
+
+    def validate(self) -> None:
+        if (self.episodes is None) == (self.steps is None):
+            raise ValueError("give exactly one budget: episodes or steps")
+        budget = self.episodes if self.episodes is not None else self.steps
+        if budget <= 0:
+            raise ValueError(f"the budget must be positive, got {budget}")
+        if self.best_metric not in ("return", "range_km"):
+            raise ValueError(f"unknown best_metric {self.best_metric!r}; valid: return, range_km")
+        if self.exploration not in EXPLORATIONS:
+            raise ValueError(f"unknown exploration {self.exploration!r}; valid: {', '.join(EXPLORATIONS)}")
+        if self.observation not in OBSERVATIONS:
+            raise ValueError(f"unknown observation {self.observation!r}; valid: {', '.join(OBSERVATIONS)}")
+        headings = {get_launch(name).heading_deg for name in self.training_launches()}
+        if len(headings) > 1:
+            names = ", ".join(self.launches)
+            raise ValueError(f"launches {names} have different headings; one policy flies one course")
+        if self.demonstrator not in DEMONSTRATORS:
+            raise ValueError(f"unknown demonstrator {self.demonstrator!r}; valid: {', '.join(DEMONSTRATORS)}")
+        for name in ("pretrain_batch_size", "pretrain_lr"):
+            if getattr(self, name) is not None and getattr(self, name) <= 0:
+                raise ValueError(f"{name} must be positive (or null for the agent's own), got {getattr(self, name)}")
+        if self.demo_flare_clearance_ft < 0.0:
+            raise ValueError(f"demo_flare_clearance_ft must be >= 0, got {self.demo_flare_clearance_ft}")
+        if self.demonstrator_labels and self.exploration != "lqr":
+            raise ValueError("demonstrator_labels needs exploration 'lqr' (the demonstrator it names)")
+        if not 0.0 <= self.handover_share < 1.0:  # some whole glides: those are what is evaluated, and they progress
+            raise ValueError(f"handover_share must be in [0, 1), got {self.handover_share}")
+        if self.handover_share > 0.0 and self.exploration != "lqr":
+            raise ValueError("handover_share needs exploration 'lqr' (the demonstrator that flies the handover)")
+        low, high = self.handover_energy_ft
+        if not 0.0 <= low <= high:
+            raise ValueError(f"handover_energy_ft must be (low, high) with 0 <= low <= high, got {low}, {high}")
+        for name in ("exploration_steps", "pretrain_steps", "chunk_size", "eval_interval", "eval_episodes",
+                     "checkpoint_interval", "torch_threads"):
+            if getattr(self, name) < (0 if name in ("exploration_steps", "pretrain_steps") else 1):
+                raise ValueError(f"{name} must be positive, got {getattr(self, name)}")
+        for name, ok, expected in (("updates_per_step", self.updates_per_step > 0.0, "> 0"),
+                                   ("max_flight_time_s", self.max_flight_time_s > 0.0, "> 0"),
+                                   ("calibration_share", 0.0 < self.calibration_share <= 1.0, "in (0, 1]"),
+                                   ("demo_noise", self.demo_noise >= 0.0, ">= 0")):
+            if not ok:
+                raise ValueError(f"config field {name} must be {expected}, got {getattr(self, name)!r}")
+        self.agent.validate()
+        self._check_buffer_fits()
+
+    def _check_buffer_fits(self) -> None:
+        """A replay buffer larger than half this machine's memory is refused before it is allocated."""
+        inputs = len(feature_names(self.observation))
+        need = ReplayBuffer.bytes_per_transition(inputs, 2) * self.agent.buffer_size
+        memory = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+        if need > memory / 2:
+            raise ValueError(f"config field agent.buffer_size {self.agent.buffer_size} needs {need / 2**30:.1f} GiB "
+                             f"of replay buffer; this machine has {memory / 2**30:.1f} GiB (at most half is allowed)")
+
+    def training_launches(self) -> tuple[str, ...]:
+        """The launches episodes are flown from, in turn."""
+        return self.launches or (self.launch,)
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> TrainConfig:
+        """From JSON, every field type-checked (ValueError naming the field) before anything starts."""
+        if not isinstance(data, dict):
+            raise ValueError(f"a config must be a JSON object, got {type(data).__name__}")
+        known = {f.name for f in dataclasses.fields(cls)}
+        unknown = sorted(set(data) - known)
+        if unknown:
+            raise ValueError(f"unknown config keys {unknown}; valid: {', '.join(sorted(known))}")
+        agent = data.get("agent", {})
+        if not isinstance(agent, dict):
+            raise ValueError(f"config field agent must be an object of DDPGConfig fields, got {agent!r}")
+        agent_known = {f.name for f in dataclasses.fields(DDPGConfig)}
+        if set(agent) - agent_known:
+            valid = ", ".join(sorted(agent_known))
+            raise ValueError(f"unknown agent keys {sorted(set(agent) - agent_known)}; valid: {valid}")
+        check_field_types(cls, {k: v for k, v in data.items() if k != "agent"})
+        check_field_types(DDPGConfig, agent, prefix="agent.")
+        fields = {k: tuple(v) if isinstance(v, list) else v for k, v in data.items() if k != "agent"}
+        return cls(**{**fields, "agent": config_from_dict(agent)})
+
+
+def _matches(kind: Any, value: Any) -> bool:
+    """Whether a JSON value fits a dataclass field's annotation (bool is not a number here)."""
+    origin = typing.get_origin(kind)
+    if origin in (typing.Union, types.UnionType):
+        return any(_matches(k, value) for k in typing.get_args(kind))
+    if kind is type(None):
+        return value is None
+    if kind is bool:
+        return isinstance(value, bool)
+    if kind is int:
+        return isinstance(value, int) and not isinstance(value, bool)
+    if kind is float:
+        return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
+    if kind is str:
+        return isinstance(value, str)
+    if origin is tuple:
+        args = typing.get_args(kind)
+        if not isinstance(value, list | tuple):
+            return False
+        if len(args) == 2 and args[1] is Ellipsis:
+            return all(_matches(args[0], v) for v in value)
+        return len(value) == len(args) and all(_matches(k, v) for k, v in zip(args, value, strict=True))
+    return True  # nested dataclasses are checked on their own
+
+
+def check_field_types(cls: type, data: dict[str, Any], prefix: str = "") -> None:
+    """ValueError naming the first field of ``data`` whose value does not fit ``cls``'s annotation."""
+    hints = typing.get_type_hints(cls)
+    for name, value in data.items():
+        if not _matches(hints[name], value):
+            raise ValueError(f"config field {prefix}{name} must be {_spoken(hints[name])}, got {value!r}")
+
+
+def _spoken(kind: Any) -> str:
+    """A field's annotation as a JSON user reads it: ``a number``, ``a list of 2 integers``, ``... or null``."""
+    origin, args = typing.get_origin(kind), typing.get_args(kind)
+    if origin in (typing.Union, types.UnionType):
+        return " or ".join(_spoken(k) for k in args)
+    if origin is tuple:
+        if len(args) == 2 and args[1] is Ellipsis:
+            return f"a list of {_spoken(args[0]).removeprefix('a ').removeprefix('an ')}s"
+        return f"a list of {len(args)} {_spoken(args[0]).removeprefix('a ').removeprefix('an ')}s"
+    names = {float: "a number", int: "an integer", str: "a string", bool: "true or false", type(None): "null"}
+    return names.get(kind, str(kind))
+
+
+class Interrupted(Exception):
+    """Ctrl-C reached a point where the run can stop; the episode in progress is discarded."""
+
+
+class _Stoppable:
+    """A policy that lets Ctrl-C end an evaluation glide at its next step."""
+
+    def __init__(self, policy: Any, check: Any) -> None:
+        self.policy, self.check = policy, check
+
+    def reset(self) -> None:
+        self.policy.reset()
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        self.check()
+        pause_point("train.evaluate")
+        return self.policy(obs)
+
+
+def configure_torch(threads: int) -> None:
+    """The process-wide torch settings of a training process: its thread count and deterministic kernels.
+
+    Called by the entry points (glider-train, a sweep trial, the benchmark), not by :class:`Trainer`:
+    they are the calling process's state, which a library must not change behind its back.
+    """
+    torch.set_num_threads(threads)
+    torch.use_deterministic_algorithms(True)
+
+
+class Trainer:
+    """The loop: collects episodes, feeds them to the buffer, calibrates, pretrains, learns and evaluates.
+
+    The pieces it drives: the envs, the agent (``ddpg.DDPG``), the buffer and its ``Feeder``,
+    the exploration data's ``Calibration`` and the run's files (``RunFiles``).
+    """
+
+    def __init__(self, config: TrainConfig, out: Path, save_buffer: bool = True) -> None:
+        config.validate()
+        self.config, self.files, self.save_buffer = config, RunFiles(out), save_buffer
+        self.collector = Collector(config)
+        self.eval_envs = [make_env(config, launch, dispersion=False) for launch in config.training_launches()]
+        self.course_rad = self.collector.course_rad
+        inputs = len(feature_names(config.observation))
+        self.agent = DDPG(inputs, 2, config.agent, seed=config.seed)
+        self.buffer = ReplayBuffer(config.agent.buffer_size, inputs, 2)
+        self.feeder = Feeder(self.buffer, NStep(config.agent.n_step, config.agent.gamma), config.chunk_size,
+                             config.updates_per_step)
+        self.explore_rng = np.random.default_rng([config.seed, 1])  # random actions of the exploration phase
+        self.episode = 0
+        self.env_steps = 0
+        self.best_score = -math.inf
+        self.reward_weights: list[float] | None = None  # eq. (7) weights after calibration
+        self.rows: list[dict[str, Any]] = []
+        self.wall_s = 0.0
+        self.calibration = Calibration(config.calibration_share)  # the exploration steps, until they calibrate
+        self._stop = False
+        self._snapshot: dict[str, Any] | None = None
+
+    # ----------------------------------------------------------------- the loop
+    def run(self, progress: bool = True) -> str:
+        """Train to the budget or until Ctrl-C; returns "finished" or "interrupted"."""
+        from tqdm import tqdm
+
+        cfg = self.config
+        total = cfg.episodes if cfg.episodes is not None else cfg.steps
+        done_so_far = self.episode if cfg.episodes is not None else self.env_steps
+        bar = tqdm(total=total, initial=done_so_far, unit="ep" if cfg.episodes else "step",
+                   disable=not progress, dynamic_ncols=True)
+        # Signals reach the main thread only: a trial in a Ray Tune worker thread is stopped by Tune instead
+        handles_signals = threading.current_thread() is threading.main_thread()
+        previous = signal.signal(signal.SIGINT, self._interrupt) if handles_signals else None
+        started = time.perf_counter() - self.wall_s
+        interrupted = False
+        try:
+            if not self.files.has_checkpoint():
+                self.save()  # a resume point from the first instant
+            while not self._budget_spent():
+                self._snapshot = self._capture()
+                steps_before = self.env_steps
+                row = self._train_episode()
+                self.wall_s = time.perf_counter() - started
+                row["wall_s"] = self.wall_s
+                self.rows.append(row)
+                bar.update(1 if cfg.episodes else self.env_steps - steps_before)
+                bar.set_postfix_str(f"steps/s {self.env_steps / max(self.wall_s, 1e-9):.0f} "
+                                    f"return {row['return']:.4g} range {row['range_km']:.1f} km")
+                if self.episode % cfg.eval_interval == 0 and self.env_steps > cfg.exploration_steps:
+                    self._evaluate()  # not while the actor is still untrained
+                if self.episode % cfg.checkpoint_interval == 0:
+                    self.save()
+            if not self._evaluated_now():
+                self._evaluate()
+        except Interrupted:
+            interrupted = True
+            if self._snapshot is not None:
+                self._restore(self._snapshot)
+        finally:
+            bar.close()
+            if handles_signals:
+                signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C must not tear the checkpoint
+        try:
+            self.wall_s = time.perf_counter() - started
+            self.save()
+            self.files.plot_learning_curve()
+        finally:
+            if handles_signals:
+                signal.signal(signal.SIGINT, previous)
+        return "interrupted" if interrupted else "finished"
+
+    def finished(self) -> bool:
+        """The budget is spent and the final evaluation is in the rows: nothing is left to do."""
+        return self._budget_spent() and self._evaluated_now()
+
+    def _evaluated_now(self) -> bool:
+        return bool(self.rows) and self.rows[-1]["kind"] == "eval" and self.rows[-1]["episode"] == self.episode
+
+    def _check_stop(self) -> None:
+        if self._stop:
+            raise Interrupted
+
+    def _budget_spent(self) -> bool:
+        cfg = self.config
+        return self.episode >= cfg.episodes if cfg.episodes is not None else self.env_steps >= cfg.steps
+
+    def _interrupt(self, signum: int, frame: Any) -> None:
+        self._stop = True  # the next check point raises Interrupted
+
+    # ----------------------------------------------------------------- the episode snapshot
+    def _capture(self) -> dict[str, Any]:
+        """Everything an episode changes, as it is at the episode's start; the buffer marks its place."""
+        self.buffer.mark()
+        return {"agent": copy.deepcopy(self.agent.state_dict()), "episode": self.episode,
+                "env_steps": self.env_steps, "best_score": self.best_score,
+                "reward_weights": copy.copy(self.reward_weights),
+                "reward_fns": [env.reward_fn for env in self._all_envs()],
+                "explore_rng": copy.deepcopy(self.explore_rng.bit_generator.state), "rows": len(self.rows),
+                "feeder": self.feeder.state_dict(), "calibration": self.calibration.state_dict()}
+
+    def _restore(self, snap: dict[str, Any]) -> None:
+        self.agent.load_state_dict(snap["agent"])
+        self.episode, self.env_steps, self.best_score = snap["episode"], snap["env_steps"], snap["best_score"]
+        self.reward_weights = snap["reward_weights"]
+        for env, reward_fn in zip(self._all_envs(), snap["reward_fns"], strict=True):
+            env.reward_fn = reward_fn
+        self.explore_rng.bit_generator.state = snap["explore_rng"]
+        del self.rows[snap["rows"]:]
+        self.feeder.load_state_dict(snap["feeder"])
+        self.calibration.load_state_dict(snap["calibration"])
+        self.buffer.rollback()
+
+    def _all_envs(self) -> list[GliderEnv]:
+        return [*self.collector.envs, *self.eval_envs]
+
+    @property
+    def env(self) -> GliderEnv:
+        """The env of the episode in progress (or next)."""
+        return self.collector.env_for(self.episode)
+
+    def _train_episode(self) -> dict[str, Any]:
+        """One training episode, each step stored (and so learned from) as it is flown; its progress row."""
+        end = self.collector.fly(self.episode, self.env_steps, self._act, self._take, self._check_stop)
+        self.episode += 1
+        return self._train_row(end)
+
+    def _act(self, x: np.ndarray, advice: np.ndarray | None, exploring: bool) -> np.ndarray:
+        """An action of the trainer's own episodes: the exploration's, or the agent's with its noise."""
+        return self._explore(advice) if exploring else self.agent.act(x, explore=True)
+
+    def _take(self, step: Step, reward_terms: dict[str, float]) -> None:
+        self.env_steps += 1
+        self._store(step, reward_terms)
+
+    def _train_row(self, end: EpisodeEnd) -> dict[str, Any]:
+        info = end.info
+        termination, crosstrack_km = info["termination"] or "truncated", info["crossrange_m"] / 1000.0
+        return {"kind": "train", "episode": self.episode, "env_steps": self.env_steps, "return": end.total_return,
+                "range_km": info["downrange_m"] / 1000.0, "crosstrack_km": crosstrack_km,
+                "flight_time_s": info["time_s"], "termination": termination,
+                "successes": int(termination == "ground" and abs(crosstrack_km) < COURSE_TOLERANCE_KM), "best": False}
+
+    def _explore(self, advice: np.ndarray | None) -> np.ndarray:
+        """An exploration-phase action in the actor's units: uniform random, or the demonstrator's plus noise."""
+        if self.config.exploration == "random":
+            return self.explore_rng.uniform(-1.0, 1.0, size=2).astype(np.float32)
+        noise = self.explore_rng.normal(0.0, self.config.demo_noise, size=2) / self.collector.action_scale
+        return np.clip(advice + noise, -1.0, 1.0).astype(np.float32)
+
+    # ----------------------------------------------------------------- data and learning
+    def _store(self, step: Step, reward_terms: dict[str, float]) -> None:
+        if self.env_steps <= self.config.exploration_steps and self.reward_weights is None:
+            self.calibration.hold(step, reward_terms)
+            if self.env_steps == self.config.exploration_steps:
+                self._finish_exploration()
+            return
+        self._feed(step)
+
+    def _finish_exploration(self) -> None:
+        """Calibrate the paper's weights on the exploration data (Sec. 2.4), release it to the buffer, pretrain."""
+        weights, steps = self.calibration.finish(self.env.reward_fn)
+        self._set_reward_weights(weights)
+        for step in steps:
+            self._feed(step, learn=False)
+        self._pretrain()
+
+    def _pretrain(self) -> None:
+        """Clone the exploration data into the actor, then let the critic learn that actor's values."""
+        if self.config.pretrain_steps <= 0 or self.buffer.size == 0:
+            return
+        cfg, rng = self.config, self.agent.rng
+        batch_size, clone_batch = cfg.agent.batch_size, cfg.pretrain_batch_size or cfg.agent.batch_size
+        optimiser, schedule = self.agent.actor_opt, None
+        if cfg.pretrain_lr is not None:  # cosine from pretrain_lr to 0; an interruption restores the optimiser
+            for group in optimiser.param_groups:
+                group["lr"] = cfg.pretrain_lr
+            schedule = torch.optim.lr_scheduler.CosineAnnealingLR(optimiser, T_max=cfg.pretrain_steps)
+        for _ in range(cfg.pretrain_steps):
+            self._check_stop()
+            pause_point("train.pretrain")
+            self.agent.pretrain_actor(self.buffer.sample(clone_batch, rng))
+            if schedule is not None:
+                schedule.step()
+        for group in optimiser.param_groups:  # learning goes on at the agent's own rate
+            group["lr"] = cfg.agent.actor_lr
+        for _ in range(cfg.pretrain_steps):
+            self._check_stop()
+            self.agent.update(self.buffer.sample(batch_size, rng), train_actor=False)
+
+    def _set_reward_weights(self, weights: list[float]) -> None:
+        self.reward_weights = weights
+        if weights:
+            for env in self._all_envs():
+                env.reward_fn = PaperReward(replace(env.reward_fn.config, weights=tuple(weights)))
+
+    def _feed(self, step: Step, learn: bool = True) -> None:
+        chunk = self.feeder.push(step)
+        if chunk:
+            self.agent.observe(np.array([t.obs for t in chunk]))
+            if learn and self.env_steps >= self.config.exploration_steps:
+                self._learn(self.feeder.earn(len(chunk)))
+
+    def _learn(self, updates: int) -> None:
+        batch_size, rng = self.config.agent.batch_size, self.agent.rng
+        for _ in range(updates):
+            self._check_stop()
+            pause_point("train.learn")
+            self.agent.update(self.buffer.sample(batch_size, rng))
+
+    # ----------------------------------------------------------------- evaluation and files
+    def _evaluate(self) -> None:
+        actor = DDPGPolicy(self.agent.actor, math.degrees(self.course_rad), self.config.agent.action_scale)
+        policy = _Stoppable(actor, self._check_stop)
+        envs = self.eval_envs
+        episodes = [fly(envs[i % len(envs)], policy, seed=EVAL_SEED + i) for i in range(self.config.eval_episodes)]
+        s = [e.summary for e in episodes]
+        row = {"kind": "eval", "episode": self.episode, "env_steps": self.env_steps,
+               "return": float(np.mean([x.episode_return for x in s])),
+               "range_km": float(np.mean([x.range_km for x in s])),
+               "crosstrack_km": float(np.mean([x.crosstrack_km for x in s])),
+               "flight_time_s": float(np.mean([x.flight_time_s for x in s])),
+               "termination": "/".join(sorted({x.termination for x in s})),
+               "successes": sum(x.succeeded() for x in s), "best": False, "wall_s": self.wall_s}
+        self.rows.append(row)
+        score = row[self.config.best_metric]
+        if self.config.best_metric == "range_km":  # the most successful evaluation, then the longest
+            score = row["successes"] * _RANGE_RANKS + row["range_km"]
+        if score > self.best_score:
+            self.best_score, row["best"] = score, True
+            self._save_checkpoint(self.files.best, with_optimisers=False)
+
+    def save(self) -> None:
+        """``last.pt`` (the whole run, one atomic file), then ``progress.csv`` as a view of its rows."""
+        self._save_checkpoint(self.files.last, with_optimisers=True)
+        pause_point("train.save")
+        self.files.write_progress(self.rows)
+
+    def _save_checkpoint(self, path: Path, with_optimisers: bool) -> None:
+        agent = self.agent.state_dict()
+        if not with_optimisers:
+            agent = {k: agent[k] for k in ("config", "obs_dim", "act_dim", "actor")}  # what a Policy needs
+        state = {"agent": agent, "episode": self.episode, "env_steps": self.env_steps, "best_score": self.best_score,
+                 "reward_weights": self.reward_weights, "wall_s": self.wall_s,
+                 "explore_rng": self.explore_rng.bit_generator.state, "course_deg": math.degrees(self.course_rad),
+                 "train_config": json.dumps(asdict(self.config)), "aircraft_sha256": aircraft_digest(),
+                 "env": {"observation": self.config.observation, "control_hz": CONTROL_HZ}}  # what it was trained on
+        if with_optimisers:
+            feeder, calibration = self.feeder.state_dict(), self.calibration.state_dict()
+            state.update(rows=json.loads(json.dumps(self.rows, default=float)),
+                         feeder={"chunk": _tensors(feeder["chunk"]), "window": _tensors(feeder["window"]),
+                                 "debt": feeder["debt"]},
+                         calibration={"steps": _tensors(calibration["steps"]), "terms": calibration["terms"]},
+                         buffer=_tensors(self.buffer.state_dict()) if self.save_buffer else None)
+        self.files.save(path, state)
+
+    def resume(self) -> None:
+        """Continue from ``last.pt``: the run exactly as it was at that episode boundary."""
+        state = self.files.load_last()
+        self._check_same_run(state)
+        self.agent.load_state_dict(state["agent"])
+        self.episode, self.env_steps = int(state["episode"]), int(state["env_steps"])
+        self.best_score, self.wall_s = float(state["best_score"]), float(state["wall_s"])
+        self.explore_rng.bit_generator.state = state["explore_rng"]
+        if state["reward_weights"] is not None:
+            self._set_reward_weights(list(state["reward_weights"]))
+        self.rows = list(state["rows"])
+        feeder, calibration = state["feeder"], state["calibration"]
+        self.feeder.load_state_dict({"chunk": _arrays(feeder["chunk"]), "window": _arrays(feeder["window"]),
+                                     "debt": feeder["debt"]})
+        self.calibration.load_state_dict({"steps": _arrays(calibration["steps"]), "terms": calibration["terms"]})
+        if state["buffer"] is not None:
+            self.buffer.load_state_dict(_arrays(state["buffer"]))
+        else:
+            print(f"glider-train: warning: {self.files.last} holds no replay buffer (--no-save-buffer): the "
+                  "resumed run starts from an empty buffer and will not equal an uninterrupted one", file=sys.stderr)
+
+    def _check_same_run(self, state: dict[str, Any]) -> None:
+        """ValueError naming what differs between ``last.pt``'s run and this config (the budget may grow)."""
+        saved = state.get("train_config")
+        if saved is None:
+            return  # a checkpoint from before the config was stored in it
+        was, now = _flat(json.loads(saved)), _flat(json.loads(json.dumps(asdict(self.config))))
+        changed = sorted(k for k in {*was, *now} - {"episodes", "steps"} if was.get(k) != now.get(k))
+        if changed:
+            shown = ", ".join(f"{k} ({was.get(k)!r} in last.pt, {now.get(k)!r} now)" for k in changed[:3])
+            raise ValueError(f"cannot resume {self.files.last}: it is another run's checkpoint; differs in {shown}")
+        digest = aircraft_digest()
+        if state.get("aircraft_sha256", digest) != digest:
+            raise ValueError(f"cannot resume {self.files.last}: the aircraft's XML files changed since it was written")
+
+    def write_config(self) -> None:
+        names = feature_names(self.config.observation)
+        self.files.write_config({"train": asdict(self.config), "features": names, "reward_weights": self.reward_weights,
+                                 **run_metadata(self.config.seed)})
+
+
+def _flat(record: dict[str, Any], prefix: str = "") -> dict[str, Any]:
+    """A nested config as dotted keys (``agent.tau``)."""
+    out: dict[str, Any] = {}
+    for key, value in record.items():
+        out.update(_flat(value, f"{prefix}{key}.") if isinstance(value, dict) else {f"{prefix}{key}": value})
+    return out
+
+
+def _tensors(arrays: dict[str, Any]) -> dict[str, Any]:
+    """numpy arrays as tensors (what ``torch.load(weights_only=True)`` reads back); other values as they are."""
+    return {k: torch.from_numpy(np.ascontiguousarray(v)) if isinstance(v, np.ndarray) else v
+            for k, v in arrays.items()}
+
+
+def _arrays(tensors: dict[str, Any]) -> dict[str, Any]:
+    """The inverse of :func:`_tensors`: tensors as numpy arrays, other values as they are."""
+    return {k: v.numpy() if isinstance(v, torch.Tensor) else v for k, v in tensors.items()}

@@ -1,0 +1,206 @@
+"""The paper's figures from comparison trajectories: Figs. 2-7 overlays, 9/10 ground tracks, impacts.
+
+Each function takes ``{controller: trajectory DataFrame}`` (the CSV columns of
+``rollout.TRAJECTORY_COLUMNS``) and writes one PNG atomically. ``reference``, where given, is
+the maximum-range glide's schedule (``optimal.SCHEDULE_COLUMNS``), drawn as a dashed black
+line in the glide-path, altitude, velocity and alpha figures.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+
+from glider_rl.common.records import atomic_write
+from glider_rl.common.units import FT_TO_M
+from glider_rl.dynamics.optimal import reference_body_states
+
+Trajectories = Mapping[str, pd.DataFrame]
+REFERENCE_LABEL = "optimal (limit)"
+_REFERENCE_STYLE = {"color": "black", "ls": "--", "lw": 1.0, "label": REFERENCE_LABEL}
+# figure file -> (title, [(column, axis label)])
+TIME_FIGURES: dict[str, tuple[str, list[tuple[str, str]]]] = {
+    "fig2_rates.png": ("Body rates (cf. Fig. 2)", [("P_dps", "P [deg/s]"), ("Q_dps", "Q [deg/s]"),
+                                                   ("R_dps", "R [deg/s]")]),
+    "fig3_euler.png": ("Euler angles (cf. Fig. 3)", [("phi_deg", "phi [deg]"), ("theta_deg", "theta [deg]"),
+                                                     ("psi_deg", "psi [deg]")]),
+    "fig5_alpha_beta.png": ("Angle of attack and sideslip (cf. Fig. 5)", [("alpha_deg", "alpha [deg]"),
+                                                                          ("beta_deg", "beta [deg]")]),
+    "fig6_velocity.png": ("Body velocities (cf. Fig. 6)", [("U_fps", "U [ft/s]"), ("V_fps", "V [ft/s]"),
+                                                           ("W_fps", "W [ft/s]")]),
+    "fig7_altitude.png": ("Altitude (cf. Fig. 7)", [("h_ft", "h [ft]")]),
+}
+
+
+_LINE_STYLES = ("-", "--", "-.", ":")
+
+
+def styles(controllers: Sequence[str]) -> dict[str, dict[str, object]]:
+    """One colour and line style per controller, the same in every figure (lines that overlap stay visible)."""
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    return {c: {"color": colours[i % len(colours)], "ls": _LINE_STYLES[i % len(_LINE_STYLES)],
+                "lw": 1.6 if i % len(_LINE_STYLES) else 1.0} for i, c in enumerate(controllers)}
+
+
+def _column(t: pd.DataFrame, column: str) -> np.ndarray:
+    """A trajectory column as plotted: the heading unwrapped (no jump between 359 and 0 deg)."""
+    if column == "psi_deg":
+        return np.degrees(np.unwrap(np.radians(t[column].to_numpy())))
+    return t[column].to_numpy()
+
+
+def _save(fig: plt.Figure, path: Path) -> None:
+    fig.tight_layout()
+    atomic_write(path, lambda f: fig.savefig(f, format="png", dpi=90))
+    plt.close(fig)
+
+
+def _decorate(ax: plt.Axes, xlabel: str, ylabel: str, title: str, legend: bool = True) -> None:
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    if legend:
+        ax.legend(fontsize=8)
+
+
+def reference_columns(schedule: pd.DataFrame) -> pd.DataFrame:
+    """The optimal schedule with the trajectory columns it has an answer for (U, V, W in still air, ft/s)."""
+    body = reference_body_states(schedule)
+    return schedule.assign(U_fps=body.U_fps.to_numpy(), V_fps=0.0, W_fps=body.W_fps.to_numpy(), crossrange_m=0.0)
+
+
+def time_histories(trajectories: Trajectories, out: Path, label: str,
+                   reference: pd.DataFrame | None = None) -> list[Path]:
+    """Figs. 2, 3, 5, 6, 7: each quantity against time, the controllers overlaid."""
+    written = []
+    ref = reference_columns(reference) if reference is not None else None
+    style = styles(list(trajectories))
+    for name, (title, panels) in TIME_FIGURES.items():
+        fig, axes = plt.subplots(len(panels), 1, figsize=(7, 2.2 * len(panels) + 0.6), sharex=True, squeeze=False)
+        for ax, (column, ylabel) in zip(axes[:, 0], panels, strict=True):
+            if ref is not None and column in ref:
+                ax.plot(ref.t_s, ref[column], **_REFERENCE_STYLE)
+            for controller, t in trajectories.items():
+                ax.plot(t.t_s, _column(t, column), label=controller, **style[controller])
+            ax.set_ylabel(ylabel)
+            ax.grid(alpha=0.3)
+        axes[0, 0].set_title(f"{title}: {label}")
+        axes[0, 0].legend(fontsize=8)
+        axes[-1, 0].set_xlabel("time [s]")
+        _save(fig, out / name)
+        written.append(out / name)
+    return written
+
+
+def glide_path(trajectories: Trajectories, out: Path, label: str, reference: pd.DataFrame | None = None) -> Path:
+    """Fig. 4: the glide path in 3-D beside its ground track."""
+    fig = plt.figure(figsize=(11, 4.5))
+    ax3 = fig.add_subplot(1, 2, 1, projection="3d")
+    ax2 = fig.add_subplot(1, 2, 2)
+    if reference is not None:
+        ax3.plot(np.zeros(len(reference)), reference.downrange_m / 1000, reference.h_ft * FT_TO_M / 1000,
+                 **_REFERENCE_STYLE)
+    style = styles(list(trajectories))
+    for controller, t in trajectories.items():
+        ax3.plot(t.crossrange_m / 1000, t.downrange_m / 1000, t.h_ft * FT_TO_M / 1000, label=controller,
+                 **style[controller])
+        ax2.plot(t.crossrange_m / 1000, t.downrange_m / 1000, label=controller, **style[controller])
+    ax3.set_xlabel("cross-range [km]")
+    ax3.set_ylabel("downrange [km]")
+    ax3.set_zlabel("altitude [km]")
+    ax3.set_title(f"Glide path (cf. Fig. 4): {label}")
+    _decorate(ax2, "cross-range [km]", "downrange [km]", "Ground track")
+    _save(fig, out / "fig4_glide_path.png")
+    return out / "fig4_glide_path.png"
+
+
+def ground_tracks(trajectories: Trajectories, out: Path, label: str) -> Path:
+    """Figs. 9 and 10: the controllers' ground tracks side by side, on the same axes limits."""
+    fig, axes = plt.subplots(1, len(trajectories), figsize=(4 * len(trajectories), 4.5), sharey=True,
+                             squeeze=False)
+    xmax = max(float(np.abs(t.crossrange_m).max()) for t in trajectories.values()) / 1000 * 1.2 + 0.1
+    style = styles(list(trajectories))
+    for ax, (controller, t) in zip(axes[0], trajectories.items(), strict=True):
+        ax.plot(t.crossrange_m / 1000, t.downrange_m / 1000, **style[controller])
+        ax.axvline(0.0, color="grey", lw=0.8, ls="--")
+        ax.set_xlim(-xmax, xmax)
+        _decorate(ax, "cross-range [km]", "", f"{controller} (cf. Figs. 9-10)", legend=False)
+    axes[0, 0].set_ylabel(f"downrange [km] ({label})")
+    _save(fig, out / "fig9_10_ground_tracks.png")
+    return out / "fig9_10_ground_tracks.png"
+
+
+def impact_scatter(summary: pd.DataFrame, condition: str, out: Path, label: str) -> Path:
+    """One launch's impact points in one condition per controller: the CEP50 circle about their mean (+ its
+    centre) and the controller's nominal calm impact (x), which ``cep50_about_nominal_km`` is measured from."""
+    from glider_rl.evaluation.compare import NOMINAL_RUN, cep50
+
+    runs = summary[(summary.run >= 0) & (summary.condition == condition)].dropna(subset=["impact_north_km"])
+    fig, ax = plt.subplots(figsize=(6, 5))
+    style = styles(sorted(summary.controller.unique()))
+    for controller, group in runs.groupby("controller"):
+        colour = style[controller]["color"]
+        pts = group[["impact_east_km", "impact_north_km"]].to_numpy()
+        ax.plot(pts[:, 0], pts[:, 1], "o", ms=4, color=colour, label=f"{controller} ({len(pts)} runs)")
+        center = pts.mean(axis=0)
+        ax.plot(*center, "+", ms=10, color=colour)
+        if len(pts) > 1:
+            ax.add_patch(plt.Circle(center, cep50(pts), fill=False, color=colour, lw=1.0))
+        nominal = summary[(summary.controller == controller) & (summary.run == NOMINAL_RUN)
+                          ].dropna(subset=["impact_north_km"])
+        if len(nominal):
+            ax.plot(nominal.impact_east_km.iloc[0], nominal.impact_north_km.iloc[0], "x", ms=9, color=colour)
+    ax.axis("equal")
+    _decorate(ax, "east [km]", "north [km]", f"Impacts, CEP50 (+ centre), nominal (x): {label}")
+    _save(fig, out / "impacts_cep.png")
+    return out / "impacts_cep.png"
+
+
+def optimal_glide(schedule: pd.DataFrame, png: Path, label: str) -> Path:
+    """The maximum-range glide: altitude over downrange, then alpha and Mach against time."""
+    fig, (ax_h, ax_a, ax_m) = plt.subplots(3, 1, figsize=(7, 7.5))
+    ax_h.plot(schedule.downrange_m / 1000, schedule.h_ft * FT_TO_M / 1000, color="black")
+    _decorate(ax_h, "downrange [km]", "altitude [km]", f"Maximum-range glide: {label}", legend=False)
+    ax_a.plot(schedule.t_s, schedule.alpha_deg, color="black", drawstyle="steps-post")
+    _decorate(ax_a, "time [s]", "alpha [deg]", "", legend=False)
+    ax_m.plot(schedule.t_s, schedule.mach, color="black")
+    _decorate(ax_m, "time [s]", "Mach", "", legend=False)
+    _save(fig, png)
+    return png
+
+
+def plot_learning_curve(progress_csv: Path, png: Path) -> None:
+    """Episode return against episode (the analogue of the paper's Fig. 8), evaluations marked."""
+    rows = pd.read_csv(progress_csv)
+    fig, (ax_ret, ax_range) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    for kind, style in (("train", dict(lw=0.8, alpha=0.7)), ("eval", dict(marker="o", lw=1.5))):
+        part = rows[rows.kind == kind]
+        ax_ret.plot(part.episode, part["return"], label=kind, **style)
+        ax_range.plot(part.episode, part.range_km, label=kind, **style)
+    ax_ret.set_ylabel("episode return")
+    ax_range.set_ylabel("range [km]")
+    ax_range.set_xlabel("episode")
+    ax_ret.legend()
+    ax_ret.set_title("Learning curve (cf. Fig. 8)")
+    _save(fig, png)
+
+
+def all_figures(trajectories: Trajectories, summary: pd.DataFrame, condition: str, out: Path,
+                label: str, learning_curve_from: Sequence[Path] = (),
+                reference: pd.DataFrame | None = None) -> list[Path]:
+    """Every figure of one launch and condition (``summary``: that launch's rows, with the nominal glides);
+    Fig. 8 when a training run's progress.csv is given."""
+    written = [*time_histories(trajectories, out, label, reference), glide_path(trajectories, out, label, reference),
+               ground_tracks(trajectories, out, label), impact_scatter(summary, condition, out, label)]
+    for progress in learning_curve_from:
+        plot_learning_curve(progress, out / "fig8_learning_curve.png")
+        written.append(out / "fig8_learning_curve.png")
+    return written
