@@ -11,13 +11,14 @@ from pathlib import Path
 
 from common import save
 
-from glider_rl.evaluation.compare import run_all, scenarios
+from glider_rl.evaluation.runner import run_all
+from glider_rl.evaluation.scenarios import grid
 
 RUNS = 4  # per launch and condition: 2 controllers x 2 launches x (4 + nominal) = 20 glides
 
 
 def glides_per_s(jobs: int) -> tuple[float, int]:
-    todo = scenarios(["lqr", "lqr-decoupled"], ["LC1", "LC2"], ["turbulence"], RUNS, seed=0)
+    todo = grid(["lqr", "lqr-decoupled"], ["LC1", "LC2"], ["turbulence"], RUNS, seed=0)
     with tempfile.TemporaryDirectory() as out:
         start = time.perf_counter()
         run_all(todo, None, Path(out), jobs)

@@ -32,8 +32,10 @@ import torch
 from common import save
 
 from glider_rl.envs.glider_env import GliderEnv
-from glider_rl.rl.ddpg import DDPGConfig, features
-from glider_rl.training.train import TrainConfig, Trainer, configure_torch
+from glider_rl.envs.observations import features
+from glider_rl.rl.ddpg import DDPGConfig
+from glider_rl.training.config import TrainConfig
+from glider_rl.training.trainer import Trainer, configure_torch
 
 WARMUP = 1000  # random steps before learning
 TIMED = 4000  # learning steps timed

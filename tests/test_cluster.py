@@ -13,7 +13,7 @@ import pytest
 
 from glider_rl.cli import compare_main, sweep_main
 from glider_rl.common.pause import ENV_VAR
-from glider_rl.evaluation import compare
+from glider_rl.evaluation import runner, scenarios
 
 ray = pytest.importorskip("ray")
 SMALL = ["--controllers", "lqr", "--launch", "LC2", "--condition", "calm", "turbulence", "--runs", "2",
@@ -58,9 +58,9 @@ def test_two_nodes_both_fly_glides(tmp_path: Path) -> None:
     cluster = Cluster(initialize_head=True, head_node_args={"num_cpus": 1})
     cluster.add_node(num_cpus=1)
     try:
-        todo = compare.scenarios(["lqr"], ["LC2"], ["calm", "turbulence"], 4, seed=0)
+        todo = scenarios.grid(["lqr"], ["LC2"], ["calm", "turbulence"], 4, seed=0)
         nodes: dict[str, int] = {}
-        summary = compare.run_all(todo, None, tmp_path / "traj", 1, env_kwargs={"max_flight_time_s": 20.0},
+        summary = runner.run_all(todo, None, tmp_path / "traj", 1, env_kwargs={"max_flight_time_s": 20.0},
                                   limit_mode="none", backend="ray", address=cluster.address, nodes=nodes)
         assert len(summary) == len(todo) == 9 and (summary.termination == "truncated").all()
         assert len(nodes) == 2 and sum(nodes.values()) == 9, nodes  # tasks ran on both nodes

@@ -7,10 +7,10 @@ import pytest
 
 from glider_rl.controllers.lqr import make_lqr
 from glider_rl.envs.glider_env import GliderEnv
+from glider_rl.envs.observations import features
 from glider_rl.rl.buffer import Step
-from glider_rl.rl.ddpg import features
 from glider_rl.training.collector import Collector, episode_seed
-from glider_rl.training.train import TrainConfig
+from glider_rl.training.config import TrainConfig
 
 CONFIG = TrainConfig(launch="LC2", reward="range", steps=10_000, exploration_steps=0, exploration="lqr",
                      demonstrator="lqr-glide", demonstrator_labels=True, max_flight_time_s=3.0)

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
 from pathlib import Path
 
 import numpy as np
@@ -11,18 +13,28 @@ import pytest
 
 from glider_rl.cli import compare_main
 from glider_rl.cli.compare import reference_schedule
-from glider_rl.evaluation.compare import JUDGEMENT_COLUMNS, SUMMARY_COLUMNS, cep50, scenario_seed
 from glider_rl.evaluation.rollout import TRAJECTORY_COLUMNS
+from glider_rl.evaluation.scenarios import SUMMARY_COLUMNS, scenario_seed
+from glider_rl.evaluation.statistics import JUDGEMENT_COLUMNS
 from glider_rl.sim.assets import AIRCRAFT_NAME
 
 SHIPPED = Path(__file__).resolve().parents[1] / "results" / "policies" / "ddpg_lc1.pt"
 SHORT = ["--launch", "LC2", "--condition", "turbulence", "--runs", "2", "--max-flight-time-s", "20", "--quiet"]
 
 
-def test_csv_schemas_and_files(tmp_path, capsys):
-    out = tmp_path / "cmp"
-    assert compare_main(["--controllers", "lqr", "lqr-decoupled", *SHORT, "--out", str(out), "--jobs", "1"]) == 0
-    printed = capsys.readouterr().out
+@pytest.fixture(scope="module")
+def short(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, str]:
+    """One short comparison (two LQR variants, two turbulent 20 s runs each), flown once for the tests that read
+    its files: the folder and what it printed."""
+    out = tmp_path_factory.mktemp("short") / "cmp"
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):
+        assert compare_main(["--controllers", "lqr", "lqr-decoupled", *SHORT, "--out", str(out), "--jobs", "1"]) == 0
+    return out, printed.getvalue()
+
+
+def test_csv_schemas_and_files(short):
+    out, printed = short
     assert "\\|" not in printed and printed.splitlines()[0].split()[:4] == ["controller", "launch", "condition", "runs"]
     assert f"wrote {out}/" in printed
     trajectory = pd.read_csv(out / "trajectories" / "lqr_LC2_turbulence_0.csv")
@@ -63,13 +75,13 @@ def test_success_needs_the_ground_and_the_course(tmp_path):
     assert pd.read_csv(wide / "summary.csv").set_index("controller").loc["lqr-decoupled"].success.all()
 
 
-def test_sample_std_of_the_runs(tmp_path):
-    out = tmp_path / "std"
-    assert compare_main(["--controllers", "lqr", *SHORT, "--runs", "3", "--out", str(out), "--jobs", "2",
-                         "--figures", "none"]) == 0
+def test_sample_std_of_the_runs(short):
+    out, _ = short
     summary = pd.read_csv(out / "summary.csv")
-    ranges = summary[summary.run >= 0].range_km.to_numpy()
-    assert pd.read_csv(out / "stats.csv").range_std_km.iloc[0] == pytest.approx(np.std(ranges, ddof=1), rel=1e-9)
+    ranges = summary[(summary.run >= 0) & (summary.controller == "lqr")].range_km.to_numpy()
+    stats = pd.read_csv(out / "stats.csv").set_index("controller")
+    assert len(ranges) == 2 and np.ptp(ranges) > 0.0
+    assert stats.range_std_km["lqr"] == pytest.approx(np.std(ranges, ddof=1), rel=1e-9)
 
 
 def test_same_summary_for_one_and_two_jobs(tmp_path):
@@ -86,23 +98,12 @@ def test_same_summary_for_one_and_two_jobs(tmp_path):
     assert (summary.termination == "ground").all() and (summary.range_km > 100.0).all()  # full glides
 
 
-def test_common_random_numbers_across_controllers(tmp_path):
-    out = tmp_path / "crn"
-    assert compare_main(["--controllers", "lqr", "lqr-decoupled", *SHORT, "--out", str(out), "--jobs", "1"]) == 0
+def test_common_random_numbers_across_controllers(short):
+    out, _ = short
     summary = pd.read_csv(out / "summary.csv")
     seeds = summary.pivot_table(index="run", columns="controller", values="seed")
     assert (seeds["lqr"] == seeds["lqr-decoupled"]).all()
     assert scenario_seed(0, "LC2", "turbulence", 0) != scenario_seed(0, "LC2", "turbulence", 1)
-
-
-def test_cep50_on_a_known_pattern():
-    # four points at radius 1 and four at radius 3 about (5, -2): the median radius is 2
-    angles = np.linspace(0, 2 * np.pi, 4, endpoint=False)
-    ring = np.c_[np.cos(angles), np.sin(angles)]
-    points = np.vstack([ring, 3 * ring]) + np.array([5.0, -2.0])
-    assert cep50(points) == pytest.approx(2.0)
-    assert cep50(points, center=[5.0, -2.0]) == pytest.approx(2.0)
-    assert cep50(np.array([[0.0, 0.0], [0.0, 4.0], [3.0, 0.0]]), center=[0.0, 0.0]) == pytest.approx(3.0)
 
 
 def test_bad_inputs_are_one_line_exit_2(tmp_path, capsys, monkeypatch):

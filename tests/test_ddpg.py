@@ -1,26 +1,16 @@
-"""DDPG networks, soft update, batch-norm discipline, features and checkpoints."""
+"""DDPG networks, soft update, batch-norm discipline, the update's losses and checkpoints."""
 
 from __future__ import annotations
 
+import copy
 import io
-import math
 
 import numpy as np
 import pytest
 import torch
 
 from glider_rl.rl.buffer import ReplayBuffer, Transition
-from glider_rl.rl.ddpg import (
-    DDPG,
-    Actor,
-    CheckpointError,
-    Critic,
-    DDPGConfig,
-    DDPGPolicy,
-    feature_names,
-    features,
-    polyak_update,
-)
+from glider_rl.rl.ddpg import DDPG, Actor, CheckpointError, Critic, DDPGConfig, DDPGPolicy, polyak_update
 
 
 def filled_buffer(n: int = 500, seed: int = 0) -> ReplayBuffer:
@@ -75,35 +65,6 @@ def test_td3_option_has_twin_critics_and_delays_the_actor() -> None:
     losses = [agent.update(buffer.sample(64, rng)) for _ in range(4)]
     assert len(agent.critics) == 2
     assert ["actor_loss" in x for x in losses] == [False, True, False, True]
-
-
-def test_features_wrap_heading_and_rotate_position() -> None:
-    obs = np.zeros(12, np.float32)
-    obs[5], obs[10], obs[11] = 2 * math.pi - 0.1, 1000.0, -50.0
-    x = features(obs, 0.0)
-    assert x.shape == (11,) and x[5] == pytest.approx(-0.1, abs=1e-6) and x[10] == pytest.approx(-50.0)
-    assert features(obs, math.pi / 2)[10] == pytest.approx(-1000.0, rel=1e-6)
-
-
-def test_extended_features_end_with_the_energy_height() -> None:
-    """alpha, beta, Mach, the course error, then h + V^2 / 2 g0 (ft): 600 ft/s at 10,000 ft is 15,594.4 ft."""
-    obs = np.zeros(19, np.float32)
-    obs[0], obs[1], obs[2], obs[9] = 480.0, 0.0, 360.0, 10_000.0  # |V| = 600 ft/s
-    obs[12], obs[13], obs[14], obs[16] = 0.1, 0.02, 0.6, -0.05
-    x = features(obs, 0.0)
-    assert x.shape == (16,)
-    np.testing.assert_allclose(x[11:15], [0.1, 0.02, 0.6, -0.05], rtol=1e-6)
-    assert x[15] == pytest.approx(10_000.0 + 600.0**2 / (2 * 32.174), rel=1e-6)
-
-
-@pytest.mark.parametrize(("h_ft", "low_ft"), [(10_000.0, 2_500.0), (420.0, 420.0)])
-def test_navigation_features_end_with_the_integral_and_the_low_altitude(h_ft: float, low_ft: float) -> None:
-    obs = np.zeros(20, np.float32)
-    obs[0], obs[9], obs[19] = 600.0, h_ft, -1234.5
-    x = features(obs, 0.0)
-    assert x.shape == (len(feature_names("navigation")),) == (18,)
-    np.testing.assert_array_equal(x[:16], features(obs[:19], 0.0))
-    assert x[16:].tolist() == pytest.approx([-1234.5, low_ft])
 
 
 def test_bad_checkpoints_raise_checkpoint_error(tmp_path) -> None:
@@ -182,19 +143,22 @@ def test_the_agent_generator_is_checkpointed() -> None:
 
 
 def test_bc_weight_is_one_over_td3_bc_alpha() -> None:
-    """Ours: -Q/mean|Q| + w MSE. TD3+BC: -alpha Q/mean|Q| + MSE. With alpha = 1/w they differ by the factor w."""
+    """The agent's actor loss is w times TD3+BC's (-alpha Q/mean|Q| + MSE) at alpha = 1/w, computed here from the
+    actor before the step and the critic the step used (the critic moves first; the actor step leaves it)."""
     weight = 2.5
     batch = _batch()
     agent = DDPG(11, 2, DDPGConfig(hidden=(32, 32), input_norm="none", bc_weight=weight), seed=0)
-    action = agent.actor(batch.obs)
-    q = agent.critics[0](batch.obs, action)
-    ours = -q.mean() / q.abs().mean() + weight * torch.nn.functional.mse_loss(action, batch.advice)
-    alpha = 1.0 / weight
-    td3_bc = -alpha * q.mean() / q.abs().mean() + torch.nn.functional.mse_loss(action, batch.advice)
-    torch.testing.assert_close(ours, weight * td3_bc)
-    before = [p.detach().clone() for p in agent.actor.parameters()]
-    agent.update(batch)  # the update takes the step of that loss (a finite, non-zero move)
-    assert any(not torch.equal(p, q) for p, q in zip(agent.actor.parameters(), before, strict=True))
+    actor_before = copy.deepcopy(agent.actor)
+    reported = agent.update(batch)["actor_loss"]
+    with torch.no_grad():
+        action = actor_before(batch.obs)
+        q = agent.critics[0](batch.obs, action)
+        alpha = 1.0 / weight
+        td3_bc = -alpha * q.mean() / q.abs().mean() + torch.nn.functional.mse_loss(action, batch.advice)
+    assert reported == pytest.approx(weight * float(td3_bc), rel=1e-5)
+    assert reported != pytest.approx(float(td3_bc), rel=1e-2)  # the factor w is there, not a plain TD3+BC loss
+    assert any(not torch.equal(p, q) for p, q in zip(agent.actor.parameters(), actor_before.parameters(),
+                                                     strict=True))
 
 
 def test_the_cloning_term_regresses_the_advice_not_the_action() -> None:

@@ -317,6 +317,7 @@ def test_train_resumes_to_the_uninterrupted_result(tmp_path: Path, uninterrupted
     if sig == signal.SIGINT:
         assert proc.returncode == 130 and "Traceback" not in err, err
         assert err.strip().splitlines()[-1].startswith("glider-train: interrupted after")
+        assert str(out / "last.pt") in err  # where the resume point is
     elif sig == signal.SIGTERM:  # as Ctrl-C: the last whole episode saved, no episode lost
         assert proc.returncode == 143 and "Traceback" not in err, err
         assert err.strip().splitlines()[-1].startswith("glider-train: terminated (SIGTERM) after")

@@ -12,7 +12,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 from glider_rl.cli import compare_main
 from glider_rl.controllers.learned import PolicyError, sb3_algorithm
 from glider_rl.envs.glider_env import GliderEnv
-from glider_rl.evaluation.compare import NOMINAL_RUN, scenario_seed
+from glider_rl.evaluation.scenarios import NOMINAL_RUN, scenario_seed
 
 SHORT = ["--launch", "LC2", "--condition", "calm", "--runs", "1", "--max-flight-time-s", "10", "--limit", "none",
          "--figures", "none", "--quiet", "--jobs", "1"]

@@ -1,12 +1,14 @@
 """The README's numbers are their sources' numbers: the demo table is what `make demo` writes, the shipped policy's
-tables are its matrix and sweep files."""
+tables are its matrix and sweep files; and its code samples run as written."""
 
 from __future__ import annotations
 
+import math
 import re
 import shlex
 import subprocess
 import sys
+import textwrap
 from pathlib import Path
 
 import pandas as pd
@@ -96,3 +98,27 @@ def test_the_matrix_bullets_are_read_off_matrix_stats_csv() -> None:
     winds = [(launch, wind) for launch in ("LC1", "LC2") for wind in ("random-wind", "random-wind+turbulence")]
     ddpg, optimal = ([pct[(c, *cell)] for cell in winds] for c in ("ddpg", "lqr-optimal"))
     assert f"({min(ddpg):.1f}–{max(ddpg):.1f} % against\n  {min(optimal):.1f}–{max(optimal):.1f} %)" in README
+
+
+def python_blocks() -> list[str]:
+    """The README's ```python blocks, in order, dedented (one is inside a bullet)."""
+    blocks = re.findall(r"^( *)```python\n(.*?)^\1```", README, flags=re.M | re.S)
+    return [textwrap.dedent("\n".join(line[len(indent):] for line in body.splitlines())) for indent, body in blocks]
+
+
+def test_the_readme_code_samples_run_as_written(tmp_path: Path, monkeypatch) -> None:
+    """Every Python sample, in order and in one namespace (a later one uses an earlier one's imports), in a
+    scratch folder; then what they promise: a trimmed glide flown to the ground, the env's first step, the
+    top-level LQR glide and its trajectory CSV with units in the column names."""
+    monkeypatch.chdir(tmp_path)
+    blocks = python_blocks()
+    assert len(blocks) == 4, "a sample was added or removed: say here what it should do"
+    namespace: dict = {}
+    for block in blocks:
+        exec(compile(block, "README.md", "exec"), namespace)  # the README's own code
+    assert namespace["sim"].h_agl_ft <= 0.0 and namespace["x"][9] < 100.0  # the trimmed glide reached the ground
+    assert namespace["info"]["reward_terms"] and math.isfinite(namespace["reward"])
+    summary = namespace["episode"].summary
+    assert summary.termination == "ground" and summary.range_km > 80.0 and abs(summary.crosstrack_km) < 1.0
+    written = pd.read_csv(tmp_path / "lqr_lc2.csv")
+    assert {"t_s", "h_ft", "alpha_deg", "rcf_deg"} <= set(written.columns) and len(written) > 1000

@@ -12,7 +12,7 @@ from pathlib import Path
 from glider_rl.cli.runner import airframe, airframe_arguments, check_folder_and_backend, command, fail, plain
 from glider_rl.common.termination import stopped_by
 from glider_rl.controllers.lqr import VARIANTS
-from glider_rl.envs.glider_env import OBSERVATIONS
+from glider_rl.envs.observations import OBSERVATIONS
 from glider_rl.sim.assets import AircraftNotFoundError
 from glider_rl.sim.launch import (
     LAUNCH_CONDITIONS,
@@ -31,7 +31,7 @@ def main(argv: list[str] | None = None) -> int:
     far are kept in --out; ``--resume`` flies the rest).
     """
     from glider_rl.common.records import OutputDirectoryError, RunDirectory
-    from glider_rl.evaluation import compare
+    from glider_rl.evaluation import rollout, runner, scenarios
     from glider_rl.parallel.cluster import BackendError
     from glider_rl.parallel.workers import available_cores
     from glider_rl.rl.ddpg import CheckpointError
@@ -55,12 +55,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--control-hz", type=float, default=None,
                         help="the control rate the model was trained at (default: from a .pt checkpoint, else 10)")
     parser.add_argument("--controllers", nargs="+", default=list(VARIANTS),
-                        help=f"any of {', '.join(compare.CONTROLLERS)} ('learned' or 'ddpg' is the --policy)")
+                        help=f"any of {', '.join(scenarios.CONTROLLERS)} ('learned' or 'ddpg' is the --policy)")
     parser.add_argument("--launch", nargs="+", default=["LC1", "LC2"], help="launch conditions")
     parser.add_argument("--condition", nargs="+", default=["calm"],
                         help="calm, wind, random-wind (0-30 kt drawn per run), turbulence, gusts or a + mix")
     parser.add_argument("--runs", type=int, default=5,
-                        help=f"dispersed runs per launch and condition (at most {compare.MAX_RUNS})")
+                        help=f"dispersed runs per launch and condition (at most {scenarios.MAX_RUNS})")
     parser.add_argument("--seed", type=int, default=0, help="base seed of the scenarios (non-negative)")
     parser.add_argument("--out", type=Path, default=None, help="output directory, required (locked while the run "
                                                                 "writes)")
@@ -68,17 +68,17 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--resume", action="store_true",
                         help="keep the runs an interrupted comparison flew into --out and fly the rest")
     parser.add_argument("--jobs", type=int, default=available_cores(), help="worker processes (capped at the cores)")
-    parser.add_argument("--backend", default="pool", choices=compare.BACKENDS,
+    parser.add_argument("--backend", default="pool", choices=runner.BACKENDS,
                         help="pool: processes on this machine (--jobs); ray: Ray tasks, one CPU each, on a local "
                              "Ray instance or the cluster at --address (needs the ray extra)")
     parser.add_argument("--address", default=None, help="with --backend ray: a running cluster, e.g. HOST:6379")
     parser.add_argument("--no-dispersion", action="store_true", help="fly every run from the nominal launch")
     parser.add_argument("--figure-run", type=int, default=0, help="the run whose trajectories the figures show")
     parser.add_argument("--max-flight-time-s", type=float, default=None, help="truncate glides (default: the env's)")
-    parser.add_argument("--limit", default="run", choices=compare.LIMITS,
+    parser.add_argument("--limit", default="run", choices=scenarios.LIMITS,
                         help="range limit per run: from its own launch state (run, about 5 s of IPOPT per new "
                              "launch state, cached), from the nominal launch (nominal), or not at all (none)")
-    parser.add_argument("--course-tolerance-km", type=float, default=compare.COURSE_TOLERANCE_KM,
+    parser.add_argument("--course-tolerance-km", type=float, default=rollout.COURSE_TOLERANCE_KM,
                         help="a run is on course when abs(cross-track) at the end is under this; success = reached "
                              "the ground inside the envelope and on course")
     parser.add_argument("--figures", nargs="+", default=["all"], metavar="LAUNCH:CONDITION",
@@ -98,7 +98,7 @@ def main(argv: list[str] | None = None) -> int:
         learner = _check_compare_args(args)
         folder.prepare(force=args.force, resume=args.resume)
         return _run_comparison(args, argv, learner)
-    except (compare.CompareError, CheckpointError, UnknownLaunchConditionError, UnknownConditionError,
+    except (scenarios.CompareError, CheckpointError, UnknownLaunchConditionError, UnknownConditionError,
             OutputDirectoryError, BackendError, AircraftNotFoundError, SimulationError) as error:
         return fail("glider-compare", error)
     except KeyboardInterrupt:
@@ -118,7 +118,7 @@ def _kept(out: Path) -> int:
 
 
 def _listing() -> str:
-    from glider_rl.evaluation import compare
+    from glider_rl.evaluation import scenarios
     from glider_rl.sim.conditions import PRESETS
 
     launches = "\n".join(f"  {lc.name:<6} {lc.altitude_ft:.0f} ft, Mach {lc.mach:g}, alpha {lc.alpha_deg:g} deg"
@@ -126,46 +126,26 @@ def _listing() -> str:
     conditions = ", ".join(PRESETS) + " (combine with +, e.g. wind+turbulence)"
     controllers = ", ".join(VARIANTS) + "; learned (alias ddpg): the --policy"
     return f"launches:\n{launches}\nconditions: {conditions}\ncontrollers: {controllers}\n" + \
-        f"limits: {', '.join(compare.LIMITS)}"
+        f"limits: {', '.join(scenarios.LIMITS)}"
 
 
 def _check_compare_args(args: argparse.Namespace) -> tuple[str, object] | None:
     """Every option checked before anything is flown (CompareError names the option); the learner
     (its label and PolicySource) if a learned controller is compared."""
 
-    from glider_rl.controllers.learned import PolicyError, PolicySource
-    from glider_rl.evaluation import compare
+    from glider_rl.evaluation import scenarios
     from glider_rl.parallel.workers import available_cores
 
-    compare.check_inputs(args.controllers, args.launch, args.condition, args.runs, args.policy, args.limit)
+    scenarios.check_inputs(args.controllers, args.launch, args.condition, args.runs, args.policy, args.limit)
     if not (math.isfinite(args.course_tolerance_km) and args.course_tolerance_km > 0):
-        raise compare.CompareError(f"--course-tolerance-km must be a positive number, got {args.course_tolerance_km}")
+        raise scenarios.CompareError(f"--course-tolerance-km must be a positive number, got {args.course_tolerance_km}")
     args.env_kwargs = airframe(args)
     if args.max_flight_time_s is not None:
         args.env_kwargs["max_flight_time_s"] = args.max_flight_time_s
     args.cells = _figure_cells(args.figures, [a.upper() for a in args.launch], args.condition)
-    learner = None
-    if any(c in compare.LEARNED for c in args.controllers):
-        source = PolicySource(args.policy, args.vecnormalize, args.observation, args.control_hz)
-        try:
-            label, _ = compare.learned_controller(source, args.label)
-        except PolicyError as error:
-            raise compare.CompareError(str(error)) from None
-        learner = (label, source)
-        args.controllers = list(dict.fromkeys(label if c in compare.LEARNED else c for c in args.controllers))
-    elif args.policy or args.label or args.vecnormalize:
-        raise compare.CompareError("--policy, --label and --vecnormalize need 'learned' in --controllers")
-    if args.seed < 0:
-        raise compare.CompareError(f"--seed must be a non-negative integer, got {args.seed}")
-    if args.jobs < 1:
-        raise compare.CompareError(f"--jobs must be at least 1, got {args.jobs}")
-    if args.max_flight_time_s is not None and not (math.isfinite(args.max_flight_time_s)
-                                                   and args.max_flight_time_s > 0):
-        raise compare.CompareError(f"--max-flight-time-s must be a positive number, got {args.max_flight_time_s}")
-    if not 0 <= args.figure_run < args.runs:
-        raise compare.CompareError(f"--figure-run must be between 0 and --runs - 1 = {args.runs - 1}, "
-                                   f"got {args.figure_run}")
-    check_folder_and_backend(args, compare.CompareError)
+    learner = _learner(args)
+    _check_numbers(args)
+    check_folder_and_backend(args, scenarios.CompareError)
     cores = available_cores()
     if args.jobs > cores:
         print(f"glider-compare: --jobs {args.jobs} capped at the {cores} cores available", file=sys.stderr)
@@ -173,9 +153,42 @@ def _check_compare_args(args: argparse.Namespace) -> tuple[str, object] | None:
     return learner
 
 
+def _learner(args: argparse.Namespace) -> tuple[str, object] | None:
+    """The learned controller's label and PolicySource (loaded once, so a bad policy fails here); the
+    learned names in --controllers become that label."""
+    from glider_rl.controllers.learned import PolicyError, PolicySource
+    from glider_rl.evaluation import runner, scenarios
+
+    if not any(c in scenarios.LEARNED for c in args.controllers):
+        if args.policy or args.label or args.vecnormalize:
+            raise scenarios.CompareError("--policy, --label and --vecnormalize need 'learned' in --controllers")
+        return None
+    source = PolicySource(args.policy, args.vecnormalize, args.observation, args.control_hz)
+    try:
+        label, _ = runner.learned_controller(source, args.label)
+    except PolicyError as error:
+        raise scenarios.CompareError(str(error)) from None
+    args.controllers = list(dict.fromkeys(label if c in scenarios.LEARNED else c for c in args.controllers))
+    return label, source
+
+
+def _check_numbers(args: argparse.Namespace) -> None:
+    from glider_rl.evaluation.scenarios import CompareError
+
+    if args.seed < 0:
+        raise CompareError(f"--seed must be a non-negative integer, got {args.seed}")
+    if args.jobs < 1:
+        raise CompareError(f"--jobs must be at least 1, got {args.jobs}")
+    if args.max_flight_time_s is not None and not (math.isfinite(args.max_flight_time_s)
+                                                   and args.max_flight_time_s > 0):
+        raise CompareError(f"--max-flight-time-s must be a positive number, got {args.max_flight_time_s}")
+    if not 0 <= args.figure_run < args.runs:
+        raise CompareError(f"--figure-run must be between 0 and --runs - 1 = {args.runs - 1}, got {args.figure_run}")
+
+
 def _figure_cells(figures: list[str], launches: list[str], conditions: list[str]) -> list[tuple[str, str]]:
     """--figures as (launch, condition) cells of the comparison."""
-    from glider_rl.evaluation import compare
+    from glider_rl.evaluation import scenarios
     every = [(launch, condition) for launch in launches for condition in conditions]
     if figures == ["all"]:
         return every
@@ -185,7 +198,7 @@ def _figure_cells(figures: list[str], launches: list[str], conditions: list[str]
     for item in figures:
         launch, _, condition = item.partition(":")
         if (launch.upper(), condition) not in every:
-            raise compare.CompareError(f"--figures {item!r} is not a cell of this comparison; use all, none or "
+            raise scenarios.CompareError(f"--figures {item!r} is not a cell of this comparison; use all, none or "
                                        f"LAUNCH:CONDITION with {', '.join(f'{a}:{b}' for a, b in every)}")
         cells.append((launch.upper(), condition))
     return cells
@@ -197,7 +210,7 @@ def _run_comparison(args: argparse.Namespace, argv: list[str] | None, learner) -
 
     from glider_rl.common import cache
     from glider_rl.common.records import run_metadata, write_json, write_text
-    from glider_rl.evaluation import compare
+    from glider_rl.evaluation import reports, runner, scenarios, statistics
     from glider_rl.viz import plots
 
     cache.probe()  # an unwritable cache is said here, once; the workers stay quiet about it
@@ -211,17 +224,9 @@ def _run_comparison(args: argparse.Namespace, argv: list[str] | None, learner) -
 
         torch.set_num_threads(1)  # as in every pool worker: --jobs 1 and --jobs N fly the same numbers
     launches = [a.upper() for a in args.launch]
-    todo = compare.scenarios(args.controllers, launches, args.condition, args.runs, args.seed)
+    todo = scenarios.grid(args.controllers, launches, args.condition, args.runs, args.seed)
     runs_dir = args.out / "runs"
-    done, damaged = {}, 0
-    for scenario in todo:
-        path = runs_dir / f"{scenario.name}.json"
-        if path.is_file():
-            row = _kept_row(path, scenario)
-            if row is None:
-                damaged += 1
-            else:
-                done[scenario.name] = row
+    done, damaged = _kept_rows(todo, runs_dir)
     remaining = [s for s in todo if s.name not in done]
     if done or damaged:
         note = f" ({damaged} damaged run files flown again)" if damaged else ""
@@ -231,36 +236,55 @@ def _run_comparison(args: argparse.Namespace, argv: list[str] | None, learner) -
         return tqdm(it, total=len(remaining), unit="glide", disable=args.quiet, dynamic_ncols=True)
 
     def keep(row: dict) -> None:
-        write_json(runs_dir / f"{compare.scenario_of(row).name}.json", row)
+        write_json(runs_dir / f"{scenarios.scenario_of(row).name}.json", row)
 
     nodes: dict[str, int] = {}
-    summary = compare.run_all(remaining, learner, args.out / "trajectories", args.jobs,
+    summary = runner.run_all(remaining, learner, args.out / "trajectories", args.jobs,
                               disperse=not args.no_dispersion, progress=bar, env_kwargs=args.env_kwargs,
                               limit_mode=args.limit, on_row=keep, done=list(done.values()),
                               backend=args.backend, address=args.address, nodes=nodes)
     if nodes:
         write_json(args.out / "ray_nodes.json", nodes)
-    summary = compare.judge(summary, args.course_tolerance_km)
-    stats = compare.statistics(summary)
+    summary = statistics.judge(summary, args.course_tolerance_km)
+    stats = statistics.per_cell(summary)
     write_text(args.out / "summary.csv", summary.to_csv(index=False))
     write_text(args.out / "stats.csv", stats.to_csv(index=False))
-    write_text(args.out / "summary.md", compare.markdown(stats))
+    write_text(args.out / "summary.md", reports.markdown(stats))
     write_json(args.out / "config.json", {"argv": argv if argv is not None else sys.argv[1:],
                                           "scenarios": len(todo), "learned": learner[0] if learner else None,
                                           **run_metadata(args.seed)})
     if args.acmi:
         _write_acmi(todo, args.out / "trajectories")
     drawn = _compare_figures(args, summary, args.out, plots)
-    print(compare.text_table(stats), end="")
+    print(reports.text_table(stats), end="")
     print(f"glider-compare: wrote {args.out}/: summary.csv, stats.csv, summary.md, trajectories/"
           f"{' (with .acmi)' if args.acmi else ''}{f', figures/ ({drawn} cells)' if drawn else ''}")
+    return _said_errors(summary)
+
+
+def _kept_rows(todo: list, runs_dir: Path) -> tuple[dict[str, dict], int]:
+    """The rows an interrupted comparison left in ``runs/`` (by scenario name), and how many files were damaged."""
+    done, damaged = {}, 0
+    for scenario in todo:
+        path = runs_dir / f"{scenario.name}.json"
+        if path.is_file():
+            row = _kept_row(path, scenario)
+            if row is None:
+                damaged += 1
+            else:
+                done[scenario.name] = row
+    return done, damaged
+
+
+def _said_errors(summary) -> int:
+    """Exit status 1 and the first few errors on stderr if any run ended in one, else 0."""
     errors = summary[summary.termination.astype(str).str.startswith("error")]
-    if len(errors):
-        print(f"glider-compare: {len(errors)} of {len(summary)} runs ended in an error:", file=sys.stderr)
-        for row in errors.head(5).itertuples():
-            print(f"  {row.controller} {row.launch} {row.condition} run {row.run}: {row.termination}", file=sys.stderr)
-        return 1
-    return 0
+    if not len(errors):
+        return 0
+    print(f"glider-compare: {len(errors)} of {len(summary)} runs ended in an error:", file=sys.stderr)
+    for row in errors.head(5).itertuples():
+        print(f"  {row.controller} {row.launch} {row.condition} run {row.run}: {row.termination}", file=sys.stderr)
+    return 1
 
 
 _IDENTITY = ("controllers", "launch", "condition", "runs", "seed", "policy", "vecnormalize", "observation",
@@ -281,30 +305,30 @@ def _comparison_identity(args: argparse.Namespace, learner) -> dict:
 def _check_same_comparison(record: Path, identity: dict) -> None:
     """CompareError unless ``record`` (comparison.json) describes the same comparison as ``identity``."""
     from glider_rl.common.records import changed_keys, read_record
-    from glider_rl.evaluation import compare
+    from glider_rl.evaluation import scenarios
 
     try:
         changed = changed_keys(read_record(record, "comparison"), identity)
     except ValueError as error:
-        raise compare.CompareError(str(error)) from None
+        raise scenarios.CompareError(str(error)) from None
     if changed:
         names = {"policy_sha256": "the --policy file's content", "vecnormalize_sha256": "the --vecnormalize file's "
                  "content", "aircraft_sha256": "the aircraft's XML files"}
-        raise compare.CompareError(f"--resume: {record.parent} holds a different comparison (differs in "
+        raise scenarios.CompareError(f"--resume: {record.parent} holds a different comparison (differs in "
                                    f"{', '.join(names.get(k, '--' + k.replace('_', '-')) for k in changed)})")
 
 
 def _kept_row(path: Path, scenario) -> dict | None:
     """A run file of an interrupted comparison, if it holds that scenario's whole row (else None: fly it again)."""
-    from glider_rl.evaluation import compare
+    from glider_rl.evaluation import scenarios
     try:
         row = json.loads(path.read_text())
     except (ValueError, OSError):
         return None
-    if not isinstance(row, dict) or set(row) != set(compare.SUMMARY_COLUMNS):
+    if not isinstance(row, dict) or set(row) != set(scenarios.SUMMARY_COLUMNS):
         return None
     try:
-        return row if compare.scenario_of(row) == scenario else None
+        return row if scenarios.scenario_of(row) == scenario else None
     except (KeyError, TypeError, ValueError):
         return None
 
@@ -322,13 +346,13 @@ def _compare_figures(args: argparse.Namespace, summary, out: Path, plots) -> int
     """The figures of each --figures cell in figures/<launch>_<condition>/; the number of cells drawn."""
     import pandas as pd
 
-    from glider_rl.evaluation import compare
+    from glider_rl.evaluation import scenarios
     progress = [Path(args.policy).parent / "progress.csv"] if args.policy and args.policy.endswith(".pt") else []
     drawn = 0
     for launch, condition in args.cells:
         trajectories = {}
         for controller in args.controllers:
-            name = compare.Scenario(controller, launch, condition, args.figure_run, seed=0).name
+            name = scenarios.Scenario(controller, launch, condition, args.figure_run, seed=0).name
             path = out / "trajectories" / f"{name}.csv"
             if path.is_file():
                 trajectories[controller] = pd.read_csv(path)
@@ -346,7 +370,7 @@ def reference_schedule(args: argparse.Namespace, summary, launch: str, condition
     """The optimal schedule for the figure run's launch state (cached by the comparison) in its steady wind (the
     run's own, where the condition draws one per run), or None."""
     from glider_rl.common.units import KT_TO_FPS
-    from glider_rl.evaluation import compare
+    from glider_rl.evaluation import runner
     from glider_rl.sim.conditions import Wind, get_conditions
 
     if args.limit == "none":
@@ -361,5 +385,5 @@ def reference_schedule(args: argparse.Namespace, summary, launch: str, condition
             return None
         wind = Wind(float(rows.wind_kt.iloc[0]) * KT_TO_FPS, float(rows.wind_from_deg.iloc[0]))
         conditions = dataclasses.replace(conditions, wind=wind)
-    optimum = compare.range_limit(lc, conditions, GliderSim(args.env_kwargs.get("root"), args.aircraft))
+    optimum = runner.range_limit(lc, conditions, GliderSim(args.env_kwargs.get("root"), args.aircraft))
     return optimum.schedule if optimum is not None else None

@@ -17,7 +17,8 @@ def main(argv: list[str] | None = None) -> int:
     What ``jsbsim --root <root> scripts/SCRIPT.xml`` does from a checkout, for an installed package: the
     script runs in JSBSim against the bundled root, and its output files land in --out.
     """
-    from glider_rl.sim.assets import jsbsim_root, run_script, stock_scripts
+    from glider_rl.sim.assets import jsbsim_root, stock_scripts
+    from glider_rl.sim.simulator import run_script
 
     parser = argparse.ArgumentParser(prog="glider-jsbsim", description=plain(main.__doc__),
                                      formatter_class=argparse.ArgumentDefaultsHelpFormatter)

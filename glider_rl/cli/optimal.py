@@ -18,9 +18,8 @@ from glider_rl.sim.launch import (
 @command("glider-optimal")
 def main(argv: list[str] | None = None) -> int:
     """``glider-optimal``: the maximum-range glide (the range limit) from a launch, by direct collocation."""
-    from glider_rl.common.records import run_metadata, write_json, write_text
     from glider_rl.dynamics import optimal
-    from glider_rl.sim.conditions import UnknownConditionError, get_conditions
+    from glider_rl.sim.conditions import UnknownConditionError
 
     parser = argparse.ArgumentParser(prog="glider-optimal", description=plain(main.__doc__),
                                      formatter_class=argparse.ArgumentDefaultsHelpFormatter)
@@ -37,17 +36,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=None, help="write schedule.csv, report.json and optimal_glide.png")
     args = parser.parse_args(argv)
     try:
-        launch = get_launch(args.launch)
-        get_conditions(args.condition)
-        if args.nodes < 10:
-            raise ValueError(f"--nodes must be at least 10, got {args.nodes}")
-        if args.max_iterations < 1:
-            raise ValueError(f"--max-iterations must be at least 1, got {args.max_iterations}")
-        if args.wind_kt is not None and not 0.0 <= args.wind_kt < 200.0:
-            raise ValueError(f"--wind-kt must be in [0, 200), got {args.wind_kt}")
-        if args.out is not None and args.out.exists() and not args.out.is_dir():
-            raise ValueError(f"--out {args.out} is a file, not a folder")
-        wind = optimal.wind_for(args.condition, args.wind_kt, args.wind_from_deg)
+        launch, wind = _checked(args)
     except (UnknownLaunchConditionError, UnknownConditionError, ValueError) as error:
         return fail("glider-optimal", error)
     try:
@@ -58,12 +47,9 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     report = glide.report()
     if args.out is not None:
-        from glider_rl.viz import plots
         try:
-            write_text(args.out / "schedule.csv", glide.schedule.to_csv(index=False, float_format="%.6g"))
-            write_json(args.out / "report.json", {**report, "argv": argv if argv is not None else sys.argv[1:],
-                                                  **run_metadata(None)})
-            plots.optimal_glide(glide.schedule, args.out / "optimal_glide.png", f"{launch.name}, {args.condition}")
+            _write(args.out, glide, {**report, "argv": argv if argv is not None else sys.argv[1:]},
+                   f"{launch.name}, {args.condition}")
         except OSError as error:
             return fail("glider-optimal", OSError(f"cannot write --out {args.out}: {error.strerror or error}"))
     if args.json:
@@ -80,3 +66,31 @@ def main(argv: list[str] | None = None) -> int:
     if args.out is not None:
         print(f"  wrote {args.out}/schedule.csv, report.json, optimal_glide.png")
     return 0
+
+
+def _checked(args: argparse.Namespace):
+    """The launch and the steady wind the options name (ValueError naming the option)."""
+    from glider_rl.dynamics import optimal
+    from glider_rl.sim.conditions import get_conditions
+
+    launch = get_launch(args.launch)
+    get_conditions(args.condition)
+    if args.nodes < 10:
+        raise ValueError(f"--nodes must be at least 10, got {args.nodes}")
+    if args.max_iterations < 1:
+        raise ValueError(f"--max-iterations must be at least 1, got {args.max_iterations}")
+    if args.wind_kt is not None and not 0.0 <= args.wind_kt < 200.0:
+        raise ValueError(f"--wind-kt must be in [0, 200), got {args.wind_kt}")
+    if args.out is not None and args.out.exists() and not args.out.is_dir():
+        raise ValueError(f"--out {args.out} is a file, not a folder")
+    return launch, optimal.wind_for(args.condition, args.wind_kt, args.wind_from_deg)
+
+
+def _write(out: Path, glide, report: dict, title: str) -> None:
+    """schedule.csv, report.json (with the run's metadata) and optimal_glide.png in ``out``."""
+    from glider_rl.common.records import run_metadata, write_json, write_text
+    from glider_rl.viz import plots
+
+    write_text(out / "schedule.csv", glide.schedule.to_csv(index=False, float_format="%.6g"))
+    write_json(out / "report.json", {**report, **run_metadata(None)})
+    plots.optimal_glide(glide.schedule, out / "optimal_glide.png", title)

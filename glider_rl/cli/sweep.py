@@ -22,7 +22,7 @@ def main(argv: list[str] | None = None) -> int:
     interrupted (143 after SIGTERM; finished trials and every trial's last.pt are kept; ``--resume`` continues).
     """
     from glider_rl.common.records import OutputDirectoryError, RunDirectory, read_json, run_metadata, write_json
-    from glider_rl.evaluation import compare
+    from glider_rl.evaluation import scenarios
     from glider_rl.parallel.cluster import BackendError
     from glider_rl.parallel.workers import available_cores
     from glider_rl.training import sweep
@@ -59,7 +59,7 @@ def main(argv: list[str] | None = None) -> int:
         todo = sweep.trials(sorted(args.seeds), grid)
         for trial in todo:
             sweep.trial_config(base, trial)  # every trial's config is checked before anything runs
-        compare.check_inputs([], args.eval_launch, args.eval_condition, args.eval_runs, None)
+        scenarios.check_inputs([], args.eval_launch, args.eval_condition, args.eval_runs, None)
         identity = {"config": base, "seeds": sorted(args.seeds), "grid": grid,
                     "eval_launch": [a.upper() for a in args.eval_launch], "eval_condition": args.eval_condition,
                     "eval_runs": args.eval_runs, "eval_max_flight_time_s": args.eval_max_flight_time_s}
@@ -83,7 +83,7 @@ def main(argv: list[str] | None = None) -> int:
                                                                 "trials": [t.name for t in todo],
                                                                 "matrix": dataclasses.asdict(matrix),
                                                                 **run_metadata(None)})
-    except (sweep.SweepError, compare.CompareError, BackendError, OutputDirectoryError, UnknownLaunchConditionError,
+    except (sweep.SweepError, scenarios.CompareError, BackendError, OutputDirectoryError, UnknownLaunchConditionError,
             ValueError, OSError) as error:
         return fail("glider-sweep", error)
     except KeyboardInterrupt:

@@ -74,7 +74,7 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _train(args: argparse.Namespace, config) -> int:
-    from glider_rl.training.train import Trainer, configure_torch
+    from glider_rl.training.trainer import Trainer, configure_torch
 
     configure_torch(config.torch_threads)
     trainer = Trainer(config, args.out, save_buffer=not args.no_save_buffer)
@@ -100,7 +100,7 @@ def _train_config(args: argparse.Namespace):
     from glider_rl.common.records import read_json
     from glider_rl.envs.reward import make_reward
     from glider_rl.sim.conditions import get_conditions
-    from glider_rl.training.train import TrainConfig
+    from glider_rl.training.config import TrainConfig
 
     if args.resume:
         base = _resumed_train_config(args.out / "config.json")
@@ -132,7 +132,7 @@ def _train_config(args: argparse.Namespace):
 def _resumed_train_config(saved: Path):
     """The TrainConfig a run directory was started with, or an error saying why it is not a training run."""
     from glider_rl.common.records import read_json
-    from glider_rl.training.train import TrainConfig
+    from glider_rl.training.config import TrainConfig
 
     if not saved.is_file():
         raise FileNotFoundError(f"cannot resume: {saved} does not exist")

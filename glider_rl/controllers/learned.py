@@ -30,7 +30,8 @@ from typing import Any
 import numpy as np
 
 from glider_rl.controllers.policy import Policy
-from glider_rl.envs.glider_env import CONTROL_HZ, OBSERVATIONS, GliderEnv
+from glider_rl.envs.glider_env import CONTROL_HZ, GliderEnv
+from glider_rl.envs.observations import OBSERVATIONS, check_observation
 from glider_rl.sim.assets import policies_dir, shipped_policies
 
 SB3_ALGORITHMS = ("TD3", "SAC", "DDPG", "PPO", "A2C")
@@ -84,9 +85,8 @@ def load(source: PolicySource, course_deg: float) -> Learned:
 
 
 def _check_env_options(options: dict[str, Any]) -> None:
-    if options.get("observation", "state") not in OBSERVATIONS:
-        raise PolicyError(f"unknown observation {options['observation']!r}; valid: {', '.join(OBSERVATIONS)}")
     try:
+        check_observation(options.get("observation", "state"))
         GliderEnv(max_flight_time_s=1.0, **options).close()
     except ValueError as error:
         raise PolicyError(str(error)) from None

@@ -40,11 +40,12 @@ from dataclasses import dataclass, field, replace
 import control
 import numpy as np
 
-from glider_rl.common.units import DEG_TO_RAD, energy_height_ft, wrap_pi
+from glider_rl.common.units import DEG_TO_RAD, energy_height_ft, to_course_frame, wrap_pi
 from glider_rl.dynamics.linearise import LinearModel, linearise, linearise_at
 from glider_rl.dynamics.optimal import OptimalGlide, SteadyWind, limit, reference_body_states
 from glider_rl.dynamics.polar import load_polar
 from glider_rl.dynamics.trim import TrimResult, trim_glide
+from glider_rl.envs.observations import INDEX, energy_height_of
 from glider_rl.sim import properties as prop
 from glider_rl.sim.launch import LaunchCondition, get_launch
 from glider_rl.sim.simulator import GliderSim, launch_ic
@@ -52,7 +53,8 @@ from glider_rl.sim.simulator import GliderSim, launch_ic
 FULL_STATES = ("U", "V", "W", "phi", "theta", "psi", "P", "Q", "R", "y")
 DECOUPLED_STATES = ("U", "V", "W", "phi", "theta", "P", "Q", "R")
 INPUTS = ("RCF", "LCF")
-_STATE_INDEX = {"U": 0, "V": 1, "W": 2, "phi": 3, "theta": 4, "psi": 5, "P": 6, "Q": 7, "R": 8, "h": 9}
+_STATE_INDEX = {name: INDEX[name] for name in (*FULL_STATES[:-1], "h")}  # eq. (2)'s positions, the observation's
+_P_N, _P_E, _PSI, _H = INDEX["P_N"], INDEX["P_E"], INDEX["psi"], INDEX["h"]
 # Where each regulated state sits in the controller's per-step vector (the 12-state with psi as the course
 # error, then y and its integral)
 _Z_INDEX = {**_STATE_INDEX, "y": 10, "y_int": 11}
@@ -147,7 +149,7 @@ def reduce_model(model: LinearModel, states: Sequence[str], course_rad: float) -
     T = np.zeros((len(states), 12))
     for i, name in enumerate(states):
         if name == "y":
-            T[i, 10], T[i, 11] = -math.sin(course_rad), math.cos(course_rad)
+            T[i, _P_N], T[i, _P_E] = -math.sin(course_rad), math.cos(course_rad)  # y of units.to_course_frame
         else:
             T[i, _STATE_INDEX[name]] = 1.0
     return T @ model.A @ T.T, T @ model.B
@@ -287,7 +289,7 @@ class LQRController:
         self._z0, self._dz0 = z0, np.diff(z0, axis=0, append=z0[-1:])
         self._u0, self._du0 = u0, np.diff(u0, axis=0, append=u0[-1:])
         course = math.radians(course_deg)
-        self._course, self._sin, self._cos = course, math.sin(course), math.cos(course)
+        self._course = course
         self._order = [_Z_INDEX[s] for s in self.states]
         self._integrate, self._dt, self._y_int = "y_int" in self.states, control_dt_s, 0.0
 
@@ -315,12 +317,12 @@ class LQRController:
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         x = obs.tolist() if isinstance(obs, np.ndarray) else list(obs)
-        y = -x[10] * self._sin + x[11] * self._cos
-        full = [*x[:5], wrap_pi(x[5] - self._course), *x[6:10], y, self._y_int]
+        _, y = to_course_frame(x[_P_N], x[_P_E], self._course)
+        full = [*x[:5], wrap_pi(x[_PSI] - self._course), *x[6:10], y, self._y_int]
         z = [full[i] for i in self._order]
         if self._integrate:
             self._y_int += y * self._dt
-        value = energy_height_ft(x[9], math.sqrt(x[0] ** 2 + x[1] ** 2 + x[2] ** 2)) if self._energy else x[9]
+        value = float(energy_height_of(obs)) if self._energy else x[_H]
         K, z0, u0 = self.gains(value)
         rcf, lcf = (u0 - K @ (np.array(z) - z0)).tolist()
         return np.array([min(max(rcf, -1.0), 1.0), min(max(lcf, -1.0), 1.0)], dtype=np.float32)

@@ -12,7 +12,8 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from glider_rl.common.units import FT_TO_M, KT_TO_FPS, RAD_TO_DEG
+from glider_rl.common.units import FT_TO_M, KT_TO_FPS, RAD_TO_DEG, to_course_frame, wrap_pi
+from glider_rl.envs.observations import POSITION, bounds, check_observation
 from glider_rl.envs.render import FlightPicture, Snapshot
 from glider_rl.envs.reward import Flight, Reward, make_reward
 from glider_rl.sim import properties as prop
@@ -28,16 +29,6 @@ CONTROL_HZ = 10.0  # agent rate; the paper leaves it open
 FLIGHTGEAR_HZ = 60.0  # FlightGear's native-fdm rate (its --native-fdm=socket,in,60,... option)
 MAX_FLIGHT_TIME_S = 1500.0  # about twice the longest glide measured (LC1, 679 s)
 ACTION_NAMES = ("RCF", "LCF")
-OBSERVATIONS = ("state", "extended", "navigation")
-EXTENDED_NAMES = ("alpha", "beta", "mach", "crossrange", "course_error", "prev_RCF", "prev_LCF")
-_EXTENDED_LOW = np.array([-math.pi / 2, -math.pi / 2, 0.0, -1.0e6, -math.pi, -1.0, -1.0])
-_EXTENDED_HIGH = np.array([math.pi / 2, math.pi / 2, 3.0, 1.0e6, math.pi, 1.0, 1.0])
-# "navigation" appends the cross-range integral (ft s) to "extended": the one state lqr-integral's law keeps, so a
-# memoryless policy can compute that law (and a demonstrator's labels are a function of what the policy observes)
-NAVIGATION_NAMES = (*EXTENDED_NAMES, "crossrange_integral")
-_INTEGRAL_BOUND_FT_S = 1.0e10  # 1e6 ft (the cross-range bound) for 10^4 s, beyond any glide
-_POSITION = (10, 11)  # P_N, P_E in the observation
-
 
 @dataclass(frozen=True)
 class Dispersion:
@@ -56,7 +47,7 @@ class EnvConfig:
     launch: str | LaunchCondition = "LC1"  # Sec. 3
     condition: str | Conditions = "calm"
     reward: str | Reward = "paper"  # eqs. (7)-(8)
-    observation: str = "state"  # eq. (2); "extended" appends EXTENDED_NAMES, "navigation" NAVIGATION_NAMES
+    observation: str = "state"  # eq. (2); "extended" or "navigation" (observations.py)
     control_hz: float = CONTROL_HZ
     max_flight_time_s: float = MAX_FLIGHT_TIME_S
     dispersion: Dispersion | None = None
@@ -217,20 +208,14 @@ class GliderEnv(gym.Env):
             raise ValueError(f"max_flight_time_s must be a positive number, got {cfg.max_flight_time_s}")
         self.conditions = get_conditions(cfg.condition)
         self.reward_fn = make_reward(cfg.reward)
-        if cfg.observation not in OBSERVATIONS:
-            raise ValueError(f"unknown observation {cfg.observation!r}; valid: {', '.join(OBSERVATIONS)}")
+        check_observation(cfg.observation)
         self.substeps = _substeps(cfg.control_hz)
         self.dt_s = self.substeps / SIM_RATE_HZ
 
         self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
-        low = np.array([p.low for p in prop.STATE])
-        high = np.array([p.high for p in prop.STATE])
-        if cfg.observation != "state":
-            low, high = np.concatenate([low, _EXTENDED_LOW]), np.concatenate([high, _EXTENDED_HIGH])
-        if cfg.observation == "navigation":
-            low, high = np.append(low, -_INTEGRAL_BOUND_FT_S), np.append(high, _INTEGRAL_BOUND_FT_S)
+        low, high = bounds(cfg.observation)
         self._state_low, self._state_high = low[:12].tolist(), high[:12].tolist()
-        self._kept = [i for i in range(len(low)) if not (cfg.exclude_position and i in _POSITION)]
+        self._kept = [i for i in range(len(low)) if not (cfg.exclude_position and i in POSITION)]
         self._low, self._high = low[self._kept], high[self._kept]
         self.observation_space = gym.spaces.Box(self._low.astype(np.float32), self._high.astype(np.float32),
                                                 dtype=np.float32)
@@ -337,14 +322,10 @@ class GliderEnv(gym.Env):
         self._rcf_pos, self._lcf_pos = node(prop.RCF_POS_RAD), node(prop.LCF_POS_RAD)
 
     def _read_flight(self, x: list[float]) -> Flight:
-        north, east = x[10], x[11]
-        cos_c, sin_c = math.cos(self._course), math.sin(self._course)
+        downrange_ft, crossrange_ft = to_course_frame(x[10], x[11], self._course)
         track = math.atan2(self._v_east.get_double_value(), self._v_north.get_double_value())
         return Flight(  # positional: this runs every step
-            x[6], x[7], x[8], x[9],
-            north * cos_c + east * sin_c,  # downrange_ft
-            -north * sin_c + east * cos_c,  # crossrange_ft
-            (track - self._course + math.pi) % (2.0 * math.pi) - math.pi,  # course_error_rad
+            x[6], x[7], x[8], x[9], downrange_ft, crossrange_ft, wrap_pi(track - self._course),
             self._vt.get_double_value(), self._alpha.get_double_value(), self._beta.get_double_value(),
             self._mach.get_double_value(),
         )

@@ -35,7 +35,7 @@ from typing import NamedTuple, Protocol
 
 import numpy as np
 
-from glider_rl.common.units import FT_TO_M, G0_FT_S2, RAD_TO_DEG
+from glider_rl.common.units import FT_TO_M, RAD_TO_DEG, energy_height_ft
 from glider_rl.sim.envelope import Envelope
 
 _ENVELOPE = Envelope()  # the env's default limits, which the margins lead up to
@@ -66,7 +66,7 @@ class Flight(NamedTuple):
     @property
     def energy_height_ft(self) -> float:
         """Specific energy h + V^2 / 2g: what the glider can still turn into distance."""
-        return self.h_ft + self.vt_fps * self.vt_fps / (2.0 * G0_FT_S2)
+        return energy_height_ft(self.h_ft, self.vt_fps)
 
 
 class Reward(Protocol):

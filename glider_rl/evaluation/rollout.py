@@ -24,6 +24,21 @@ TRAJECTORY_COLUMNS = ("t_s", *STATE_COLUMNS, *INFO_COLUMNS, "rcf_cmd", "lcf_cmd"
 COURSE_TOLERANCE_KM = 1.0  # "on course": abs(cross-track) at the end under this (glider-compare's success)
 
 
+def reached_ground(termination: Any) -> Any:
+    """Ended on the ground inside the envelope (a termination string, or a pandas column of them)."""
+    return termination == "ground"
+
+
+def on_course(crosstrack_km: Any, course_tolerance_km: float = COURSE_TOLERANCE_KM) -> Any:
+    """abs(cross-track) at the end under the tolerance (a number, or a pandas column)."""
+    return abs(crosstrack_km) < course_tolerance_km
+
+
+def succeeded(termination: Any, crosstrack_km: Any, course_tolerance_km: float = COURSE_TOLERANCE_KM) -> Any:
+    """A glide's success, the one definition: it reached the ground, on course (scalars or pandas columns)."""
+    return reached_ground(termination) & on_course(crosstrack_km, course_tolerance_km)
+
+
 @dataclass(frozen=True)
 class Summary:
     """One glide in SI where users read it: what summary.csv holds per run."""
@@ -45,8 +60,8 @@ class Summary:
         return asdict(self)
 
     def succeeded(self, course_tolerance_km: float = COURSE_TOLERANCE_KM) -> bool:
-        """Reached the ground inside the envelope, on course."""
-        return self.termination == "ground" and abs(self.crosstrack_km) < course_tolerance_km
+        """Reached the ground inside the envelope, on course (:func:`succeeded`)."""
+        return bool(succeeded(self.termination, self.crosstrack_km, course_tolerance_km))
 
 
 @dataclass(frozen=True)

@@ -1,6 +1,6 @@
 """DDPG (Lillicrap et al. 2016) with the paper's architecture and hyperparameters (Sec. 2.3).
 
-Read top to bottom: the config, the input features, the networks, the agent's act and
+Read top to bottom: the config, the networks, the agent's act and
 update steps, the checkpoint, and the Policy used for evaluation. The update is
 
     y      = r + discount * Q'(s', mu'(s'))                 (discount = gamma, 0 at termination)
@@ -26,23 +26,16 @@ import numpy as np
 import torch
 from torch import nn
 
-from glider_rl.common.units import energy_height_ft
+from glider_rl.envs.observations import (
+    EXTENDED_FEATURE_NAMES,
+    FEATURE_NAMES,
+    NAVIGATION_FEATURE_NAMES,
+    OBSERVATIONS,
+    feature_names,
+    features,
+)
 from glider_rl.rl.buffer import Batch
 
-FEATURE_NAMES = ("U", "V", "W", "phi", "theta", "psi_error", "P", "Q", "R", "h", "crossrange")
-# from the env's "extended" observation: what makes a steady wind observable (sideslip, track against heading),
-# and the energy height h + V^2 / 2 g0 (what a total-energy variometer reads; the optimal glide is scheduled on it)
-EXTENDED_FEATURE_NAMES = (*FEATURE_NAMES, "alpha", "beta", "mach", "course_error", "energy_height")
-# from the env's "navigation" observation: the cross-range integral too (lqr-integral's one state), and the altitude
-# clipped at a radar altimeter's range: the float below about 500 ft then spans the input, where in h it is 1-2 %
-NAVIGATION_FEATURE_NAMES = (*EXTENDED_FEATURE_NAMES, "crossrange_integral", "low_altitude")
-LOW_ALTITUDE_FT = 2_500.0  # a radar altimeter's range (the bundled terrain is at sea level, so h is above ground)
-_FEATURES = {"state": FEATURE_NAMES, "extended": EXTENDED_FEATURE_NAMES, "navigation": NAVIGATION_FEATURE_NAMES}
-
-
-def feature_names(observation: str) -> tuple[str, ...]:
-    """The network inputs for an env observation mode ("state", "extended" or "navigation")."""
-    return _FEATURES[observation]
 INPUT_NORMS = ("batchnorm", "running", "none")
 
 
@@ -101,29 +94,6 @@ class DDPGConfig:
         for name, ok, expected in ranges:
             if not ok:
                 raise ValueError(f"config field agent.{name} must be {expected}, got {getattr(self, name)!r}")
-
-
-def features(obs: np.ndarray, course_rad: float) -> np.ndarray:
-    """The network input from the env's observation, float32: shape (..., 11) from the 12-state of eq. (2),
-    (..., 16) from the 19 of ``observation="extended"`` (alpha, beta, Mach, the course error and the energy
-    height ``h + (U^2 + V^2 + W^2) / 2 g0`` in ft appended), (..., 18) from the 20 of
-    ``observation="navigation"`` (the cross-range integral, and ``min(h, LOW_ALTITUDE_FT)``).
-
-    psi becomes the heading error to the course (wrapped, so north is not split between 0
-    and 2 pi), and P_N, P_E become the cross-range; the downrange is left out so the policy
-    cannot depend on how far it has come (it would extrapolate past its longest glide).
-    """
-    x = np.asarray(obs, dtype=np.float32)
-    psi_error = (x[..., 5] - course_rad + math.pi) % (2.0 * math.pi) - math.pi
-    crossrange = -x[..., 10] * math.sin(course_rad) + x[..., 11] * math.cos(course_rad)
-    parts = [x[..., :5], psi_error[..., None], x[..., 6:10], crossrange[..., None]]
-    if x.shape[-1] in (19, 20):  # extended: alpha, beta, Mach (12-14), the course error (16), the energy height
-        full = np.asarray(obs, dtype=np.float64)  # the energy from the unrounded state
-        energy = energy_height_ft(full[..., 9], np.sqrt((full[..., :3] ** 2).sum(axis=-1)))
-        parts += [x[..., 12:15], x[..., 16:17], np.asarray(energy, dtype=np.float32)[..., None]]
-    if x.shape[-1] == 20:  # navigation: then the cross-range integral (19) and the low altitude
-        parts += [x[..., 19:20], np.minimum(x[..., 9:10], LOW_ALTITUDE_FT)]
-    return np.concatenate(parts, axis=-1).astype(np.float32)
 
 
 class RunningNorm(nn.Module):
@@ -389,7 +359,7 @@ class DDPGPolicy:
             actor.load_state_dict(agent["actor"])
         except (KeyError, RuntimeError, TypeError, ValueError) as error:
             raise CheckpointError(f"checkpoint {path} does not match this DDPG: {_first_line(error)}") from None
-        if actor.net[0].in_features not in {len(names) for names in _FEATURES.values()}:
+        if actor.net[0].in_features not in {len(feature_names(mode)) for mode in OBSERVATIONS}:
             raise CheckpointError(f"checkpoint {path} expects {actor.net[0].in_features} inputs, not the "
                                   f"{len(FEATURE_NAMES)} features {FEATURE_NAMES} (or the "
                                   f"{len(EXTENDED_FEATURE_NAMES)} with the extended observation, "

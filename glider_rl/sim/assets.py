@@ -63,38 +63,6 @@ def stock_scripts(root: Path | None = None) -> list[str]:
     return sorted(p.stem for p in ((root or jsbsim_root()) / "scripts").glob("*.xml"))
 
 
-def run_script(script: str, out: Path, root: Path | None = None, flightgear: bool = False) -> list[Path]:
-    """Run a JSBSim script to its end with its output in ``out``; the files it wrote.
-
-    ``script`` is a stock name (``vtail_glider_lc2``) or a script file. The output path is made
-    absolute: JSBSim resolves a relative one against the root and silently writes nothing.
-    """
-    import jsbsim
-
-    from glider_rl.sim.simulator import SimulationError
-
-    base = root or jsbsim_root()
-    path = Path(script) if Path(script).is_file() else base / "scripts" / f"{Path(script).stem}.xml"
-    if not path.is_file():
-        raise AircraftNotFoundError(f"no script {script!r}: not a file, nor one of {', '.join(stock_scripts(base))}")
-    out = Path(out).resolve()
-    out.mkdir(parents=True, exist_ok=True)
-    before = {p: p.stat().st_mtime_ns for p in out.iterdir()}
-    jsbsim.FGJSBBase().debug_lvl = 0
-    fdm = jsbsim.FGFDMExec(str(base), None)
-    fdm.set_debug_level(0)
-    fdm.set_output_path(str(out))
-    if not fdm.load_script(str(path.resolve())):
-        raise SimulationError(f"JSBSim could not load the script {path}")
-    if flightgear and not fdm.set_output_directive(str(base / "data_output" / "flightgear.xml")):
-        raise SimulationError(f"JSBSim refused {base / 'data_output' / 'flightgear.xml'}")
-    fdm.run_ic()
-    while fdm.run():
-        pass
-    del fdm  # flushes and closes the output files
-    return sorted(p for p in out.iterdir() if p.is_file() and before.get(p) != p.stat().st_mtime_ns)
-
-
 def policies_dir() -> Path:
     """The shipped trained policies: the wheel's ``glider_rl/policies``, else the checkout's results/policies."""
     for candidate in (_PACKAGE_DIR / "policies", _PACKAGE_DIR.parent / "results" / "policies"):

@@ -11,7 +11,7 @@ import numpy as np
 
 from glider_rl.common.units import ft_per_rad
 from glider_rl.sim import properties as prop
-from glider_rl.sim.assets import AIRCRAFT_NAME, aircraft_xml, jsbsim_root
+from glider_rl.sim.assets import AIRCRAFT_NAME, AircraftNotFoundError, aircraft_xml, jsbsim_root, stock_scripts
 from glider_rl.sim.launch import LaunchCondition, get_launch
 
 SIM_RATE_HZ = 120.0  # Sec. 2.1 leaves it open; JSBSim's customary rate
@@ -193,3 +193,31 @@ def launch_ic(lc: LaunchCondition) -> dict[str, float]:
         prop.IC_GAMMA_RAD: math.radians(lc.gamma_deg),
         prop.IC_ALPHA_RAD: math.radians(lc.alpha_deg),
     }
+
+
+def run_script(script: str, out: Path, root: Path | None = None, flightgear: bool = False) -> list[Path]:
+    """Run a JSBSim script to its end with its output in ``out``; the files it wrote.
+
+    ``script`` is a stock name (``vtail_glider_lc2``) or a script file. The output path is made
+    absolute: JSBSim resolves a relative one against the root and silently writes nothing.
+    """
+    base = root or jsbsim_root()
+    path = Path(script) if Path(script).is_file() else base / "scripts" / f"{Path(script).stem}.xml"
+    if not path.is_file():
+        raise AircraftNotFoundError(f"no script {script!r}: not a file, nor one of {', '.join(stock_scripts(base))}")
+    out = Path(out).resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    before = {p: p.stat().st_mtime_ns for p in out.iterdir()}
+    jsbsim.FGJSBBase().debug_lvl = 0
+    fdm = jsbsim.FGFDMExec(str(base), None)
+    fdm.set_debug_level(0)
+    fdm.set_output_path(str(out))
+    if not fdm.load_script(str(path.resolve())):
+        raise SimulationError(f"JSBSim could not load the script {path}")
+    if flightgear and not fdm.set_output_directive(str(base / "data_output" / "flightgear.xml")):
+        raise SimulationError(f"JSBSim refused {base / 'data_output' / 'flightgear.xml'}")
+    fdm.run_ic()
+    while fdm.run():
+        pass
+    del fdm  # flushes and closes the output files
+    return sorted(p for p in out.iterdir() if p.is_file() and before.get(p) != p.stat().st_mtime_ns)

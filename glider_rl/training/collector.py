@@ -1,7 +1,7 @@
 """Flying one training episode: the env reset to the episode's seed, the demonstrator's handover and labels,
 each action from a callback, each step handed on as it is flown, the step budget's last step.
 
-:class:`~glider_rl.training.train.Trainer` flies every episode with :meth:`Collector.fly`, storing (and so
+:class:`~glider_rl.training.trainer.Trainer` flies every episode with :meth:`Collector.fly`, storing (and so
 learning from) each step as it comes; the collector holds the training envs and the
 demonstrators, and nothing of the learning.
 """
@@ -15,13 +15,12 @@ from typing import TYPE_CHECKING, Any, NamedTuple
 import numpy as np
 
 from glider_rl.common.pause import pause_point
-from glider_rl.common.units import energy_height_ft
 from glider_rl.envs.glider_env import Dispersion, GliderEnv
+from glider_rl.envs.observations import energy_height_of, features
 from glider_rl.rl.buffer import Step
-from glider_rl.rl.ddpg import features
 
 if TYPE_CHECKING:
-    from glider_rl.training.train import TrainConfig
+    from glider_rl.training.config import TrainConfig
 
 Act = Callable[[np.ndarray, np.ndarray | None, bool], np.ndarray]  # (features, advice, exploring) -> actor action
 Take = Callable[[Step, dict[str, float]], None]  # each step and its reward terms, as it is flown
@@ -102,7 +101,7 @@ class Collector:
         if draw.random() >= cfg.handover_share:
             return obs, info, False
         handover_ft = draw.uniform(*cfg.handover_energy_ft)
-        while energy_height_ft(float(obs[9]), float(np.linalg.norm(obs[:3]))) > handover_ft:
+        while energy_height_of(obs) > handover_ft:
             check()
             pause_point("train.handover")
             obs, _, terminated, truncated, info = env.step(self._demonstrate(episode, obs) * self.action_scale)

@@ -4,7 +4,7 @@ Every trial is one ``glider-train`` run directory, ``<out>/trials/<trial>/``, an
 ``last.pt`` is its checkpoint: a trial that Tune restarts (after a lost node, or after
 ``Tuner.restore`` of a stopped sweep) resumes from there, to the same result as if it had not
 been stopped. Tune schedules the trials, one CPU each. When all are done, every trial's
-``best.pt`` flies the same comparison matrix (``compare.run_all``, common random numbers), and
+``best.pt`` flies the same comparison matrix (``runner.run_all``, common random numbers), and
 
 * ``sweep.csv``: one row per trial (seed, grid values, wall time, the time to its final best.pt and the
   time to policy, success and mean range per launch x condition, % of the range limit);
@@ -112,7 +112,7 @@ def trials(seeds: Sequence[int], grid: dict[str, list[Any]]) -> list[Trial]:
 
 def trial_config(base: dict[str, Any], trial: Trial) -> dict[str, Any]:
     """The base config (JSON) with the trial's seed and grid values set; checked as a TrainConfig."""
-    from glider_rl.training.train import TrainConfig
+    from glider_rl.training.config import TrainConfig
 
     config = copy.deepcopy(base)
     config["seed"] = trial.seed
@@ -132,7 +132,8 @@ def trial_config(base: dict[str, Any], trial: Trial) -> dict[str, Any]:
 # ---------------------------------------------------------------------------- training
 def train_trial(config: dict[str, Any], run_dir: str) -> dict[str, Any]:
     """One trial, resumed from its ``last.pt`` when it has one; returns what it reached."""
-    from glider_rl.training.train import TrainConfig, Trainer, configure_torch
+    from glider_rl.training.config import TrainConfig
+    from glider_rl.training.trainer import Trainer, configure_torch
 
     out = Path(run_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -216,16 +217,16 @@ class Matrix:
 def evaluate(todo: Sequence[Trial], out: Path, matrix: Matrix, jobs: int, backend: str,
              address: str | None) -> pd.DataFrame:
     """sweep.csv's rows: each trial's best.pt on the matrix (the same scenarios for every trial)."""
-    from glider_rl.evaluation import compare
+    from glider_rl.controllers import learned
+    from glider_rl.evaluation import runner, scenarios, statistics
     env_kwargs = {} if matrix.max_flight_time_s is None else {"max_flight_time_s": matrix.max_flight_time_s}
-    scenarios = compare.scenarios(["ddpg"], list(matrix.launches), list(matrix.conditions), matrix.runs,
-                                  matrix.seed)
+    todo_glides = scenarios.grid(["ddpg"], list(matrix.launches), list(matrix.conditions), matrix.runs, matrix.seed)
     rows = []
     for trial in todo:
         run = out / "trials" / trial.name
-        learner = ("ddpg", compare.PolicySource(str(run / "best.pt")))
-        summary = compare.run_all(scenarios, learner, None, jobs, env_kwargs=env_kwargs,
-                                  limit_mode=matrix.limit, backend=backend, address=address)
+        learner = ("ddpg", learned.PolicySource(str(run / "best.pt")))
+        summary = runner.run_all(todo_glides, learner, None, jobs, env_kwargs=env_kwargs,
+                                 limit_mode=matrix.limit, backend=backend, address=address)
         progress = pd.read_csv(run / "progress.csv")
         eval_episodes = json.loads((run / "config.json").read_text())["train"]["eval_episodes"]
         row: dict[str, Any] = {"trial": trial.name, "seed": trial.seed, **dict(trial.grid),
@@ -233,7 +234,7 @@ def evaluate(todo: Sequence[Trial], out: Path, matrix: Matrix, jobs: int, backen
                                "env_steps": int(progress.env_steps.max()) if len(progress) else 0,
                                "time_to_best_s": _time_to_best(progress),
                                "time_to_policy_s": time_to_policy(progress, eval_episodes)}
-        for cell in compare.statistics(summary).itertuples():
+        for cell in statistics.per_cell(summary).itertuples():
             key = f"{cell.launch}_{cell.condition}"
             row[f"success_{key}"] = cell.success_rate
             row[f"range_km_{key}"] = cell.range_mean_km

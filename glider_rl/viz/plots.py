@@ -141,7 +141,8 @@ def ground_tracks(trajectories: Trajectories, out: Path, label: str) -> Path:
 def impact_scatter(summary: pd.DataFrame, condition: str, out: Path, label: str) -> Path:
     """One launch's impact points in one condition per controller: the CEP50 circle about their mean (+ its
     centre) and the controller's nominal calm impact (x), which ``cep50_about_nominal_km`` is measured from."""
-    from glider_rl.evaluation.compare import NOMINAL_RUN, cep50
+    from glider_rl.evaluation.scenarios import NOMINAL_RUN
+    from glider_rl.evaluation.statistics import cep50
 
     runs = summary[(summary.run >= 0) & (summary.condition == condition)].dropna(subset=["impact_north_km"])
     fig, ax = plt.subplots(figsize=(6, 5))

@@ -27,17 +27,13 @@ run repeats it and ends where an uninterrupted one ends, bit for bit on one mach
 from __future__ import annotations
 
 import copy
-import dataclasses
 import json
 import math
-import os
 import signal
 import sys
 import threading
 import time
-import types
-import typing
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import asdict, replace
 from pathlib import Path
 from typing import Any
 
@@ -46,200 +42,20 @@ import torch
 
 from glider_rl.common.pause import pause_point
 from glider_rl.common.records import run_metadata
-from glider_rl.envs.glider_env import CONTROL_HZ, OBSERVATIONS, GliderEnv
+from glider_rl.envs.glider_env import CONTROL_HZ, GliderEnv
+from glider_rl.envs.observations import feature_names
 from glider_rl.envs.reward import PaperReward
-from glider_rl.evaluation.rollout import COURSE_TOLERANCE_KM, fly
+from glider_rl.evaluation.rollout import fly, succeeded
 from glider_rl.rl.buffer import Feeder, NStep, ReplayBuffer, Step
-from glider_rl.rl.ddpg import (
-    DDPG,
-    DDPGConfig,
-    DDPGPolicy,
-    config_from_dict,
-    feature_names,
-)
+from glider_rl.rl.ddpg import DDPG, DDPGPolicy
 from glider_rl.sim.assets import aircraft_digest
-from glider_rl.sim.launch import get_launch
 from glider_rl.training.calibration import Calibration
 from glider_rl.training.collector import Collector, EpisodeEnd, make_env
+from glider_rl.training.config import TrainConfig
 from glider_rl.training.run_files import RunFiles
 
-EXPLORATIONS = ("random", "lqr")
-# LQR variants that demonstrate; "lqr-optimal" tracks the range limit of the nominal launch in calm air (one plan
-# per launch, solved once and cached), whatever the episode's dispersion and wind
-DEMONSTRATORS = ("lqr", "lqr-integral", "lqr-glide", "lqr-optimal")
 _RANGE_RANKS = 1_000.0  # km: more than any glide's range, so one more success outranks any range
 EVAL_SEED = 1_000_000  # evaluation episodes use seeds EVAL_SEED + i, never drawn in training
-
-
-@dataclass(frozen=True)
-class TrainConfig:
-    """One training run. Budget: ``episodes`` or ``steps`` (env steps), whichever is given."""
-
-    launch: str = "LC1"
-    launches: tuple[str, ...] = ()  # option: several launches, episode i (training and evaluation) from launches[i % n]
-    condition: str = "calm"
-    reward: str = "paper"  # eqs. (7)-(8)
-    observation: str = "state"  # eq. (2); "extended": alpha, beta, Mach, course error and energy height join it;
-    # "navigation": the cross-range integral too (so the lqr-integral family's labels are a function of the input), and
-    # the network also reads the altitude clipped at ddpg.LOW_ALTITUDE_FT (the float below 500 ft)
-    episodes: int | None = None
-    steps: int | None = None
-    seed: int = 0
-    exploration_steps: int = 10_000  # Sec. 3: random actions before learning; paper gives no count
-    exploration: str = "random"  # Sec. 3: "random"; option "lqr": the LQR's glides (plus demo_noise) as demonstrations
-    demo_noise: float = 0.02  # Gaussian noise on the LQR's fin commands (env units) during "lqr" exploration
-    demonstrator: str = "lqr"  # "lqr" exploration: which LQR variant demonstrates (DEMONSTRATORS)
-    demo_alpha_deg: tuple[float, ...] = ()  # "lqr" exploration: one LQR per alpha, in turn (empty: launch trim)
-    # demonstrator "lqr-optimal": the floor of its reference altitude (LQRConfig.flare_clearance_ft), so the float
-    # that ends the optimal glide is demonstrated at a height a cloned policy can hold without touching the ground
-    demo_flare_clearance_ft: float = 5.0
-    pretrain_steps: int = 0  # option: behaviour-cloning steps of the actor, then as many critic-only steps
-    pretrain_batch_size: int | None = None  # the cloning steps' minibatch (None: agent.batch_size)
-    pretrain_lr: float | None = None  # the cloning steps' learning rate, cosine-annealed to 0 (None: agent.actor_lr)
-    # option: after exploration too, the demonstrator labels every state the agent visits with its own action, and the
-    # cloning term (agent.bc_weight) regresses those labels (DAgger, Ross et al. 2011), not the agent's own actions
-    demonstrator_labels: bool = False
-    # option: in this share of the episodes after exploration the demonstrator flies the glide, unrecorded, down to
-    # an energy height drawn uniformly from handover_energy_ft, and the agent flies the rest: the end of the glide
-    # (the pull-up and float of lqr-optimal) is then flown, and labelled, many times per full glide's steps
-    handover_share: float = 0.0
-    handover_energy_ft: tuple[float, float] = (5_000.0, 15_000.0)
-    chunk_size: int = 1_000  # Sec. 2.3: "data ... fed to the neural nets in chunks"; size not given
-    updates_per_step: float = 1.0
-    calibration_share: float = 0.01  # each eq. (7) term's share of the mean reward after calibration
-    eval_interval: int = 10  # episodes between evaluations (Sec. 2.3: "the best model was saved")
-    eval_episodes: int = 1
-    best_metric: str = "return"  # best.pt by evaluation "return", or "range_km": most successes, then range
-    checkpoint_interval: int = 10  # episodes between last.pt writes
-    max_flight_time_s: float = 1500.0
-    dispersion: bool = False  # launch dispersions (env.Dispersion) in training episodes
-    torch_threads: int = 1  # 2 make an update ~18 % faster on 2 cores but leave none for a second run
-    agent: DDPGConfig = field(default_factory=DDPGConfig)
-
-    def validate(self) -> None:
-        if (self.episodes is None) == (self.steps is None):
-            raise ValueError("give exactly one budget: episodes or steps")
-        budget = self.episodes if self.episodes is not None else self.steps
-        if budget <= 0:
-            raise ValueError(f"the budget must be positive, got {budget}")
-        if self.best_metric not in ("return", "range_km"):
-            raise ValueError(f"unknown best_metric {self.best_metric!r}; valid: return, range_km")
-        if self.exploration not in EXPLORATIONS:
-            raise ValueError(f"unknown exploration {self.exploration!r}; valid: {', '.join(EXPLORATIONS)}")
-        if self.observation not in OBSERVATIONS:
-            raise ValueError(f"unknown observation {self.observation!r}; valid: {', '.join(OBSERVATIONS)}")
-        headings = {get_launch(name).heading_deg for name in self.training_launches()}
-        if len(headings) > 1:
-            names = ", ".join(self.launches)
-            raise ValueError(f"launches {names} have different headings; one policy flies one course")
-        if self.demonstrator not in DEMONSTRATORS:
-            raise ValueError(f"unknown demonstrator {self.demonstrator!r}; valid: {', '.join(DEMONSTRATORS)}")
-        for name in ("pretrain_batch_size", "pretrain_lr"):
-            if getattr(self, name) is not None and getattr(self, name) <= 0:
-                raise ValueError(f"{name} must be positive (or null for the agent's own), got {getattr(self, name)}")
-        if self.demo_flare_clearance_ft < 0.0:
-            raise ValueError(f"demo_flare_clearance_ft must be >= 0, got {self.demo_flare_clearance_ft}")
-        if self.demonstrator_labels and self.exploration != "lqr":
-            raise ValueError("demonstrator_labels needs exploration 'lqr' (the demonstrator it names)")
-        if not 0.0 <= self.handover_share < 1.0:  # some whole glides: those are what is evaluated, and they progress
-            raise ValueError(f"handover_share must be in [0, 1), got {self.handover_share}")
-        if self.handover_share > 0.0 and self.exploration != "lqr":
-            raise ValueError("handover_share needs exploration 'lqr' (the demonstrator that flies the handover)")
-        low, high = self.handover_energy_ft
-        if not 0.0 <= low <= high:
-            raise ValueError(f"handover_energy_ft must be (low, high) with 0 <= low <= high, got {low}, {high}")
-        for name in ("exploration_steps", "pretrain_steps", "chunk_size", "eval_interval", "eval_episodes",
-                     "checkpoint_interval", "torch_threads"):
-            if getattr(self, name) < (0 if name in ("exploration_steps", "pretrain_steps") else 1):
-                raise ValueError(f"{name} must be positive, got {getattr(self, name)}")
-        for name, ok, expected in (("updates_per_step", self.updates_per_step > 0.0, "> 0"),
-                                   ("max_flight_time_s", self.max_flight_time_s > 0.0, "> 0"),
-                                   ("calibration_share", 0.0 < self.calibration_share <= 1.0, "in (0, 1]"),
-                                   ("demo_noise", self.demo_noise >= 0.0, ">= 0")):
-            if not ok:
-                raise ValueError(f"config field {name} must be {expected}, got {getattr(self, name)!r}")
-        self.agent.validate()
-        self._check_buffer_fits()
-
-    def _check_buffer_fits(self) -> None:
-        """A replay buffer larger than half this machine's memory is refused before it is allocated."""
-        inputs = len(feature_names(self.observation))
-        need = ReplayBuffer.bytes_per_transition(inputs, 2) * self.agent.buffer_size
-        memory = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
-        if need > memory / 2:
-            raise ValueError(f"config field agent.buffer_size {self.agent.buffer_size} needs {need / 2**30:.1f} GiB "
-                             f"of replay buffer; this machine has {memory / 2**30:.1f} GiB (at most half is allowed)")
-
-    def training_launches(self) -> tuple[str, ...]:
-        """The launches episodes are flown from, in turn."""
-        return self.launches or (self.launch,)
-
-    @classmethod
-    def from_dict(cls, data: dict[str, Any]) -> TrainConfig:
-        """From JSON, every field type-checked (ValueError naming the field) before anything starts."""
-        if not isinstance(data, dict):
-            raise ValueError(f"a config must be a JSON object, got {type(data).__name__}")
-        known = {f.name for f in dataclasses.fields(cls)}
-        unknown = sorted(set(data) - known)
-        if unknown:
-            raise ValueError(f"unknown config keys {unknown}; valid: {', '.join(sorted(known))}")
-        agent = data.get("agent", {})
-        if not isinstance(agent, dict):
-            raise ValueError(f"config field agent must be an object of DDPGConfig fields, got {agent!r}")
-        agent_known = {f.name for f in dataclasses.fields(DDPGConfig)}
-        if set(agent) - agent_known:
-            valid = ", ".join(sorted(agent_known))
-            raise ValueError(f"unknown agent keys {sorted(set(agent) - agent_known)}; valid: {valid}")
-        check_field_types(cls, {k: v for k, v in data.items() if k != "agent"})
-        check_field_types(DDPGConfig, agent, prefix="agent.")
-        fields = {k: tuple(v) if isinstance(v, list) else v for k, v in data.items() if k != "agent"}
-        return cls(**{**fields, "agent": config_from_dict(agent)})
-
-
-def _matches(kind: Any, value: Any) -> bool:
-    """Whether a JSON value fits a dataclass field's annotation (bool is not a number here)."""
-    origin = typing.get_origin(kind)
-    if origin in (typing.Union, types.UnionType):
-        return any(_matches(k, value) for k in typing.get_args(kind))
-    if kind is type(None):
-        return value is None
-    if kind is bool:
-        return isinstance(value, bool)
-    if kind is int:
-        return isinstance(value, int) and not isinstance(value, bool)
-    if kind is float:
-        return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
-    if kind is str:
-        return isinstance(value, str)
-    if origin is tuple:
-        args = typing.get_args(kind)
-        if not isinstance(value, list | tuple):
-            return False
-        if len(args) == 2 and args[1] is Ellipsis:
-            return all(_matches(args[0], v) for v in value)
-        return len(value) == len(args) and all(_matches(k, v) for k, v in zip(args, value, strict=True))
-    return True  # nested dataclasses are checked on their own
-
-
-def check_field_types(cls: type, data: dict[str, Any], prefix: str = "") -> None:
-    """ValueError naming the first field of ``data`` whose value does not fit ``cls``'s annotation."""
-    hints = typing.get_type_hints(cls)
-    for name, value in data.items():
-        if not _matches(hints[name], value):
-            raise ValueError(f"config field {prefix}{name} must be {_spoken(hints[name])}, got {value!r}")
-
-
-def _spoken(kind: Any) -> str:
-    """A field's annotation as a JSON user reads it: ``a number``, ``a list of 2 integers``, ``... or null``."""
-    origin, args = typing.get_origin(kind), typing.get_args(kind)
-    if origin in (typing.Union, types.UnionType):
-        return " or ".join(_spoken(k) for k in args)
-    if origin is tuple:
-        if len(args) == 2 and args[1] is Ellipsis:
-            return f"a list of {_spoken(args[0]).removeprefix('a ').removeprefix('an ')}s"
-        return f"a list of {len(args)} {_spoken(args[0]).removeprefix('a ').removeprefix('an ')}s"
-    names = {float: "a number", int: "an integer", str: "a string", bool: "true or false", type(None): "null"}
-    return names.get(kind, str(kind))
 
 
 class Interrupted(Exception):
@@ -420,7 +236,7 @@ class Trainer:
         return {"kind": "train", "episode": self.episode, "env_steps": self.env_steps, "return": end.total_return,
                 "range_km": info["downrange_m"] / 1000.0, "crosstrack_km": crosstrack_km,
                 "flight_time_s": info["time_s"], "termination": termination,
-                "successes": int(termination == "ground" and abs(crosstrack_km) < COURSE_TOLERANCE_KM), "best": False}
+                "successes": int(succeeded(termination, crosstrack_km)), "best": False}
 
     def _explore(self, advice: np.ndarray | None) -> np.ndarray:
         """An exploration-phase action in the actor's units: uniform random, or the demonstrator's plus noise."""

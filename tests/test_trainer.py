@@ -1,14 +1,7 @@
-"""The training loop: files, resume, determinism, calibration and Ctrl-C."""
+"""The trainer: files, resume, determinism, calibration, demonstrators, handovers and evaluation."""
 
 from __future__ import annotations
 
-import dataclasses
-import json
-import os
-import signal
-import subprocess
-import sys
-import time
 from dataclasses import replace
 from pathlib import Path
 
@@ -20,7 +13,8 @@ import torch
 from glider_rl.envs.glider_env import GliderEnv
 from glider_rl.rl.ddpg import DDPGConfig, DDPGPolicy, load_checkpoint
 from glider_rl.training.collector import episode_seed
-from glider_rl.training.train import TrainConfig, Trainer
+from glider_rl.training.config import TrainConfig
+from glider_rl.training.trainer import Trainer
 
 REPO = Path(__file__).resolve().parents[1]
 TINY = TrainConfig(launch="LC2", reward="range", episodes=2, exploration_steps=40, chunk_size=16,
@@ -67,50 +61,6 @@ def test_paper_reward_is_calibrated_from_exploration(tmp_path: Path) -> None:
     assert trainer.env.reward_fn.config.weights == tuple(weights)
 
 
-@pytest.mark.parametrize(("bad", "message"), [(dict(episodes=-1), "the budget must be positive, got -1"),
-                                              (dict(episodes=None), "give exactly one budget"),
-                                              (dict(chunk_size=0), "chunk_size must be positive, got 0"),
-                                              (dict(demonstrator="lqr-best"),
-                                               "unknown demonstrator 'lqr-best'; valid: lqr, lqr-integral"),
-                                              (dict(pretrain_batch_size=0),
-                                               "pretrain_batch_size must be positive .or null for the agent's "
-                                               "own., got 0"),
-                                              (dict(pretrain_lr=-1.0), "pretrain_lr must be positive"),
-                                              (dict(demo_flare_clearance_ft=-5.0),
-                                               "demo_flare_clearance_ft must be >= 0, got -5.0"),
-                                              (dict(demonstrator_labels=True),
-                                               "demonstrator_labels needs exploration 'lqr'"),
-                                              (dict(handover_share=1.0),
-                                               r"handover_share must be in \[0, 1\), got 1.0"),
-                                              (dict(handover_share=0.5), "handover_share needs exploration 'lqr'"),
-                                              (dict(handover_energy_ft=(9.0, 3.0)),
-                                               "handover_energy_ft must be .low, high. with 0 <= low <= high"),
-                                              (dict(launches=("LC1", "LC9")), "unknown launch condition 'LC9'")])
-def test_bad_budgets_raise(tmp_path: Path, bad: dict, message: str) -> None:
-    with pytest.raises(ValueError, match=message):
-        Trainer(replace(TINY, **bad), tmp_path)
-
-
-@pytest.mark.parametrize(("field", "value", "message"), [
-    ("eval_episodes", 0, "eval_episodes must be positive, got 0"),
-    ("updates_per_step", -1.0, r"updates_per_step must be > 0, got -1.0"),
-    ("agent.policy_delay", 0, "agent.policy_delay must be >= 1, got 0"),
-    ("agent.tau", -1.0, r"agent.tau must be in \(0, 1\], got -1.0"),
-    ("agent.batch_size", 0, "agent.batch_size must be >= 1, got 0"),
-    ("agent.hidden", [0, 0], r"agent.hidden must be layer widths >= 1, got \(0, 0\)"),
-    ("agent.gamma", 5.0, r"agent.gamma must be in \[0, 1\), got 5.0"),
-    ("agent.buffer_size", 10**13, r"agent.buffer_size 10000000000000 needs \d+\.\d GiB of replay buffer"),
-])
-def test_config_values_are_range_checked_before_anything_is_built(field: str, value, message: str) -> None:
-    """Each of these used to start a run (and fail mid-run, or run to NaN actions, or exhaust the memory)."""
-    data = json.loads(json.dumps(dataclasses.asdict(TINY)))
-    *parent, leaf = field.split(".")
-    (data[parent[0]] if parent else data)[leaf] = value
-    config = TrainConfig.from_dict(data)
-    with pytest.raises(ValueError, match=message):
-        config.validate()
-
-
 def test_resume_refuses_another_runs_checkpoint(tmp_path: Path) -> None:
     first = Trainer(TINY, tmp_path)
     first.run(progress=False)
@@ -118,23 +68,6 @@ def test_resume_refuses_another_runs_checkpoint(tmp_path: Path) -> None:
                                          r"'paper' now\)"):
         Trainer(replace(TINY, reward="paper"), tmp_path).resume()
     Trainer(replace(TINY, episodes=(TINY.episodes or 0) + 1), tmp_path).resume()  # a longer budget continues it
-
-
-def test_sigint_saves_a_loadable_checkpoint(tmp_path: Path) -> None:
-    out = tmp_path / "run"
-    cmd = [str(Path(sys.executable).with_name("glider-train")), "--launch", "LC2", "--reward", "range",
-           "--steps", "1000000", "--out", str(out), "--quiet"]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    deadline = time.time() + 60
-    while not (out / "config.json").exists() and time.time() < deadline:
-        time.sleep(0.2)
-    time.sleep(1.0)
-    os.kill(proc.pid, signal.SIGINT)
-    _, stderr = proc.communicate(timeout=60)
-    assert proc.returncode == 130, stderr
-    assert "interrupted" in stderr and str(out / "last.pt") in stderr and "Traceback" not in stderr
-    state = load_checkpoint(out / "last.pt")
-    assert state["env_steps"] > 0
 
 
 def test_lqr_demonstrations_pretrain_the_actor(tmp_path: Path) -> None:
@@ -253,7 +186,7 @@ def test_the_demonstrator_labels_every_state_the_agent_visits(tmp_path: Path) ->
 def test_handover_episodes_start_where_the_demonstrator_left_the_glide(tmp_path: Path) -> None:
     """handover_share: after exploration the demonstrator flies the glide, unrecorded, down to the energy height drawn
     for the episode, and the agent's first stored state is just below it; the glide's time includes the handover."""
-    from glider_rl.rl.ddpg import EXTENDED_FEATURE_NAMES
+    from glider_rl.envs.observations import EXTENDED_FEATURE_NAMES
 
     config = replace(TINY, episodes=3, observation="extended", exploration="lqr", demonstrator="lqr-glide",
                      handover_share=0.9, handover_energy_ft=(30_000.0, 36_000.0), chunk_size=1)
@@ -275,7 +208,7 @@ def test_handover_episodes_start_where_the_demonstrator_left_the_glide(tmp_path:
 
 
 def features_of(obs: np.ndarray) -> np.ndarray:
-    from glider_rl.rl.ddpg import features
+    from glider_rl.envs.observations import features
 
     return features(obs, 0.0)
 
@@ -285,7 +218,7 @@ def test_extended_observation_trains_and_flies_in_compare(tmp_path: Path, observ
     """The 16 extended features (18 with navigation) in the buffer and the checkpoint; glider-compare builds the
     matching env."""
     from glider_rl.cli import compare_main
-    from glider_rl.rl.ddpg import feature_names, features
+    from glider_rl.envs.observations import feature_names, features
 
     trainer = train(tmp_path / "run", replace(TINY, observation=observation, condition="random-wind"))
     assert trainer.buffer.obs.shape[1] == len(feature_names(observation)) == inputs
@@ -307,22 +240,3 @@ def test_range_metric_ranks_successes_first_and_always_keeps_a_best(tmp_path: Pa
     assert (tmp_path / "best.pt").is_file() and (evals.termination != "ground").all()
     assert trainer.best_score == pytest.approx(evals.range_km.max())
     assert (evals.successes == 0).all() and evals.best.sum() >= 1
-
-
-@pytest.mark.parametrize("path", sorted((REPO / "configs").glob("*.json")) + sorted(
-    (REPO / "results" / "policies").rglob("train_config.json")), ids=lambda p: str(p.relative_to(REPO)))
-def test_shipped_configs_are_train_configs(path: Path) -> None:
-    """Every config a README command names is checked as glider-train checks it (bad fields raise ValueError)."""
-    config = TrainConfig.from_dict(json.loads(path.read_text()))
-    assert (config.steps or config.episodes) > 0
-
-
-def test_the_shipped_policy_comes_from_configs_ddpg_json() -> None:
-    """results/policies/ddpg/train_config.json is the repo's recipe with the shipped seed, and ddpg.pt says so."""
-    recipe = json.loads((REPO / "configs" / "ddpg.json").read_text())
-    shipped = json.loads((REPO / "results" / "policies" / "ddpg" / "train_config.json").read_text())
-    seed = shipped.pop("seed")
-    recipe.pop("seed")
-    assert shipped == recipe
-    stored = json.loads(load_checkpoint(REPO / "results" / "policies" / "ddpg.pt")["train_config"])
-    assert stored["seed"] == seed and stored["observation"] == recipe["observation"]

@@ -8,7 +8,6 @@ import warnings
 
 import gymnasium as gym
 import numpy as np
-import pandas as pd
 import pytest
 from gymnasium.utils.env_checker import check_env
 
@@ -54,18 +53,29 @@ def test_registered_and_spaces() -> None:
     assert obs[9] == pytest.approx(35_000.0) and info["mach"] == pytest.approx(0.7, abs=1e-6)
 
 
-@pytest.mark.parametrize("observation", ["state", "extended", "navigation"])
-def test_check_env_passes_without_warnings(observation: str) -> None:
+_CUSTOM = {"altitude_ft": 20_000.0, "mach": 0.6, "alpha_deg": 3.0, "heading_deg": 90.0}
+
+
+@pytest.mark.parametrize("kwargs", [
+    {"observation": "state", "condition": "turbulence"},
+    {"observation": "extended", "condition": "turbulence"},
+    {"observation": "navigation", "condition": "turbulence"},
+    {"dispersion": Dispersion(), "condition": "turbulence"},
+    {"launch": _CUSTOM, "dispersion": Dispersion(), "observation": "extended", "render_mode": "rgb_array"},
+], ids=["state", "extended", "navigation", "dispersion", "custom-launch-rendered"])
+def test_check_env_passes_without_warnings(kwargs: dict) -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        check_env(GliderEnv(observation=observation, condition="turbulence"), skip_render_check=True)
+        check_env(gym.make(glider_rl.ENV_ID, **kwargs).unwrapped, skip_render_check="render_mode" not in kwargs)
 
 
-@pytest.mark.parametrize("condition", ["calm", "turbulence", "wind+turbulence+gusts"])
-def test_same_seed_same_observations(condition: str, trim_fins: tuple[float, float]) -> None:
+@pytest.mark.parametrize(("condition", "dispersion"), [("calm", None), ("wind+turbulence+gusts", None),
+                                                       ("turbulence", Dispersion())])
+def test_a_seed_replays_bit_for_bit_after_other_flights(condition: str, dispersion, trim_fins) -> None:
+    """A reused env that flew another seed first flies seed 3 exactly as a fresh one does."""
     acts = actions(trim_fins, 200)
-    a = GliderEnv(launch="LC2", condition=condition, initial_fins=trim_fins)
-    b = GliderEnv(launch="LC2", condition=condition, initial_fins=trim_fins)
+    a = GliderEnv(launch="LC2", condition=condition, initial_fins=trim_fins, dispersion=dispersion)
+    b = GliderEnv(launch="LC2", condition=condition, initial_fins=trim_fins, dispersion=dispersion)
     fly(b, 99, acts[:50])  # b has flown before: a reset must forget it
     np.testing.assert_array_equal(fly(a, 3, acts), fly(b, 3, acts))
 
@@ -311,41 +321,28 @@ def test_render_frame_shows_the_attitude() -> None:
         GliderEnv(render_mode="human")
 
 
-def test_record_video_writes_an_mp4(tmp_path) -> None:
+def test_record_video_writes_the_frames_at_the_control_rate(tmp_path) -> None:
     from gymnasium.wrappers import RecordVideo
 
+    from glider_rl.envs.render import FRAME_SHAPE
+
     env = RecordVideo(gym.make(glider_rl.ENV_ID, launch="LC2", max_flight_time_s=1.0, render_mode="rgb_array"),
-                      str(tmp_path), episode_trigger=lambda episode: True, disable_logger=True)
+                      str(tmp_path / "videos"), episode_trigger=lambda episode: True, disable_logger=True)
     env.reset(seed=0)
     done = False
     while not done:
         *_, terminated, truncated, _ = env.step(np.zeros(2, dtype=np.float32))
         done = terminated or truncated
     env.close()
-    videos = list(tmp_path.glob("*.mp4"))
-    assert len(videos) == 1 and videos[0].stat().st_size > 1000
+    videos = list((tmp_path / "videos").glob("*.mp4"))
+    assert len(videos) == 1
+    from moviepy import VideoFileClip
 
-
-def test_reset_replays_a_seed_bit_for_bit_after_other_flights() -> None:
-    """Dispersion and turbulence on: the reused env flies seed 3 exactly as a fresh one does."""
-    from glider_rl.controllers.lqr import make_lqr
-    from glider_rl.evaluation.rollout import fly as fly_policy
-
-    policy = make_lqr("lqr", "LC1")
-    kwargs = dict(dispersion=Dispersion(), condition="turbulence", max_flight_time_s=30.0)
-    fresh = fly_policy(GliderEnv(**kwargs), policy, seed=3).trajectory
-    reused = GliderEnv(**kwargs)
-    fly_policy(reused, policy, seed=5)
-    pd.testing.assert_frame_equal(fly_policy(reused, policy, seed=3).trajectory, fresh, check_exact=True)
-
-
-def test_check_env_with_dispersion_and_a_custom_launch() -> None:
-    custom = {"altitude_ft": 20_000.0, "mach": 0.6, "alpha_deg": 3.0, "heading_deg": 90.0}
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        check_env(gym.make(glider_rl.ENV_ID, dispersion=Dispersion(), condition="turbulence").unwrapped)
-        check_env(gym.make(glider_rl.ENV_ID, launch=custom, dispersion=Dispersion(), observation="extended",
-                           render_mode="rgb_array").unwrapped)
+    with VideoFileClip(str(videos[0])) as clip:  # the env's frames, at the control rate: 11 frames of 1.1 s
+        assert tuple(clip.size) == (FRAME_SHAPE[1], FRAME_SHAPE[0]) and clip.fps == pytest.approx(10.0)
+        assert clip.duration == pytest.approx(1.1, abs=0.15)
+        middle = clip.get_frame(0.5)
+    assert middle.std() > 10.0  # a picture, not a blank frame
 
 
 def test_stepping_after_the_end_raises() -> None:

@@ -1,0 +1,47 @@
+"""``stats.csv`` as tables: Markdown for ``summary.md`` and the README, aligned text for the terminal."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import pandas as pd
+
+_TABLE = (  # (header, stats column, format); None: the range's "mean ± std" cell
+    ("controller", "controller", "{}"), ("launch", "launch", "{}"), ("condition", "condition", "{}"),
+    ("runs", "runs", "{}"), ("success", "success_rate", "{:.0%}"),
+    ("range km (mean ± std)", None, None), ("% of limit", "range_pct_of_limit_mean", "{:.1f}"),
+    ("|cross-track| km", "abs_crosstrack_mean_km", "{:.2f}"), ("CEP50 about mean km", "cep50_about_mean_km", "{:.2f}"),
+    ("CEP50 about nominal km", "cep50_about_nominal_km", "{:.2f}"), ("flight s", "flight_time_mean_s", "{:.0f}"),
+    ("failures", "failures", "{}"),
+)
+
+
+def _cells(r: Any) -> list[str]:
+    cells = []
+    for _, column, fmt in _TABLE:
+        if column is None:
+            std = f"{r.range_std_km:.1f}" if math.isfinite(r.range_std_km) else "n/a"
+            cells.append(f"{r.range_mean_km:.1f} ± {std}" if math.isfinite(r.range_mean_km) else "n/a")
+            continue
+        value = getattr(r, column)
+        missing = isinstance(value, float) and not math.isfinite(value)
+        cells.append("n/a" if missing else (fmt.format(value) if value != "" else "none"))
+    return cells
+
+
+def markdown(stats: pd.DataFrame) -> str:
+    """stats.csv as the Markdown table summary.md and the README show (n/a where a statistic needs two runs)."""
+    header = [h.replace("|", "\\|") for h, _, _ in _TABLE]
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(_TABLE)]
+    lines += ["| " + " | ".join(_cells(r)) + " |" for r in stats.itertuples()]
+    return "\n".join(lines) + "\n"
+
+
+def text_table(stats: pd.DataFrame) -> str:
+    """stats.csv as a plain-text table for the terminal: aligned columns, no Markdown escapes."""
+    rows = [[h for h, _, _ in _TABLE], *(_cells(r) for r in stats.itertuples())]
+    widths = [max(len(row[i]) for row in rows) for i in range(len(_TABLE))]
+    lines = ["  ".join(cell.ljust(w) for cell, w in zip(row, widths, strict=True)).rstrip() for row in rows]
+    lines.insert(1, "  ".join("-" * w for w in widths))
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,194 @@
+"""Fly a comparison's scenarios: one glide per scenario (:func:`fly_scenario`), on a pool or Ray (:func:`run_all`).
+
+Each run is also measured against the range limit: ``limit_km`` is the maximum-range glide
+(``glider_rl.dynamics.optimal``) from that run's launch altitude and Mach in the condition's steady
+wind (``limit="run"``, the default), or from the nominal launch (``"nominal"``), and
+``range_pct_of_limit`` is the run's range as a percentage of it. Solutions are cached on disk,
+so every controller of a scenario, and every later comparison, reuses them. Runs are independent;
+the rows do not depend on the pool's size or the backend.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+from glider_rl.common.pause import pause_point
+from glider_rl.common.records import write_text
+from glider_rl.common.units import KT_TO_FPS
+from glider_rl.controllers.learned import Learned, PolicySource, check_label, load, source_digests
+from glider_rl.controllers.lqr import VARIANTS, make_lqr
+from glider_rl.controllers.policy import Policy
+from glider_rl.dynamics.optimal import OptimalControlError, OptimalGlide, SteadyWind, limit
+from glider_rl.dynamics.polar import load_polar
+from glider_rl.envs.glider_env import Dispersion, GliderEnv
+from glider_rl.evaluation.rollout import fly
+from glider_rl.evaluation.scenarios import (
+    NOMINAL_RUN,
+    SUMMARY_COLUMNS,
+    Scenario,
+    error_row,
+    scenario_of,
+    scenario_row,
+)
+from glider_rl.parallel.workers import parent_alive, run_tasks
+from glider_rl.sim.assets import aircraft_digest
+from glider_rl.sim.conditions import Conditions
+from glider_rl.sim.launch import LaunchCondition, get_launch
+from glider_rl.sim.simulator import GliderSim
+
+_FLIGHT_COLUMNS = SUMMARY_COLUMNS[5:15]  # from rollout.Summary
+
+
+def learned_controller(source: PolicySource, label: str | None = None) -> tuple[str, Learned]:
+    """The learned controller's label (``label``, else the model's own: ddpg, td3, sac, ...) and the model,
+    loaded once here so that a bad policy fails before any glide."""
+    learned = load(source, 0.0)
+    return check_label(label or learned.label, VARIANTS), learned
+
+
+_CACHE: dict[tuple, Any] = {}  # per worker process
+
+
+def _lqr(controller: str, launch: str, sim: GliderSim) -> Policy:
+    """An LQR variant for a launch, designed on ``sim``'s aircraft (a fresh calm copy of it: ``lqr.design``).
+
+    Memoised per worker by everything the design depends on, the aircraft files' content included.
+    """
+    key = (controller, launch, str(sim.root), sim.aircraft, aircraft_digest(sim.root, sim.aircraft))
+    if key not in _CACHE:
+        _CACHE[key] = make_lqr(controller, launch, sim=sim)
+    return _CACHE[key]
+
+
+def _learned(source: PolicySource, launch: str) -> Learned:
+    key = (source, launch, tuple(source_digests(source).values()))  # a file rewritten in place is another policy
+    if key not in _CACHE:
+        _CACHE[key] = load(source, get_launch(launch).heading_deg)
+    return _CACHE[key]
+
+
+def _planned_from_launch(env: GliderEnv, scenario: Scenario) -> Policy:
+    """``lqr-optimal`` tracks the optimal glide from the launch state it finds itself in, as a guidance system would.
+
+    The env is reset with the scenario's seed to learn the dispersed launch (``fly`` resets it again
+    with the same seed, so the glide is the same); the plan is the cached limit of that launch.
+    """
+    env.reset(seed=scenario.seed)
+    nominal = get_launch(scenario.launch)
+    launched = replace(env.active_launch, heading_deg=nominal.heading_deg, alpha_deg=nominal.alpha_deg)
+    return make_lqr("lqr-optimal", launched, sim=env.sim, course_deg=nominal.heading_deg,
+                    wind=SteadyWind.of(env.active_conditions))
+
+
+def range_limit(launch: LaunchCondition, condition: str | Conditions,
+                sim: GliderSim | None = None) -> OptimalGlide | None:
+    """The cached maximum-range glide of ``sim``'s aircraft (default: the bundled one) from a launch state
+    in a condition's steady wind; None if IPOPT fails."""
+    try:
+        return limit(launch, SteadyWind.of(condition), load_polar(sim))
+    except OptimalControlError:
+        return None
+
+
+BACKENDS = ("pool", "ray")
+_TRAJECTORY_KEY = "trajectory_csv"  # a shipped trajectory (Ray), written by the driver
+
+
+Learner = tuple[str, PolicySource] | None  # the learned controller's label and source
+
+
+def fly_scenario(args: tuple[Scenario, Learner, str | None, bool, dict[str, Any], str, int | None, bool]
+                 ) -> dict[str, Any]:
+    """One glide; writes its trajectory CSV (or ships it back as text) and returns its summary row (never raises).
+
+    Nothing is written once the comparison (process ``parent_pid``, None on a Ray node) is gone.
+    """
+    scenario, learner, trajectory_dir, disperse, env_kwargs, limit_mode, parent_pid, ship = args
+    nominal = scenario.run == NOMINAL_RUN
+    row = scenario_row(scenario)
+    pause_point("compare.fly")
+    try:
+        learned = _learned(learner[1], scenario.launch) if learner and scenario.controller == learner[0] else None
+        env = GliderEnv(launch=scenario.launch, condition=scenario.condition,
+                        dispersion=Dispersion() if disperse and not nominal else None,
+                        **env_kwargs, **(learned.env if learned else {}))
+        if learned is not None:
+            policy = learned.policy
+        elif scenario.controller == "lqr-optimal":
+            policy = _planned_from_launch(env, scenario)
+        else:
+            policy = _lqr(scenario.controller, scenario.launch, env.sim)
+        episode = fly(env, policy, seed=scenario.seed)
+    except (Exception, SystemExit) as error:  # a broken run (or a policy that exits) is a result, not the end
+        return error_row(scenario, f"the policy called sys.exit({error.code!r})" if isinstance(error, SystemExit)
+                         else error)
+    pause_point("compare.write")
+    if parent_pid is not None and not parent_alive(parent_pid):
+        return row
+    if trajectory_dir is not None or ship:
+        csv = episode.trajectory.to_csv(index=False, float_format="%.6g")
+        if trajectory_dir is not None:
+            write_text(Path(trajectory_dir) / f"{scenario.name}.csv", csv)
+        else:
+            row[_TRAJECTORY_KEY] = csv
+    summary = episode.summary.as_dict()
+    launched = env.active_launch
+    row.update({c: summary[c] for c in _FLIGHT_COLUMNS})
+    wind = env.active_conditions.wind
+    row.update(wind_kt=wind.speed_fps / KT_TO_FPS if wind else 0.0, wind_from_deg=wind.from_deg if wind else 0.0)
+    row.update(launch_h_ft=launched.altitude_ft, launch_mach=launched.mach, limit_km=math.nan,
+               range_pct_of_limit=math.nan, termination=summary["termination"])
+    if limit_mode != "none":
+        optimum = range_limit(launched if limit_mode == "run" else get_launch(scenario.launch),
+                              env.active_conditions, env.sim)
+        if optimum is not None:
+            row.update(limit_km=optimum.range_km, range_pct_of_limit=100.0 * summary["range_km"] / optimum.range_km)
+    return row
+
+
+def run_all(todo: Sequence[Scenario], learner: Learner, trajectory_dir: Path | None, jobs: int,
+            disperse: bool = True, progress: Callable[[Iterable], Iterable] = lambda it: it,
+            env_kwargs: dict[str, Any] | None = None, limit_mode: str = "run",
+            on_row: Callable[[dict[str, Any]], None] = lambda row: None,
+            done: Sequence[dict[str, Any]] = (), backend: str = "pool", address: str | None = None,
+            nodes: dict[str, int] | None = None) -> pd.DataFrame:
+    """Fly every scenario on ``jobs`` processes (or as Ray tasks); rows sorted, so the table is independent of both.
+
+    ``on_row`` sees each row as its glide lands (to stream it to disk); ``done`` are rows of an
+    interrupted comparison, kept as they are. With the pool, a run whose worker dies is flown
+    again alone; if it kills that worker too, it is recorded as an error and the comparison goes
+    on. With ``backend="ray"`` Ray retries it (``cluster.MAX_RETRIES``), on any node, and the
+    trajectories come back to this process to be written; ``nodes`` counts the runs per Ray node.
+    """
+    where = str(trajectory_dir) if trajectory_dir else None
+
+    def lost(task: tuple, error: Exception) -> dict[str, Any]:
+        return error_row(task[0], error)
+
+    if backend == "ray":
+        from glider_rl.parallel import cluster
+        work = [(s, learner, None, disperse, env_kwargs or {}, limit_mode, None, where is not None) for s in todo]
+        results = cluster.run_tasks(fly_scenario, work, lost, address, nodes)
+    else:
+        parent = os.getpid()
+        work = [(s, learner, where, disperse, env_kwargs or {}, limit_mode, parent, False) for s in todo]
+        results = run_tasks(fly_scenario, work, jobs, on_lost=lost)
+    rows = list(done)
+    try:
+        for row in progress(results):
+            csv = row.pop(_TRAJECTORY_KEY, None)
+            if csv is not None:
+                write_text(Path(where) / f"{scenario_of(row).name}.csv", csv)
+            on_row(row)
+            rows.append(row)
+    finally:
+        results.close()  # on Ctrl-C too: the workers are stopped now, not at garbage collection
+    table = pd.DataFrame(rows, columns=SUMMARY_COLUMNS)
+    return table.sort_values(["controller", "launch", "condition", "run"], ignore_index=True)

@@ -1,0 +1,76 @@
+"""A comparison's statistics: each run judged, then per controller x launch x condition.
+
+A run succeeds when it reaches the ground inside the envelope, on course
+(:func:`glider_rl.evaluation.rollout.succeeded`). CEP50 is measured about the runs' mean impact
+and about the controller's nominal (undispersed, calm) glide.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+
+from glider_rl.evaluation.rollout import COURSE_TOLERANCE_KM, on_course, reached_ground, succeeded
+from glider_rl.evaluation.scenarios import NOMINAL_RUN
+
+
+def cep50(points: np.ndarray, center: np.ndarray | None = None) -> float:
+    """Circular error probable: the median distance of the points from ``center`` (default their mean)."""
+    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    if len(pts) == 0:
+        return math.nan
+    c = pts.mean(axis=0) if center is None else np.asarray(center, dtype=float)
+    return float(np.median(np.linalg.norm(pts - c, axis=1)))
+
+
+JUDGEMENT_COLUMNS = ("reached_ground", "on_course", "success")
+
+
+def judge(summary: pd.DataFrame, course_tolerance_km: float = COURSE_TOLERANCE_KM) -> pd.DataFrame:
+    """The summary with ``reached_ground`` (ended on the ground, inside the envelope), ``on_course``
+    (abs(cross-track) < ``course_tolerance_km`` at the end) and ``success``, their conjunction."""
+    return summary.assign(reached_ground=reached_ground(summary.termination),
+                          on_course=on_course(summary.crosstrack_km, course_tolerance_km),
+                          success=succeeded(summary.termination, summary.crosstrack_km, course_tolerance_km))
+
+
+def failure_counts(group: pd.DataFrame) -> str:
+    """Why runs failed, most common first: ``alpha 2, off course 1`` (errors count as ``error``)."""
+    reasons = group.termination.astype(str).where(~group.termination.astype(str).str.startswith("error"), "error")
+    reasons = reasons.where(~group.reached_ground, "off course").where(~group.success, None).dropna()
+    counts = reasons.value_counts()
+    return ", ".join(f"{reason} {n}" for reason, n in sorted(counts.items(), key=lambda kv: (-kv[1], kv[0])))
+
+
+def per_cell(summary: pd.DataFrame, course_tolerance_km: float = COURSE_TOLERANCE_KM) -> pd.DataFrame:
+    """Per controller x launch x condition: success (and its parts), failures, range, cross-track, CEP50, time.
+
+    Spreads are sample statistics (std with ddof=1, CEP50 about the mean) and NaN for a single run.
+    """
+    if "success" not in summary:
+        summary = judge(summary, course_tolerance_km)
+    rows = []
+    runs = summary[summary.run != NOMINAL_RUN]
+    for (controller, launch, condition), group in runs.groupby(["controller", "launch", "condition"], sort=True):
+        nominal = summary[(summary.controller == controller) & (summary.launch == launch)
+                          & (summary.run == NOMINAL_RUN)]
+        impacts = group[["impact_north_km", "impact_east_km"]].dropna().to_numpy()
+        center = nominal[["impact_north_km", "impact_east_km"]].dropna().to_numpy()
+        rows.append({
+            "controller": controller, "launch": launch, "condition": condition, "runs": len(group),
+            "success_rate": float(group.success.mean()),
+            "reached_ground_rate": float(group.reached_ground.mean()),
+            "on_course_rate": float(group.on_course.mean()),
+            "failures": failure_counts(group),
+            "range_mean_km": group.range_km.mean(), "range_std_km": group.range_km.std(ddof=1),
+            "crosstrack_mean_km": group.crosstrack_km.mean(),
+            "abs_crosstrack_mean_km": group.crosstrack_km.abs().mean(),
+            "cep50_about_mean_km": cep50(impacts) if len(impacts) > 1 else math.nan,
+            "cep50_about_nominal_km": cep50(impacts, center[0]) if len(center) else math.nan,
+            "flight_time_mean_s": group.flight_time_s.mean(),
+            "limit_mean_km": group.limit_km.mean(),
+            "range_pct_of_limit_mean": group.range_pct_of_limit.mean(),
+        })
+    return pd.DataFrame(rows)

@@ -1,0 +1,159 @@
+"""``TrainConfig``: one training run's settings, checked before anything is built.
+
+Defaults are the paper's (Secs. 2.3, 3) where it gives a value; every other field says why it
+has its value. ``TrainConfig.from_dict`` reads ``--config`` JSON with each field type-checked
+(:mod:`glider_rl.common.fields`); :meth:`TrainConfig.validate` checks values and ranges.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from dataclasses import dataclass, field
+from typing import Any
+
+from glider_rl.common.fields import check_field_types
+from glider_rl.envs.observations import OBSERVATIONS, feature_names
+from glider_rl.rl.buffer import ReplayBuffer
+from glider_rl.rl.ddpg import DDPGConfig, config_from_dict
+from glider_rl.sim.launch import get_launch
+
+EXPLORATIONS = ("random", "lqr")
+# LQR variants that demonstrate; "lqr-optimal" tracks the range limit of the nominal launch in calm air (one plan
+# per launch, solved once and cached), whatever the episode's dispersion and wind
+DEMONSTRATORS = ("lqr", "lqr-integral", "lqr-glide", "lqr-optimal")
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    """One training run. Budget: ``episodes`` or ``steps`` (env steps), whichever is given."""
+
+    launch: str = "LC1"
+    launches: tuple[str, ...] = ()  # option: several launches, episode i (training and evaluation) from launches[i % n]
+    condition: str = "calm"
+    reward: str = "paper"  # eqs. (7)-(8)
+    observation: str = "state"  # eq. (2); "extended": alpha, beta, Mach, course error and energy height join it;
+    # "navigation": the cross-range integral too (so the lqr-integral family's labels are a function of the input), and
+    # the network also reads the altitude clipped at observations.LOW_ALTITUDE_FT (the float below 500 ft)
+    episodes: int | None = None
+    steps: int | None = None
+    seed: int = 0
+    exploration_steps: int = 10_000  # Sec. 3: random actions before learning; paper gives no count
+    exploration: str = "random"  # Sec. 3: "random"; option "lqr": the LQR's glides (plus demo_noise) as demonstrations
+    demo_noise: float = 0.02  # Gaussian noise on the LQR's fin commands (env units) during "lqr" exploration
+    demonstrator: str = "lqr"  # "lqr" exploration: which LQR variant demonstrates (DEMONSTRATORS)
+    demo_alpha_deg: tuple[float, ...] = ()  # "lqr" exploration: one LQR per alpha, in turn (empty: launch trim)
+    # demonstrator "lqr-optimal": the floor of its reference altitude (LQRConfig.flare_clearance_ft), so the float
+    # that ends the optimal glide is demonstrated at a height a cloned policy can hold without touching the ground
+    demo_flare_clearance_ft: float = 5.0
+    pretrain_steps: int = 0  # option: behaviour-cloning steps of the actor, then as many critic-only steps
+    pretrain_batch_size: int | None = None  # the cloning steps' minibatch (None: agent.batch_size)
+    pretrain_lr: float | None = None  # the cloning steps' learning rate, cosine-annealed to 0 (None: agent.actor_lr)
+    # option: after exploration too, the demonstrator labels every state the agent visits with its own action, and the
+    # cloning term (agent.bc_weight) regresses those labels (DAgger, Ross et al. 2011), not the agent's own actions
+    demonstrator_labels: bool = False
+    # option: in this share of the episodes after exploration the demonstrator flies the glide, unrecorded, down to
+    # an energy height drawn uniformly from handover_energy_ft, and the agent flies the rest: the end of the glide
+    # (the pull-up and float of lqr-optimal) is then flown, and labelled, many times per full glide's steps
+    handover_share: float = 0.0
+    handover_energy_ft: tuple[float, float] = (5_000.0, 15_000.0)
+    chunk_size: int = 1_000  # Sec. 2.3: "data ... fed to the neural nets in chunks"; size not given
+    updates_per_step: float = 1.0
+    calibration_share: float = 0.01  # each eq. (7) term's share of the mean reward after calibration
+    eval_interval: int = 10  # episodes between evaluations (Sec. 2.3: "the best model was saved")
+    eval_episodes: int = 1
+    best_metric: str = "return"  # best.pt by evaluation "return", or "range_km": most successes, then range
+    checkpoint_interval: int = 10  # episodes between last.pt writes
+    max_flight_time_s: float = 1500.0
+    dispersion: bool = False  # launch dispersions (env.Dispersion) in training episodes
+    torch_threads: int = 1  # 2 make an update ~18 % faster on 2 cores but leave none for a second run
+    agent: DDPGConfig = field(default_factory=DDPGConfig)
+
+    def validate(self) -> None:
+        """ValueError naming the first field whose value is out of range or not one of its choices."""
+        self._check_budget()
+        self._check_choices()
+        self._check_ranges()
+        self._check_options()
+        self.agent.validate()
+        self._check_buffer_fits()
+
+    def _check_budget(self) -> None:
+        if (self.episodes is None) == (self.steps is None):
+            raise ValueError("give exactly one budget: episodes or steps")
+        budget = self.episodes if self.episodes is not None else self.steps
+        if budget <= 0:
+            raise ValueError(f"the budget must be positive, got {budget}")
+
+    def _check_choices(self) -> None:
+        for name, valid in (("best_metric", ("return", "range_km")), ("exploration", EXPLORATIONS),
+                            ("observation", OBSERVATIONS), ("demonstrator", DEMONSTRATORS)):
+            if getattr(self, name) not in valid:
+                raise ValueError(f"unknown {name} {getattr(self, name)!r}; valid: {', '.join(valid)}")
+        headings = {get_launch(name).heading_deg for name in self.training_launches()}
+        if len(headings) > 1:
+            names = ", ".join(self.launches)
+            raise ValueError(f"launches {names} have different headings; one policy flies one course")
+
+    def _check_ranges(self) -> None:
+        for name in ("pretrain_batch_size", "pretrain_lr"):
+            if getattr(self, name) is not None and getattr(self, name) <= 0:
+                raise ValueError(f"{name} must be positive (or null for the agent's own), got {getattr(self, name)}")
+        if self.demo_flare_clearance_ft < 0.0:
+            raise ValueError(f"demo_flare_clearance_ft must be >= 0, got {self.demo_flare_clearance_ft}")
+        if not 0.0 <= self.handover_share < 1.0:  # some whole glides: those are what is evaluated, and they progress
+            raise ValueError(f"handover_share must be in [0, 1), got {self.handover_share}")
+        low, high = self.handover_energy_ft
+        if not 0.0 <= low <= high:
+            raise ValueError(f"handover_energy_ft must be (low, high) with 0 <= low <= high, got {low}, {high}")
+        for name in ("exploration_steps", "pretrain_steps", "chunk_size", "eval_interval", "eval_episodes",
+                     "checkpoint_interval", "torch_threads"):
+            if getattr(self, name) < (0 if name in ("exploration_steps", "pretrain_steps") else 1):
+                raise ValueError(f"{name} must be positive, got {getattr(self, name)}")
+        for name, ok, expected in (("updates_per_step", self.updates_per_step > 0.0, "> 0"),
+                                   ("max_flight_time_s", self.max_flight_time_s > 0.0, "> 0"),
+                                   ("calibration_share", 0.0 < self.calibration_share <= 1.0, "in (0, 1]"),
+                                   ("demo_noise", self.demo_noise >= 0.0, ">= 0")):
+            if not ok:
+                raise ValueError(f"config field {name} must be {expected}, got {getattr(self, name)!r}")
+
+    def _check_options(self) -> None:
+        """The options that only mean something with a demonstrator."""
+        if self.demonstrator_labels and self.exploration != "lqr":
+            raise ValueError("demonstrator_labels needs exploration 'lqr' (the demonstrator it names)")
+        if self.handover_share > 0.0 and self.exploration != "lqr":
+            raise ValueError("handover_share needs exploration 'lqr' (the demonstrator that flies the handover)")
+
+    def _check_buffer_fits(self) -> None:
+        """A replay buffer larger than half this machine's memory is refused before it is allocated."""
+        inputs = len(feature_names(self.observation))
+        need = ReplayBuffer.bytes_per_transition(inputs, 2) * self.agent.buffer_size
+        memory = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+        if need > memory / 2:
+            raise ValueError(f"config field agent.buffer_size {self.agent.buffer_size} needs {need / 2**30:.1f} GiB "
+                             f"of replay buffer; this machine has {memory / 2**30:.1f} GiB (at most half is allowed)")
+
+    def training_launches(self) -> tuple[str, ...]:
+        """The launches episodes are flown from, in turn."""
+        return self.launches or (self.launch,)
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> TrainConfig:
+        """From JSON, every field type-checked (ValueError naming the field) before anything starts."""
+        if not isinstance(data, dict):
+            raise ValueError(f"a config must be a JSON object, got {type(data).__name__}")
+        known = {f.name for f in dataclasses.fields(cls)}
+        unknown = sorted(set(data) - known)
+        if unknown:
+            raise ValueError(f"unknown config keys {unknown}; valid: {', '.join(sorted(known))}")
+        agent = data.get("agent", {})
+        if not isinstance(agent, dict):
+            raise ValueError(f"config field agent must be an object of DDPGConfig fields, got {agent!r}")
+        agent_known = {f.name for f in dataclasses.fields(DDPGConfig)}
+        if set(agent) - agent_known:
+            valid = ", ".join(sorted(agent_known))
+            raise ValueError(f"unknown agent keys {sorted(set(agent) - agent_known)}; valid: {valid}")
+        check_field_types(cls, {k: v for k, v in data.items() if k != "agent"})
+        check_field_types(DDPGConfig, agent, prefix="agent.")
+        fields = {k: tuple(v) if isinstance(v, list) else v for k, v in data.items() if k != "agent"}
+        return cls(**{**fields, "agent": config_from_dict(agent)})

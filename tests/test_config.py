@@ -1,0 +1,82 @@
+"""TrainConfig: every rule a value must meet, checked before anything is built, and the shipped configs meet them."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+
+import pytest
+
+from glider_rl.common.fields import check_field_types
+from glider_rl.rl.ddpg import DDPGConfig, load_checkpoint
+from glider_rl.training.config import TrainConfig
+
+REPO = Path(__file__).resolve().parents[1]
+BASE = TrainConfig(launch="LC2", reward="range", episodes=2, exploration_steps=40, chunk_size=16,
+                   agent=DDPGConfig(buffer_size=5000))
+
+
+@pytest.mark.parametrize(("field", "value", "message"), [
+    ("episodes", -1, "the budget must be positive, got -1"),
+    ("episodes", None, "give exactly one budget"),
+    ("chunk_size", 0, "chunk_size must be positive, got 0"),
+    ("eval_episodes", 0, "eval_episodes must be positive, got 0"),
+    ("demonstrator", "lqr-best", "unknown demonstrator 'lqr-best'; valid: lqr, lqr-integral"),
+    ("observation", "pixels", "unknown observation 'pixels'; valid: state, extended, navigation"),
+    ("pretrain_batch_size", 0, "pretrain_batch_size must be positive .or null for the agent's own., got 0"),
+    ("pretrain_lr", -1.0, "pretrain_lr must be positive"),
+    ("demo_flare_clearance_ft", -5.0, "demo_flare_clearance_ft must be >= 0, got -5.0"),
+    ("demonstrator_labels", True, "demonstrator_labels needs exploration 'lqr'"),
+    ("handover_share", 1.0, r"handover_share must be in \[0, 1\), got 1.0"),
+    ("handover_share", 0.5, "handover_share needs exploration 'lqr'"),
+    ("handover_energy_ft", [9.0, 3.0], "handover_energy_ft must be .low, high. with 0 <= low <= high"),
+    ("launches", ["LC1", "LC9"], "unknown launch condition 'LC9'"),
+    ("updates_per_step", -1.0, r"updates_per_step must be > 0, got -1.0"),
+    ("agent.policy_delay", 0, "agent.policy_delay must be >= 1, got 0"),
+    ("agent.tau", -1.0, r"agent.tau must be in \(0, 1\], got -1.0"),
+    ("agent.batch_size", 0, "agent.batch_size must be >= 1, got 0"),
+    ("agent.hidden", [0, 0], r"agent.hidden must be layer widths >= 1, got \(0, 0\)"),
+    ("agent.gamma", 5.0, r"agent.gamma must be in \[0, 1\), got 5.0"),
+    ("agent.buffer_size", 10**13, r"agent.buffer_size 10000000000000 needs \d+\.\d GiB of replay buffer"),
+])
+def test_a_bad_value_is_refused_naming_its_rule(field: str, value, message: str) -> None:
+    """Each of these used to start a run (and fail mid-run, run to NaN actions, or exhaust the memory)."""
+    data = json.loads(json.dumps(dataclasses.asdict(BASE)))
+    *parent, leaf = field.split(".")
+    (data[parent[0]] if parent else data)[leaf] = value
+    config = TrainConfig.from_dict(data)  # the types are right: only the value breaks a rule
+    with pytest.raises(ValueError, match=message):
+        config.validate()
+
+
+@pytest.mark.parametrize(("data", "message"), [
+    ({"seed": "x"}, "config field seed must be an integer, got 'x'"),
+    ({"seed": True}, "config field seed must be an integer, got True"),
+    ({"updates_per_step": float("nan")}, "config field updates_per_step must be a number, got nan"),
+    ({"handover_energy_ft": [1.0]}, r"config field handover_energy_ft must be a list of 2 numbers, got \[1.0\]"),
+    ({"episodes": 1.5}, "config field episodes must be an integer or null, got 1.5"),
+])
+def test_a_wrong_type_is_refused_as_a_json_user_reads_it(data: dict, message: str) -> None:
+    with pytest.raises(ValueError, match=message):
+        check_field_types(TrainConfig, data)
+
+
+@pytest.mark.parametrize("path", sorted((REPO / "configs").glob("*.json")) + sorted(
+    (REPO / "results" / "policies").rglob("train_config.json")), ids=lambda p: str(p.relative_to(REPO)))
+def test_shipped_configs_are_train_configs(path: Path) -> None:
+    """Every config a README command names is checked as glider-train checks it: its types, then its values."""
+    config = TrainConfig.from_dict(json.loads(path.read_text()))
+    config.validate()  # ranges, choices, and that its buffer fits this machine
+    assert (config.steps or config.episodes) > 0
+
+
+def test_the_shipped_policy_comes_from_configs_ddpg_json() -> None:
+    """results/policies/ddpg/train_config.json is the repo's recipe with the shipped seed, and ddpg.pt says so."""
+    recipe = json.loads((REPO / "configs" / "ddpg.json").read_text())
+    shipped = json.loads((REPO / "results" / "policies" / "ddpg" / "train_config.json").read_text())
+    seed = shipped.pop("seed")
+    recipe.pop("seed")
+    assert shipped == recipe
+    stored = json.loads(load_checkpoint(REPO / "results" / "policies" / "ddpg.pt")["train_config"])
+    assert stored["seed"] == seed and stored["observation"] == recipe["observation"]
