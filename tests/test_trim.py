@@ -6,17 +6,14 @@ import math
 
 import pytest
 
-from glider_rl.dynamics.polar import load_polar
 from glider_rl.dynamics.trim import TrimError, trim_glide
 from glider_rl.sim import properties as prop
 
 
 @pytest.mark.parametrize("launch", ["LC1", "LC2"])
 def test_trimmed_glide_exists_with_sensible_alpha_and_l_over_d(sim, launch):
-    trim = trim_glide(sim, launch)
+    trim = trim_glide(sim, launch)  # the polar's steady glide agrees with it: tests/test_polar.py
     assert trim.residual < 1e-6
-    steady = load_polar(sim).steady_glide(trim.altitude_ft, trim.mach)  # the polar's secant fin search, interpolated
-    assert trim.alpha_deg == pytest.approx(steady.alpha_deg, abs=0.01)
     assert 6.0 < trim.l_over_d < 12.0
     # Steady glide: L/D = cot(-gamma) up to the lateral Coriolis term.
     assert trim.l_over_d == pytest.approx(1.0 / math.tan(-math.radians(trim.gamma_deg)), rel=1e-3)

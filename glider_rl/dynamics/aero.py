@@ -6,23 +6,19 @@ evaluates AeroSandbox's AeroBuildup (NeuralFoil section polars) on an alpha x Ma
 adds a Korn-equation drag rise, and writes the ``<aerodynamics>`` section of
 ``aircraft/vtail_glider/vtail_glider.xml`` between two marker comments.
 
-Run it as ``glider-aero`` (needs the ``aero`` extra). ``aircraft/vtail_glider/AERO.md``
+Run it as ``glider-aero`` (``glider_rl.cli.aero``; needs the ``aero`` extra). ``aircraft/vtail_glider/AERO.md``
 explains every assumption and the resulting derivatives.
 """
 
 from __future__ import annotations
 
-import argparse
 import math
-import sys
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
-from glider_rl.sim.assets import aircraft_xml
+from glider_rl.common.units import FT_TO_M
 
-FT_TO_M = 0.3048
 BEGIN_MARKER = "<!-- BEGIN GENERATED AERODYNAMICS (glider-aero) -->"
 END_MARKER = "<!-- END GENERATED AERODYNAMICS (glider-aero) -->"
 
@@ -333,28 +329,3 @@ def splice(xml_text: str, aero_text: str) -> str:
     indent = xml_text[xml_text.rfind("\n", 0, start) + 1 : start]
     body = "\n".join(indent + line if line else line for line in aero_text.rstrip("\n").split("\n"))
     return xml_text[: start - len(indent)] + body + xml_text[end + len(END_MARKER) :]
-
-
-def main(argv: list[str] | None = None) -> int:
-    """``glider-aero``: regenerate the aero section of the aircraft XML (or check it is current)."""
-    parser = argparse.ArgumentParser(prog="glider-aero", description=__doc__.splitlines()[0])
-    parser.add_argument("--xml", type=Path, default=None, help="aircraft file (default: the shipped one)")
-    parser.add_argument("--check", action="store_true", help="exit 1 if the file differs from the generator")
-    args = parser.parse_args(argv)
-    try:
-        import aerosandbox  # noqa: F401
-    except ImportError:
-        print("glider-aero: needs the 'aero' extra: pip install 'glider-rl[aero]'", file=sys.stderr)
-        return 2
-    path = args.xml or aircraft_xml()
-    old = path.read_text()
-    new = splice(old, aerodynamics_xml(compute_tables()))
-    if args.check:
-        same = new == old
-        print(f"{path}: {'up to date' if same else 'differs from the generator'}")
-        return 0 if same else 1
-    tmp = path.with_suffix(".xml.tmp")
-    tmp.write_text(new)
-    tmp.replace(path)
-    print(f"wrote the aerodynamics of {path}")
-    return 0

@@ -30,6 +30,7 @@ FLIGHTGEAR_HZ = 60.0  # FlightGear's native-fdm rate (its --native-fdm=socket,in
 MAX_FLIGHT_TIME_S = 1500.0  # about twice the longest glide measured (LC1, 679 s)
 ACTION_NAMES = ("RCF", "LCF")
 
+
 @dataclass(frozen=True)
 class Dispersion:
     """One-sigma Gaussian launch dispersions, drawn from the env's ``np_random``."""
