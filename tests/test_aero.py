@@ -12,6 +12,7 @@ from glider_rl.sim import properties as prop
 from glider_rl.sim.assets import aircraft_xml
 
 pytest.importorskip("aerosandbox", reason="the aero extra is part of the dev install")
+from glider_rl.cli import aero_main
 from glider_rl.dynamics import aero
 
 
@@ -19,11 +20,23 @@ def _numbers(text: str) -> np.ndarray:
     return np.array([float(v) for v in re.findall(r"-?\d+\.\d+", text)])
 
 
-def test_committed_xml_is_what_the_generator_writes():
+def _aero_section(text: str) -> tuple[str, str, str]:
+    start, end = text.index(aero.BEGIN_MARKER), text.index(aero.END_MARKER)
+    return text[:start], text[start:end], text[end:]
+
+
+def test_glider_aero_regenerates_the_committed_xml(tmp_path, capsys):
+    """A copy whose aero tables were edited is written back by ``glider-aero --xml`` to the committed numbers
+    (to the rounding of the printed digits), and nothing outside the markers changes."""
     committed = aircraft_xml().read_text()
-    start, end = committed.index(aero.BEGIN_MARKER), committed.index(aero.END_MARKER)
-    generated = aero.aerodynamics_xml(aero.compute_tables())
-    np.testing.assert_allclose(_numbers(generated), _numbers(committed[start:end]), atol=2e-5)
+    before, section, after = _aero_section(committed)
+    edited = tmp_path / "vtail_glider.xml"
+    edited.write_text(before + section.replace("0.", "9.", 40) + after)
+    assert aero_main(["--xml", str(edited)]) == 0
+    assert capsys.readouterr().out.strip() == f"wrote the aerodynamics of {edited}"
+    written = _aero_section(edited.read_text())
+    assert (written[0], written[2]) == (before, after)
+    np.testing.assert_allclose(_numbers(written[1]), _numbers(section), atol=2e-5)
 
 
 def _coefficients(sim, alpha_deg: float, beta_deg: float) -> dict[str, float]:
