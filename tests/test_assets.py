@@ -41,7 +41,8 @@ def test_wheel_carries_the_jsbsim_root_and_flies_from_it(tmp_path):
     for member in ("glider_rl/jsbsim_root/aircraft/vtail_glider/vtail_glider.xml",
                    "glider_rl/jsbsim_root/aircraft/vtail_glider/Systems/vtail_glider_sas.xml",
                    "glider_rl/jsbsim_root/aircraft/vtail_glider/lc2.xml",
-                   "glider_rl/jsbsim_root/scripts/vtail_glider_lc2.xml"):
+                   "glider_rl/jsbsim_root/scripts/vtail_glider_lc2.xml", "glider_rl/configs/ddpg.json",
+                   "glider_rl/configs/paper.json"):
         assert member in names
     code = ("import sys, glider_rl; from glider_rl.sim.assets import jsbsim_root; "
             "from glider_rl.dynamics.trim import trim_glide; "
@@ -49,6 +50,7 @@ def test_wheel_carries_the_jsbsim_root_and_flies_from_it(tmp_path):
             "from glider_rl.controllers.learned import PolicySource, load; print(jsbsim_root()); "
             "print(trim_glide(GliderSim(), 'LC2').alpha_deg); print(glider_rl.__version__); "
             "print(load(PolicySource('ddpg_lc1'), 0.0).label); "
+            "from glider_rl.sim.assets import config_file; print(config_file('ddpg')); "
             "sys.exit(jsbsim_main(['vtail_glider_lc2', '--out', 'script_out']))")
     env = {**os.environ, "PYTHONPATH": str(site)}
     done = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True,
@@ -59,5 +61,6 @@ def test_wheel_carries_the_jsbsim_root_and_flies_from_it(tmp_path):
     assert float(out[1]) == pytest.approx(trim_glide(GliderSim(), "LC2").alpha_deg, abs=1e-9)  # the same aircraft
     assert out[2] == tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["version"]
     assert out[3] == "ddpg"  # the shipped policy, by name, from the wheel
+    assert Path(out[4]) == site / "glider_rl" / "configs" / "ddpg.json"  # and the shipped recipe
     script_csv = tmp_path / "script_out" / "vtail_glider_lc2.csv"  # where the user asked, not in site-packages
     assert script_csv.stat().st_size > 100_000 and not list(site.rglob("vtail_glider_lc2.csv"))

@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import json
+import re
 
 import pytest
 
-from glider_rl.cli import train_main, trim_main
+import glider_rl.cli
+from glider_rl.cli import COMMANDS, train_main, trim_main
 
 
 def test_json_report_has_the_trim_and_modes(capsys):
@@ -148,3 +150,34 @@ def test_list_and_version(capsys) -> None:
     listing = capsys.readouterr().out
     assert "LC1    35500 ft, Mach 0.85" in listing and "wind+turbulence" in listing and "lqr-optimal" in listing
     assert glider_rl.__version__ == __import__("importlib.metadata").metadata.version("glider-rl")
+
+
+@pytest.mark.parametrize("name", COMMANDS)
+def test_help_says_each_default_once_and_marks_what_is_required(name: str, capsys) -> None:
+    """No ``(default: None)``, no option that says its default twice, required options marked (issue 27)."""
+    with pytest.raises(SystemExit) as exited:
+        getattr(glider_rl.cli, f"{name}_main")(["--help"])
+    assert exited.value.code == 0
+    text = capsys.readouterr().out
+    options = re.split(r"\n  (?=-)", text.split("options:", 1)[1])
+    assert len(options) > 2
+    for option in options:
+        flat = " ".join(option.split())
+        assert "(default: None)" not in flat and "(default: False)" not in flat, flat
+        assert flat.count("default") <= 1, flat
+    if name == "train":
+        assert any(o.lstrip().startswith("--out") and "required" in o for o in options)
+
+
+def test_shipped_recipes_resolve_by_name(tmp_path, capsys) -> None:
+    assert train_main(["--list-configs"]) == 0
+    listed = {line.split()[0] for line in capsys.readouterr().out.splitlines()}
+    assert {"ddpg", "paper"} <= listed
+    out = tmp_path / "paper"
+    assert train_main(["--config", "paper", "--episodes", "1", "--out", str(out), "--quiet"]) == 0
+    train = json.loads((out / "config.json").read_text())["train"]
+    assert (train["reward"], train["launch"], train["exploration"], train["episodes"]) == ("paper", "LC1", "random", 1)
+    capsys.readouterr()
+    assert train_main(["--config", "nosuch", "--out", str(tmp_path / "x")]) == 2
+    assert capsys.readouterr().err.strip().startswith("glider-train: error: --config nosuch: no such file, nor a "
+                                                       "shipped recipe (ddpg,")

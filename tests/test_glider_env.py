@@ -321,6 +321,31 @@ def test_render_frame_shows_the_attitude() -> None:
         GliderEnv(render_mode="human")
 
 
+def test_a_reused_frame_is_a_fresh_frame_and_costs_milliseconds() -> None:
+    """The blitted figure draws what a figure built for the same history draws, pixel for pixel, at a small
+    fraction of its cost (issue 27: a new figure per frame cost about 0.25 s); the axes keep fixed minimum
+    spans and plain tick labels, so metre-scale noise never fills them."""
+    import time
+
+    from glider_rl.controllers.lqr import make_lqr
+    from glider_rl.envs.render import FlightPicture
+
+    env = GliderEnv(launch="LC2", render_mode="rgb_array")
+    obs, _ = env.reset(seed=0)
+    policy = make_lqr("lqr", "LC2")
+    env.render()
+    costs = []
+    for _ in range(60):
+        obs, *_ = env.step(policy(obs))
+        began = time.perf_counter()
+        frame = env.render()
+        costs.append(time.perf_counter() - began)
+    np.testing.assert_array_equal(frame, FlightPicture(list(env._picture.history)).frame())
+    assert float(np.median(costs)) < 0.06  # 20 ms on the development machine; room for a slower CPU
+    track = env._picture._track_ax
+    assert track.get_ylim() == (-0.5, 0.5) and not track.yaxis.get_major_formatter().get_offset()
+
+
 def test_record_video_writes_the_frames_at_the_control_rate(tmp_path) -> None:
     from gymnasium.wrappers import RecordVideo
 

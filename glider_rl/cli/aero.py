@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from glider_rl.cli.runner import command, plain
+from glider_rl.cli.runner import HelpFormatter, command, plain
 
 
 @command("glider-aero")
@@ -17,7 +17,7 @@ def main(argv: list[str] | None = None) -> int:
     ``aero`` extra (AeroSandbox) is missing.
     """
     parser = argparse.ArgumentParser(prog="glider-aero", description=plain(main.__doc__),
-                                     formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+                                     formatter_class=HelpFormatter)
     parser.add_argument("--xml", type=Path, default=None, help="aircraft file (default: the shipped one)")
     parser.add_argument("--check", action="store_true", help="exit 1 if the file differs from the generator")
     args = parser.parse_args(argv)

@@ -9,7 +9,15 @@ import math
 import sys
 from pathlib import Path
 
-from glider_rl.cli.runner import airframe, airframe_arguments, check_folder_and_backend, command, fail, plain
+from glider_rl.cli.runner import (
+    HelpFormatter,
+    airframe,
+    airframe_arguments,
+    check_folder_and_backend,
+    command,
+    fail,
+    plain,
+)
 from glider_rl.common.termination import stopped_by
 from glider_rl.controllers.lqr import VARIANTS
 from glider_rl.envs.observations import OBSERVATIONS
@@ -38,7 +46,7 @@ def main(argv: list[str] | None = None) -> int:
     from glider_rl.sim.conditions import UnknownConditionError
 
     parser = argparse.ArgumentParser(prog="glider-compare", description=plain(main.__doc__),
-                                     formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+                                     formatter_class=HelpFormatter)
     parser.add_argument("--list", action="store_true", help="list the launches, conditions and controllers, and exit")
     parser.add_argument("--policy", default=None,
                         help="the learned controller: a glider-train checkpoint (.pt), a Stable-Baselines3 model "

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from glider_rl.cli.runner import command, fail, plain
+from glider_rl.cli.runner import HelpFormatter, command, fail, plain
 from glider_rl.sim.assets import AircraftNotFoundError
 from glider_rl.sim.simulator import SimulationError
 
@@ -21,7 +21,7 @@ def main(argv: list[str] | None = None) -> int:
     from glider_rl.sim.simulator import run_script
 
     parser = argparse.ArgumentParser(prog="glider-jsbsim", description=plain(main.__doc__),
-                                     formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+                                     formatter_class=HelpFormatter)
     parser.add_argument("script", nargs="?", default=None,
                         help=f"a stock script name or file: {', '.join(stock_scripts())}")
     parser.add_argument("--out", type=Path, default=Path("."), help="folder for the script's output files")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from glider_rl.cli.runner import command, fail, plain
+from glider_rl.cli.runner import HelpFormatter, command, fail, plain
 from glider_rl.sim.launch import (
     LAUNCH_CONDITIONS,
     UnknownLaunchConditionError,
@@ -19,7 +19,7 @@ def main(argv: list[str] | None = None) -> int:
     from glider_rl.viz.acmi import ReplayError, write_acmi
 
     parser = argparse.ArgumentParser(prog="glider-replay", description=plain(main.__doc__),
-                                     formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+                                     formatter_class=HelpFormatter)
     parser.add_argument("csv", nargs="+", type=Path, help="trajectory CSVs written by glider-compare")
     parser.add_argument("--acmi", action="store_true", required=True, help="write <csv stem>.acmi (Tacview)")
     parser.add_argument("--launch", default=None,

@@ -46,6 +46,19 @@ def command(prog: str) -> Callable[[Callable[[list[str] | None], int]], Callable
     return wrap
 
 
+class HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
+    """--help with each default said once: ``(default: X)`` only where the help does not already say it and there
+    is a value to show (not None, not a flag's False); a required option says ``(required)``."""
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        text = action.help or ""
+        if action.required and action.option_strings:
+            return f"{text} (required)"
+        if "default" in text or action.default in (None, False, argparse.SUPPRESS) or not action.option_strings:
+            return text
+        return super()._get_help_string(action)
+
+
 def plain(doc: str | None) -> str:
     """A docstring as --help prints it: no reStructuredText literals."""
     return (doc or "").replace("``", "")

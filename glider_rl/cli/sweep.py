@@ -7,7 +7,7 @@ import dataclasses
 import sys
 from pathlib import Path
 
-from glider_rl.cli.runner import check_folder_and_backend, command, fail, plain
+from glider_rl.cli.runner import HelpFormatter, check_folder_and_backend, command, fail, plain
 from glider_rl.common.termination import stopped_by
 from glider_rl.sim.launch import (
     UnknownLaunchConditionError,
@@ -28,7 +28,7 @@ def main(argv: list[str] | None = None) -> int:
     from glider_rl.training import sweep
 
     parser = argparse.ArgumentParser(prog="glider-sweep", description=plain(main.__doc__),
-                                     formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+                                     formatter_class=HelpFormatter)
     parser.add_argument("--config", type=Path, required=True, help="JSON file of TrainConfig fields: the base recipe")
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3, 4], help="one trial per seed and point")
     parser.add_argument("--grid", nargs="*", default=[], metavar="KEY=V1,V2",

@@ -7,7 +7,7 @@ import dataclasses
 import sys
 from pathlib import Path
 
-from glider_rl.cli.runner import check_force_or_resume, command, fail, plain
+from glider_rl.cli.runner import HelpFormatter, check_force_or_resume, command, fail, plain
 from glider_rl.common.termination import stopped_by
 from glider_rl.sim.launch import (
     LAUNCH_CONDITIONS,
@@ -29,24 +29,34 @@ def main(argv: list[str] | None = None) -> int:
     from glider_rl.sim.conditions import UnknownConditionError
 
     parser = argparse.ArgumentParser(prog="glider-train", description=plain(main.__doc__),
-                                     formatter_class=argparse.ArgumentDefaultsHelpFormatter)
-    parser.add_argument("--launch", default=None, help=f"launch condition: {', '.join(LAUNCH_CONDITIONS)} (LC1)")
+                                     formatter_class=HelpFormatter)
+    parser.add_argument("--launch", default=None,
+                        help=f"launch condition: {', '.join(LAUNCH_CONDITIONS)} (default: --config's, else LC1)")
     parser.add_argument("--condition", default=None,
-                        help="calm, wind, random-wind, turbulence, gusts or a + combination (calm)")
-    parser.add_argument("--reward", default=None, help="paper (eqs. 7-8) or range (paper)")
+                        help="calm, wind, random-wind, turbulence, gusts or a + combination "
+                             "(default: --config's, else calm)")
+    parser.add_argument("--reward", default=None, help="paper (eqs. 7-8) or range (default: --config's, else paper)")
     budget = parser.add_mutually_exclusive_group()
     budget.add_argument("--episodes", type=int, default=None, help="training budget in episodes")
     budget.add_argument("--steps", type=int, default=None, help="training budget in env steps")
-    parser.add_argument("--seed", type=int, default=None, help="seed of the env, the networks and the noise (0)")
-    parser.add_argument("--out", type=Path, required=True, help="run directory (locked while the run writes)")
+    parser.add_argument("--seed", type=int, default=None,
+                        help="seed of the env, the networks and the noise (default: --config's, else 0)")
+    parser.add_argument("--out", type=Path, default=None, help="run directory, required (locked while the run writes)")
     parser.add_argument("--resume", action="store_true", help="continue the run in --out from its last.pt")
     parser.add_argument("--force", action="store_true", help="clear a non-empty run directory first")
-    parser.add_argument("--config", type=Path, default=None, help="JSON file of TrainConfig fields (agent: DDPGConfig)")
+    parser.add_argument("--config", default=None,
+                        help="a JSON file of TrainConfig fields (agent: DDPGConfig), or a shipped recipe by name "
+                             "(--list-configs): ddpg is the shipped policy's, paper the paper's Sec. 2.3 setup")
+    parser.add_argument("--list-configs", action="store_true", help="list the shipped recipes and exit")
     parser.add_argument("--no-save-buffer", action="store_true",
                         help="leave the replay buffer out of last.pt (about 100 bytes per transition); a resume "
                              "then starts from an empty buffer and is not a continuation")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     args = parser.parse_args(argv)
+    if args.list_configs:
+        return _list_configs()
+    if args.out is None:
+        return fail("glider-train", ValueError("--out is required (the run directory)"))
     folder = RunDirectory(args.out)
     try:
         if args.resume and args.config is not None:
@@ -96,16 +106,32 @@ def _train(args: argparse.Namespace, config) -> int:
     return 0
 
 
+def _list_configs() -> int:
+    """The shipped recipes, one per line: name, budget and what it trains."""
+    from glider_rl.common.records import read_json
+    from glider_rl.sim.assets import configs_dir, shipped_configs
+
+    for name in shipped_configs():
+        data = read_json(configs_dir() / f"{name}.json", "a shipped recipe")
+        budget = f"{data['steps']} steps" if data.get("steps") else f"{data.get('episodes')} episodes"
+        launches = ",".join(data.get("launches") or [data.get("launch", "LC1")])
+        print(f"{name:16s} {budget:>14s}  {launches} {data.get('condition', 'calm')}, reward "
+              f"{data.get('reward', 'paper')}, observation {data.get('observation', 'state')}, exploration "
+              f"{data.get('exploration', 'random')}")
+    return 0
+
+
 def _train_config(args: argparse.Namespace):
     from glider_rl.common.records import read_json
     from glider_rl.envs.reward import make_reward
+    from glider_rl.sim.assets import config_file
     from glider_rl.sim.conditions import get_conditions
     from glider_rl.training.config import TrainConfig
 
     if args.resume:
         base = _resumed_train_config(args.out / "config.json")
     elif args.config is not None:
-        base = TrainConfig.from_dict(read_json(args.config, "--config"))
+        base = TrainConfig.from_dict(read_json(config_file(args.config), "--config"))
     else:
         base = TrainConfig(episodes=None, steps=None)
     overrides = {k: getattr(args, k) for k in ("launch", "condition", "reward", "seed") if getattr(args, k) is not None}

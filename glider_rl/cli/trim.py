@@ -6,7 +6,7 @@ import argparse
 import dataclasses
 import json
 
-from glider_rl.cli.runner import airframe_arguments, command, fail, plain
+from glider_rl.cli.runner import HelpFormatter, airframe_arguments, command, fail, plain
 from glider_rl.controllers.lqr import VARIANTS, DesignPoint, design, loop_margins, variant_config
 from glider_rl.dynamics.linearise import linearise, modes
 from glider_rl.dynamics.trim import TrimError
@@ -27,7 +27,7 @@ _TRIM_KEYS = ("alpha_deg", "theta_deg", "gamma_deg", "l_over_d", "rcf_deg", "lcf
 def main(argv: list[str] | None = None) -> int:
     """``glider-trim --launch LC2 [--json]``: the steady glide and its modal table."""
     parser = argparse.ArgumentParser(prog="glider-trim", description=plain(main.__doc__),
-                                     formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+                                     formatter_class=HelpFormatter)
     parser.add_argument("--launch", default="LC2", help=f"launch condition: {', '.join(LAUNCH_CONDITIONS)}")
     parser.add_argument("--altitude-ft", type=float, default=None, help="trim altitude (default: the launch's)")
     parser.add_argument("--mach", type=float, default=None, help="trim Mach number (default: the launch's)")

@@ -174,7 +174,7 @@ class GliderEnv(gym.Env):
     the attitude seen from behind with the fin deflections, the ground track and the altitude
     so far, and the time, Mach, alpha, beta and altitude; ``metadata["render_fps"]`` is the
     control rate, so ``gymnasium.wrappers.RecordVideo`` plays it in real time (it needs the
-    ``video`` extra). A frame costs about 0.2 s.
+    ``video`` extra). A frame costs a few milliseconds (one blitted figure per env).
 
     ## Arguments
 
@@ -271,7 +271,7 @@ class GliderEnv(gym.Env):
         info["wind_kt"], info["wind_from_deg"] = (wind.speed_fps / KT_TO_FPS, wind.from_deg) if wind else (0.0, 0.0)
         self._ended = None
         self._picture.clear()
-        self._remember(info)
+        self._remember(info, self._flight)
         return self._observe(x, self._flight), info
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
@@ -300,7 +300,7 @@ class GliderEnv(gym.Env):
         if termination is not None or truncated:
             self._ended = termination or "truncated"
         info = self._info(x, flight, termination, value, terms)
-        self._remember(info)
+        self._remember(info, flight)
         return self._observe(x, flight), float(reward), termination is not None, truncated, info
 
     def render(self) -> np.ndarray | None:
@@ -321,6 +321,7 @@ class GliderEnv(gym.Env):
         self._alpha, self._beta, self._mach = node(prop.ALPHA_RAD), node(prop.BETA_RAD), node(prop.MACH)
         self._vt, self._v_north, self._v_east = node(prop.VTRUE_FPS), node(prop.V_NORTH_FPS), node(prop.V_EAST_FPS)
         self._rcf_pos, self._lcf_pos = node(prop.RCF_POS_RAD), node(prop.LCF_POS_RAD)
+        self._h_dot = node(prop.H_DOT_FPS)  # the frame's flight-path angle
 
     def _read_flight(self, x: list[float]) -> Flight:
         downrange_ft, crossrange_ft = to_course_frame(x[10], x[11], self._course)
@@ -348,13 +349,16 @@ class GliderEnv(gym.Env):
         self._obs = obs
         return obs.copy()
 
-    def _remember(self, info: Mapping[str, Any]) -> None:
+    def _remember(self, info: Mapping[str, Any], flight: Flight) -> None:
         if self.render_mode is None:
             return
         x = info["state"]
+        ground_speed = math.hypot(self._v_north.get_double_value(), self._v_east.get_double_value())
+        gamma_deg = math.atan2(self._h_dot.get_double_value(), ground_speed) * RAD_TO_DEG
         self._picture.add(Snapshot(info["time_s"], x[3], x[4], info["rcf_deg"], info["lcf_deg"], info["alpha_deg"],
                                    info["beta_deg"], info["mach"], info["h_ft"], info["downrange_m"],
-                                   info["crossrange_m"]))
+                                   info["crossrange_m"], flight.vt_fps / KT_TO_FPS, gamma_deg,
+                                   flight.course_error_rad * RAD_TO_DEG))
 
     def _termination(self, x: list[float], flight: Flight, airborne: bool) -> tuple[str | None, float]:
         env = self.config.envelope

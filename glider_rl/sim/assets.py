@@ -71,6 +71,32 @@ def policies_dir() -> Path:
     raise AircraftNotFoundError(f"no shipped policies under {_PACKAGE_DIR / 'policies'}; reinstall glider-rl")
 
 
+def configs_dir() -> Path:
+    """The shipped training recipes: the wheel's ``glider_rl/configs``, else the checkout's configs/."""
+    for candidate in (_PACKAGE_DIR / "configs", _PACKAGE_DIR.parent / "configs"):
+        if candidate.is_dir():
+            return candidate
+    raise AircraftNotFoundError(f"no shipped configs under {_PACKAGE_DIR / 'configs'}; reinstall glider-rl")
+
+
+def shipped_configs() -> list[str]:
+    """Names ``glider-train --config`` accepts for the shipped recipes (e.g. ``ddpg``, ``paper``)."""
+    try:
+        return sorted(p.stem for p in configs_dir().glob("*.json"))
+    except AircraftNotFoundError:
+        return []
+
+
+def config_file(spec: str | Path) -> Path:
+    """A --config argument as a file: a JSON file's path, or the name of a shipped recipe."""
+    path = Path(spec)
+    if path.is_file():
+        return path
+    if path.suffix == "" and str(spec) in shipped_configs():
+        return configs_dir() / f"{spec}.json"
+    raise FileNotFoundError(f"--config {spec}: no such file, nor a shipped recipe ({', '.join(shipped_configs())})")
+
+
 def shipped_policies() -> list[str]:
     """Names ``glider-compare --policy`` accepts for the shipped checkpoints (e.g. ``ddpg_lc1``)."""
     try:
