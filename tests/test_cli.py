@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 import re
+import subprocess
+import sys
 
 import pytest
 
@@ -181,3 +183,16 @@ def test_shipped_recipes_resolve_by_name(tmp_path, capsys) -> None:
     assert train_main(["--config", "nosuch", "--out", str(tmp_path / "x")]) == 2
     assert capsys.readouterr().err.strip().startswith("glider-train: error: --config nosuch: no such file, nor a "
                                                        "shipped recipe (ddpg,")
+
+
+def test_help_imports_neither_torch_nor_python_control() -> None:
+    """--help answers in about a second: the learning and control stacks load once the options are parsed."""
+    code = ("import contextlib, io, sys\nfrom glider_rl.cli import COMMANDS\nimport glider_rl.cli as cli\n"
+            "for name in COMMANDS:\n"
+            "    with contextlib.redirect_stdout(io.StringIO()):\n"
+            "        try:\n            getattr(cli, name + '_main')(['--help'])\n"
+            "        except SystemExit:\n            pass\n"
+            "print([m for m in ('torch', 'control', 'ray') if m in sys.modules])")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "[]"

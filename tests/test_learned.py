@@ -66,7 +66,9 @@ def test_algorithm_read_from_the_zip(tmp_path) -> None:
         sb3_algorithm(str(tmp_path / "not.zip"))
 
 
-def test_vecnormalize_statistics_are_applied(tmp_path) -> None:
+def test_vecnormalize_statistics_are_applied(tmp_path, capsys) -> None:
+    """With --vecnormalize the model flies as by hand with its statistics; without, as by hand on raw inputs, and
+    glider-compare says so once, naming the statistics file beside the zip."""
     venv = VecNormalize(DummyVecEnv([_env]))
     model = SAC("MlpPolicy", venv, learning_starts=10, seed=0, device="cpu", policy_kwargs=tiny())
     model.learn(64)
@@ -77,7 +79,12 @@ def test_vecnormalize_statistics_are_applied(tmp_path) -> None:
     stats.training = False
     with_stats = _compare(tmp_path, "with", "--policy", str(tmp_path / "sac.zip"),
                           "--vecnormalize", str(tmp_path / "vecnormalize.pkl"))
+    assert "warning" not in capsys.readouterr().err
     without = _compare(tmp_path, "without", "--policy", str(tmp_path / "sac.zip"))
+    warned = [line for line in capsys.readouterr().err.splitlines() if "warning" in line]
+    assert warned == [f"glider-compare: warning: {tmp_path / 'sac.zip'} is flown on raw observations (no "
+                      "--vecnormalize): a model trained under VecNormalize flies blind without its statistics; "
+                      f"{tmp_path / 'vecnormalize.pkl'} is beside it: --vecnormalize {tmp_path / 'vecnormalize.pkl'}"]
     nominal = with_stats[with_stats.run == NOMINAL_RUN].range_km.iloc[0]
     assert nominal == pytest.approx(_nominal_range(loaded, stats), abs=1e-6)
     assert without[without.run == NOMINAL_RUN].range_km.iloc[0] == pytest.approx(_nominal_range(loaded), abs=1e-6)

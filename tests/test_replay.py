@@ -42,12 +42,19 @@ def test_acmi_positions_and_attitudes_match_the_sim(tmp_path) -> None:
 
 def test_compare_acmi_and_glider_replay_agree(tmp_path, capsys) -> None:
     out = tmp_path / "cmp"
-    assert compare_main(["--controllers", "lqr", "--launch", "LC2", "--runs", "1", "--max-flight-time-s", "5",
-                         "--limit", "none", "--figures", "none", "--quiet", "--acmi", "--out", str(out)]) == 0
+    assert compare_main(["--controllers", "lqr", "lqr-decoupled", "--launch", "LC2", "--runs", "1",
+                         "--max-flight-time-s", "5", "--limit", "none", "--figures", "none", "--quiet", "--acmi",
+                         "--out", str(out)]) == 0
     written = out / "trajectories" / "lqr_LC2_calm_0.acmi"
     assert replay_main([str(out / "trajectories" / "lqr_LC2_calm_0.csv"), "--acmi", "--out", str(tmp_path)]) == 0
-    renamed = written.read_text().replace("Name=lqr,", "Name=lqr_LC2_calm_0,")  # named by the file, not the run
+    renamed = written.read_text().replace("Pilot=lqr,", "Pilot=lqr_LC2_calm_0,")  # flown by the file, not the run
     assert (tmp_path / "lqr_LC2_calm_0.acmi").read_text() == renamed
+    first = {line.split(",")[0]: line for line in written.read_text().splitlines() if "Name=" in line}
+    other = (out / "trajectories" / "lqr-decoupled_LC2_calm_0.acmi").read_text()
+    second = {line.split(",")[0]: line for line in other.splitlines() if "Name=" in line}
+    assert list(first) == ["1"] and list(second) == ["2"]  # one object per controller, as the spec's ids are
+    assert "Name=vtail_glider,Type=Air+FixedWing,Pilot=lqr,Color=Blue" in first["1"]
+    assert "Pilot=lqr-decoupled,Color=Red" in second["2"]
     (tmp_path / "bad.csv").write_text("a,b\n1,2\n")
     capsys.readouterr()
     assert replay_main([str(tmp_path / "bad.csv"), "--acmi"]) == 2

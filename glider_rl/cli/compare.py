@@ -19,7 +19,7 @@ from glider_rl.cli.runner import (
     plain,
 )
 from glider_rl.common.termination import stopped_by
-from glider_rl.controllers.lqr import VARIANTS
+from glider_rl.controllers.variants import VARIANTS
 from glider_rl.envs.observations import OBSERVATIONS
 from glider_rl.sim.assets import AircraftNotFoundError
 from glider_rl.sim.launch import (
@@ -39,10 +39,9 @@ def main(argv: list[str] | None = None) -> int:
     far are kept in --out; ``--resume`` flies the rest).
     """
     from glider_rl.common.records import OutputDirectoryError, RunDirectory
-    from glider_rl.evaluation import rollout, runner, scenarios
-    from glider_rl.parallel.cluster import BackendError
+    from glider_rl.evaluation import rollout, scenarios
+    from glider_rl.parallel.cluster import BACKENDS, BackendError
     from glider_rl.parallel.workers import available_cores
-    from glider_rl.rl.ddpg import CheckpointError
     from glider_rl.sim.conditions import UnknownConditionError
 
     parser = argparse.ArgumentParser(prog="glider-compare", description=plain(main.__doc__),
@@ -76,7 +75,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--resume", action="store_true",
                         help="keep the runs an interrupted comparison flew into --out and fly the rest")
     parser.add_argument("--jobs", type=int, default=available_cores(), help="worker processes (capped at the cores)")
-    parser.add_argument("--backend", default="pool", choices=runner.BACKENDS,
+    parser.add_argument("--backend", default="pool", choices=BACKENDS,
                         help="pool: processes on this machine (--jobs); ray: Ray tasks, one CPU each, on a local "
                              "Ray instance or the cluster at --address (needs the ray extra)")
     parser.add_argument("--address", default=None, help="with --backend ray: a running cluster, e.g. HOST:6379")
@@ -96,6 +95,7 @@ def main(argv: list[str] | None = None) -> int:
     airframe_arguments(parser)
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     args = parser.parse_args(argv)
+    from glider_rl.rl.ddpg import CheckpointError  # torch: imported once the options are parsed, not for --help
     if args.list:
         print(_listing())
         return 0
@@ -344,10 +344,12 @@ def _kept_row(path: Path, scenario) -> dict | None:
 def _write_acmi(todo, folder: Path) -> None:
     from glider_rl.viz.acmi import write_acmi
 
+    controllers = list(dict.fromkeys(s.controller for s in todo))  # in --controllers order: one id, one colour each
     for scenario in todo:
         csv = folder / f"{scenario.name}.csv"
         if csv.is_file():
-            write_acmi(csv, get_launch(scenario.launch), name=scenario.controller)
+            write_acmi(csv, get_launch(scenario.launch), pilot=scenario.controller,
+                       index=controllers.index(scenario.controller))
 
 
 def _compare_figures(args: argparse.Namespace, summary, out: Path, plots) -> int:

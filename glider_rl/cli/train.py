@@ -25,7 +25,6 @@ def main(argv: list[str] | None = None) -> int:
     """
     from glider_rl.common.records import OutputDirectoryError, RunDirectory
     from glider_rl.envs.reward import UnknownRewardError
-    from glider_rl.rl.ddpg import CheckpointError
     from glider_rl.sim.conditions import UnknownConditionError
 
     parser = argparse.ArgumentParser(prog="glider-train", description=plain(main.__doc__),
@@ -53,6 +52,8 @@ def main(argv: list[str] | None = None) -> int:
                              "then starts from an empty buffer and is not a continuation")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     args = parser.parse_args(argv)
+    from glider_rl.rl.ddpg import CheckpointError  # torch: imported once the options are parsed, not for --help
+
     if args.list_configs:
         return _list_configs()
     if args.out is None:

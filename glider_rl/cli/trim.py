@@ -7,9 +7,7 @@ import dataclasses
 import json
 
 from glider_rl.cli.runner import HelpFormatter, airframe_arguments, command, fail, plain
-from glider_rl.controllers.lqr import VARIANTS, DesignPoint, design, loop_margins, variant_config
-from glider_rl.dynamics.linearise import linearise, modes
-from glider_rl.dynamics.trim import TrimError
+from glider_rl.controllers.variants import VARIANTS
 from glider_rl.sim.assets import AircraftNotFoundError
 from glider_rl.sim.launch import (
     LAUNCH_CONDITIONS,
@@ -36,6 +34,10 @@ def main(argv: list[str] | None = None) -> int:
                         help="also design the LQR (default variant: lqr) and print eigenvalues, gains, margins")
     airframe_arguments(parser)
     args = parser.parse_args(argv)
+    # SciPy and python-control: imported once the options are parsed, not for --help
+    from glider_rl.controllers.lqr import design, variant_config
+    from glider_rl.dynamics.linearise import linearise, modes
+    from glider_rl.dynamics.trim import TrimError
     overrides = {k: v for k, v in (("altitude_ft", args.altitude_ft), ("mach", args.mach)) if v is not None}
     try:
         launch = get_launch(args.launch)
@@ -69,7 +71,9 @@ def _eigs(values) -> list[list[float]]:
     return [[float(v.real), float(v.imag)] for v in sorted(values, key=lambda v: (v.real, v.imag))]
 
 
-def _lqr_report(variant: str, points: list[DesignPoint]) -> dict:
+def _lqr_report(variant: str, points: list) -> dict:
+    from glider_rl.controllers.lqr import loop_margins, variant_config
+
     top = points[0]
     return {
         "variant": variant,
@@ -83,7 +87,7 @@ def _lqr_report(variant: str, points: list[DesignPoint]) -> dict:
     }
 
 
-def _print_lqr(variant: str, points: list[DesignPoint]) -> None:
+def _print_lqr(variant: str, points: list) -> None:
     report = _lqr_report(variant, points)
     top = points[0]
     print(f"\n{variant} at {top.trim.altitude_ft:.0f} ft, Mach {top.trim.mach:.3f}: states {report['states']}")

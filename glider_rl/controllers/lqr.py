@@ -41,6 +41,7 @@ import control
 import numpy as np
 
 from glider_rl.common.units import DEG_TO_RAD, energy_height_ft, to_course_frame, wrap_pi
+from glider_rl.controllers.variants import SET_POINTS, VARIANTS
 from glider_rl.dynamics.linearise import LinearModel, linearise, linearise_at
 from glider_rl.dynamics.optimal import OptimalGlide, SteadyWind, limit, reference_body_states
 from glider_rl.dynamics.polar import load_polar
@@ -58,8 +59,6 @@ _P_N, _P_E, _PSI, _H = INDEX["P_N"], INDEX["P_E"], INDEX["psi"], INDEX["h"]
 # Where each regulated state sits in the controller's per-step vector (the 12-state with psi as the course
 # error, then y and its integral)
 _Z_INDEX = {**_STATE_INDEX, "y": 10, "y_int": 11}
-VARIANTS = ("lqr", "lqr-decoupled", "lqr-integral", "lqr-glide", "lqr-optimal")
-SET_POINTS = ("launch", "best-glide", "optimal")
 
 
 class UnknownControllerError(ValueError):

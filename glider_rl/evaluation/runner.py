@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import os
+import warnings
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import replace
 from pathlib import Path
@@ -22,7 +23,7 @@ import pandas as pd
 from glider_rl.common.pause import pause_point
 from glider_rl.common.records import write_text
 from glider_rl.common.units import KT_TO_FPS
-from glider_rl.controllers.learned import Learned, PolicySource, check_label, load, source_digests
+from glider_rl.controllers.learned import Learned, PolicySource, SB3Policy, check_label, load, source_digests
 from glider_rl.controllers.lqr import VARIANTS, make_lqr
 from glider_rl.controllers.policy import Policy
 from glider_rl.dynamics.optimal import OptimalControlError, OptimalGlide, SteadyWind, limit
@@ -50,7 +51,17 @@ def learned_controller(source: PolicySource, label: str | None = None) -> tuple[
     """The learned controller's label (``label``, else the model's own: ddpg, td3, sac, ...) and the model,
     loaded once here so that a bad policy fails before any glide."""
     learned = load(source, 0.0)
+    if isinstance(learned.policy, SB3Policy) and learned.policy.normalise is None:
+        sibling = Path(source.spec).with_name("vecnormalize.pkl")
+        hint = f"; {sibling} is beside it: --vecnormalize {sibling}" if sibling.is_file() else ""
+        warnings.warn(f"{source.spec} is flown on raw observations (no --vecnormalize): a model trained under "
+                      f"VecNormalize flies blind without its statistics{hint}", UnnormalisedPolicyWarning,
+                      stacklevel=2)
     return check_label(label or learned.label, VARIANTS), learned
+
+
+class UnnormalisedPolicyWarning(UserWarning):
+    """An SB3 model flown without VecNormalize statistics (the README's finding: raw inputs saturate an actor)."""
 
 
 _CACHE: dict[tuple, Any] = {}  # per worker process
@@ -97,7 +108,6 @@ def range_limit(launch: LaunchCondition, condition: str | Conditions,
         return None
 
 
-BACKENDS = ("pool", "ray")
 _TRAJECTORY_KEY = "trajectory_csv"  # a shipped trajectory (Ray), written by the driver
 
 

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from glider_rl.controllers.lqr import VARIANTS
+from glider_rl.controllers.variants import VARIANTS
 from glider_rl.sim.conditions import get_conditions
 from glider_rl.sim.launch import get_launch
 

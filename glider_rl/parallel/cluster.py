@@ -15,6 +15,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
+BACKENDS = ("pool", "ray")  # where glides run: this machine's process pool (workers), or Ray tasks
 MAX_RETRIES = 3
 
 
