@@ -49,7 +49,7 @@ def test_csv_schemas_and_files(short):
     stats = pd.read_csv(out / "stats.csv")
     assert {"success_rate", "range_mean_km", "cep50_about_mean_km", "cep50_about_nominal_km"} <= set(stats.columns)
     assert list(stats.failures) == ["truncated 2", "truncated 2"]
-    for figure in ("fig2_rates.png", "fig3_euler.png", "fig4_glide_path.png", "fig5_alpha_beta.png",
+    for figure in ("fig2_rates.png", "fig3_euler.png", "fig4_glide_path.png", "fig5_alpha_beta.png", "fins.png",
                    "fig6_velocity.png", "fig7_altitude.png", "fig9_10_ground_tracks.png", "impacts_cep.png"):
         assert (out / "figures" / "LC2_turbulence" / figure).stat().st_size > 1000, figure
     assert (out / "summary.md").read_text().startswith("| controller |")

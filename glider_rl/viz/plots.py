@@ -36,7 +36,11 @@ TIME_FIGURES: dict[str, tuple[str, list[tuple[str, str]]]] = {
     "fig6_velocity.png": ("Body velocities (cf. Fig. 6)", [("U_fps", "U [ft/s]"), ("V_fps", "V [ft/s]"),
                                                            ("W_fps", "W [ft/s]")]),
     "fig7_altitude.png": ("Altitude (cf. Fig. 7)", [("h_ft", "h [ft]")]),
+    "fins.png": ("Fin deflections (the paper shows none)", [("rcf_deg", "RCF [deg]"), ("lcf_deg", "LCF [deg]")]),
 }
+# figures whose launch transient would flatten the glide: their axes hold the flight after it
+_TRANSIENT_S = 10.0
+_SETTLED_FIGURES = ("fig2_rates.png", "fins.png")
 
 
 _LINE_STYLES = ("-", "--", "-.", ":")
@@ -77,6 +81,16 @@ def reference_columns(schedule: pd.DataFrame) -> pd.DataFrame:
     return schedule.assign(U_fps=body.U_fps.to_numpy(), V_fps=0.0, W_fps=body.W_fps.to_numpy(), crossrange_m=0.0)
 
 
+def _settled_limits(ax: plt.Axes, settled: Sequence[np.ndarray], min_span: float = 1.0) -> None:
+    """y-limits that hold the settled flight (the launch transient may leave them), at least ``min_span`` wide."""
+    values = np.concatenate([v[np.isfinite(v)] for v in settled]) if settled else np.array([])
+    if not len(values):
+        return
+    low, high = np.percentile(values, [0.5, 99.5])
+    middle, half = (low + high) / 2.0, max((high - low) * 0.6, min_span / 2.0)
+    ax.set_ylim(middle - half, middle + half)
+
+
 def time_histories(trajectories: Trajectories, out: Path, label: str,
                    reference: pd.DataFrame | None = None) -> list[Path]:
     """Figs. 2, 3, 5, 6, 7: each quantity against time, the controllers overlaid."""
@@ -90,8 +104,13 @@ def time_histories(trajectories: Trajectories, out: Path, label: str,
                 ax.plot(ref.t_s, ref[column], **_REFERENCE_STYLE)
             for controller, t in trajectories.items():
                 ax.plot(t.t_s, _column(t, column), label=controller, **style[controller])
+            if name in _SETTLED_FIGURES:
+                settled = [_column(t, column)[t.t_s.to_numpy() > _TRANSIENT_S] for t in trajectories.values()]
+                _settled_limits(ax, settled)
             ax.set_ylabel(ylabel)
             ax.grid(alpha=0.3)
+        if name in _SETTLED_FIGURES:
+            title += f"; axes fit after the first {_TRANSIENT_S:.0f} s"
         axes[0, 0].set_title(f"{title}: {label}")
         axes[0, 0].legend(fontsize=8)
         axes[-1, 0].set_xlabel("time [s]")
@@ -105,18 +124,24 @@ def glide_path(trajectories: Trajectories, out: Path, label: str, reference: pd.
     fig = plt.figure(figsize=(11, 4.5))
     ax3 = fig.add_subplot(1, 2, 1, projection="3d")
     ax2 = fig.add_subplot(1, 2, 2)
-    if reference is not None:
-        ax3.plot(np.zeros(len(reference)), reference.downrange_m / 1000, reference.h_ft * FT_TO_M / 1000,
-                 **_REFERENCE_STYLE)
     style = styles(list(trajectories))
     for controller, t in trajectories.items():
         ax3.plot(t.crossrange_m / 1000, t.downrange_m / 1000, t.h_ft * FT_TO_M / 1000, label=controller,
                  **style[controller])
         ax2.plot(t.crossrange_m / 1000, t.downrange_m / 1000, label=controller, **style[controller])
+    if reference is not None:  # drawn last and heavier, so it shows over the glides it bounds
+        ax3.plot(np.zeros(len(reference)), reference.downrange_m / 1000, reference.h_ft * FT_TO_M / 1000,
+                 **{**_REFERENCE_STYLE, "lw": 2.0})
+    # cross-range on a span of its own (at least +-2 km): metres of drift would otherwise fill the box
+    cross = max((float(np.abs(t.crossrange_m).max()) for t in trajectories.values()), default=0.0) / 1000
+    for ax in (ax3, ax2):
+        ax.set_xlim(-max(2.0, 1.2 * cross), max(2.0, 1.2 * cross))
+    ax3.set_box_aspect((1.0, 2.5, 1.0))
     ax3.set_xlabel("cross-range [km]")
     ax3.set_ylabel("downrange [km]")
     ax3.set_zlabel("altitude [km]")
     ax3.set_title(f"Glide path (cf. Fig. 4): {label}")
+    ax3.legend(fontsize=8, loc="upper left")
     _decorate(ax2, "cross-range [km]", "downrange [km]", "Ground track")
     _save(fig, out / "fig4_glide_path.png")
     return out / "fig4_glide_path.png"
@@ -139,28 +164,42 @@ def ground_tracks(trajectories: Trajectories, out: Path, label: str) -> Path:
 
 
 def impact_scatter(summary: pd.DataFrame, condition: str, out: Path, label: str) -> Path:
-    """One launch's impact points in one condition per controller: the CEP50 circle about their mean (+ its
-    centre) and the controller's nominal calm impact (x), which ``cep50_about_nominal_km`` is measured from."""
+    """One launch's impact points in one condition, a panel per controller on its own scale: every run, the
+    CEP50 circle about their mean (+ its centre) and the nominal calm impact (x) ``cep50_about_nominal_km`` is
+    measured from. The title names the cell (its launch and condition), not ``label``'s figure run: the panels
+    hold every run."""
     from glider_rl.evaluation.scenarios import NOMINAL_RUN
     from glider_rl.evaluation.statistics import cep50
 
     runs = summary[(summary.run >= 0) & (summary.condition == condition)].dropna(subset=["impact_north_km"])
-    fig, ax = plt.subplots(figsize=(6, 5))
+    groups = list(runs.groupby("controller"))
+    fig, axes = plt.subplots(1, max(len(groups), 1), figsize=(4.2 * max(len(groups), 1), 4.4), squeeze=False)
     style = styles(sorted(summary.controller.unique()))
-    for controller, group in runs.groupby("controller"):
+    for ax, (controller, group) in zip(axes[0], groups, strict=False):
         colour = style[controller]["color"]
         pts = group[["impact_east_km", "impact_north_km"]].to_numpy()
-        ax.plot(pts[:, 0], pts[:, 1], "o", ms=4, color=colour, label=f"{controller} ({len(pts)} runs)")
+        ax.plot(pts[:, 0], pts[:, 1], "o", ms=4, color=colour, label=f"{len(pts)} runs")
         center = pts.mean(axis=0)
         ax.plot(*center, "+", ms=10, color=colour)
-        if len(pts) > 1:
-            ax.add_patch(plt.Circle(center, cep50(pts), fill=False, color=colour, lw=1.0))
+        radius = cep50(pts) if len(pts) > 1 else 0.0
+        if radius > 0.0:
+            ax.add_patch(plt.Circle(center, radius, fill=False, color=colour, lw=1.2,
+                                    label=f"CEP50 {radius:.2f} km"))
         nominal = summary[(summary.controller == controller) & (summary.run == NOMINAL_RUN)
                           ].dropna(subset=["impact_north_km"])
+        shown = pts
         if len(nominal):
-            ax.plot(nominal.impact_east_km.iloc[0], nominal.impact_north_km.iloc[0], "x", ms=9, color=colour)
-    ax.axis("equal")
-    _decorate(ax, "east [km]", "north [km]", f"Impacts, CEP50 (+ centre), nominal (x): {label}")
+            nominal_pt = nominal[["impact_east_km", "impact_north_km"]].to_numpy()[0]
+            ax.plot(*nominal_pt, "x", ms=9, color=colour, label="nominal")
+            shown = np.vstack([pts, nominal_pt])
+        half = max(0.5, 1.3 * float(np.abs(shown - center).max()), 1.3 * radius)  # at least +-0.5 km
+        ax.set_xlim(center[0] - half, center[0] + half)
+        ax.set_ylim(center[1] - half, center[1] + half)
+        ax.set_aspect("equal")
+        _decorate(ax, "east [km]", "north [km]", controller)
+    cell = f"{summary.launch.iloc[0]} {condition}" if len(summary) else label
+    fig.suptitle(f"Impacts of all {len(runs)} runs, CEP50 about their mean (+), nominal calm (x): {cell}",
+                 fontsize=10)
     _save(fig, out / "impacts_cep.png")
     return out / "impacts_cep.png"
 
