@@ -138,3 +138,27 @@ def test_a_class_in_the_current_directory_is_instantiated(tmp_path, monkeypatch)
         done = terminated or truncated
     nominal = summary[summary.run == NOMINAL_RUN].range_km.iloc[0]
     assert nominal == pytest.approx(info["downrange_m"] / 1000.0, abs=1e-9)
+
+
+def test_rl_zoo3_trains_on_the_shipped_hyperparameters_and_glider_compare_flies_it(tmp_path, capsys) -> None:
+    """The README's rl-zoo3 command, a few hundred steps: it finds the env (--gym-packages), normalises it, and its
+    model and statistics fly in glider-compare; without the statistics glider-compare names the file."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    repo = Path(__file__).resolve().parents[1]
+    command = [sys.executable, "-m", "rl_zoo3.train", "--algo", "sac", "--env", "glider_rl/VTailGlider-v0",
+               "--gym-packages", "glider_rl", "-conf", str(repo / "configs" / "zoo" / "sac.yml"), "-n", "300",
+               "--eval-freq", "-1", "--vec-env", "subproc", "--seed", "0", "-f", "logs", "-params",
+               "learning_starts:100"]
+    done = subprocess.run(command, cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-2000:]
+    run = tmp_path / "logs" / "sac" / "glider_rl-VTailGlider-v0_1"
+    model, stats = run / "glider_rl-VTailGlider-v0.zip", run / "glider_rl-VTailGlider-v0" / "vecnormalize.pkl"
+    assert model.is_file() and stats.is_file()
+    summary = _compare(tmp_path, "zoo", "--policy", str(model), "--vecnormalize", str(stats))
+    assert set(summary.controller) == {"sac"} and summary.range_km.notna().all()
+    capsys.readouterr()
+    _compare(tmp_path, "zoo-raw", "--policy", str(model))
+    assert f"{stats} is beside it: --vecnormalize {stats}" in capsys.readouterr().err

@@ -112,8 +112,8 @@ def test_the_readme_code_samples_run_as_written(tmp_path: Path, monkeypatch) -> 
     top-level LQR glide and its trajectory CSV with units in the column names."""
     monkeypatch.chdir(tmp_path)
     blocks = python_blocks()
-    assert len(blocks) == 4, "a sample was added or removed: say here what it should do"
-    namespace: dict = {}
+    assert len(blocks) == 5, "a sample was added or removed: say here what it should do"
+    namespace: dict = {"__name__": "readme"}  # the SB3 script's training is under its __main__ guard: see below
     for block in blocks:
         exec(compile(block, "README.md", "exec"), namespace)  # the README's own code
     assert namespace["sim"].h_agl_ft <= 0.0 and namespace["x"][9] < 100.0  # the trimmed glide reached the ground
@@ -122,3 +122,13 @@ def test_the_readme_code_samples_run_as_written(tmp_path: Path, monkeypatch) -> 
     assert summary.termination == "ground" and summary.range_km > 80.0 and abs(summary.crosstrack_km) < 1.0
     written = pd.read_csv(tmp_path / "lqr_lc2.csv")
     assert {"t_s", "h_ft", "alpha_deg", "rcf_deg"} <= set(written.columns) and len(written) > 1000
+
+
+def test_the_readme_sb3_script_trains_as_a_script(tmp_path: Path) -> None:
+    """The SB3 sample run as what it is, a script (its subprocess envs import it), on a budget of 300 steps."""
+    script = next(block for block in python_blocks() if "SubprocVecEnv" in block)
+    assert "total_timesteps=200_000" in script
+    (tmp_path / "train_sac.py").write_text(script.replace("total_timesteps=200_000", "total_timesteps=300"))
+    done = subprocess.run([sys.executable, "train_sac.py"], cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert (tmp_path / "sac.zip").stat().st_size > 10_000 and (tmp_path / "vecnormalize.pkl").is_file()

@@ -52,8 +52,10 @@ def learned_controller(source: PolicySource, label: str | None = None) -> tuple[
     loaded once here so that a bad policy fails before any glide."""
     learned = load(source, 0.0)
     if isinstance(learned.policy, SB3Policy) and learned.policy.normalise is None:
-        sibling = Path(source.spec).with_name("vecnormalize.pkl")
-        hint = f"; {sibling} is beside it: --vecnormalize {sibling}" if sibling.is_file() else ""
+        zip_path = Path(source.spec)  # beside the zip, or in rl-zoo3's folder named after the zip
+        found = [p for p in (zip_path.with_name("vecnormalize.pkl"), zip_path.with_suffix("") / "vecnormalize.pkl")
+                 if p.is_file()]
+        hint = f"; {found[0]} is beside it: --vecnormalize {found[0]}" if found else ""
         warnings.warn(f"{source.spec} is flown on raw observations (no --vecnormalize): a model trained under "
                       f"VecNormalize flies blind without its statistics{hint}", UnnormalisedPolicyWarning,
                       stacklevel=2)
