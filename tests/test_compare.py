@@ -179,9 +179,11 @@ def test_every_run_is_measured_against_its_own_range_limit(tmp_path):
     from glider_rl.dynamics.optimal import limit
     from glider_rl.sim.launch import get_launch
 
-    out = tmp_path / "limit"
-    assert compare_main(["--controllers", "lqr", *SHORT, "--out", str(out), "--jobs", "1"]) == 0
+    out = tmp_path / "limit"  # whole glides: a truncated one has no share of its limit (below)
+    assert compare_main(["--controllers", "lqr", "--launch", "LC2", "--condition", "turbulence", "--runs", "2",
+                         "--figures", "none", "--quiet", "--out", str(out), "--jobs", "2"]) == 0
     summary = pd.read_csv(out / "summary.csv")
+    assert (summary.termination == "ground").all()
     for row in summary.itertuples():
         launched = replace(get_launch("LC2"), altitude_ft=row.launch_h_ft, mach=row.launch_mach)
         assert row.limit_km == pytest.approx(limit(launched).range_km, rel=1e-9)
@@ -195,7 +197,10 @@ def test_every_run_is_measured_against_its_own_range_limit(tmp_path):
     nominal = tmp_path / "nominal"
     argv = ["--controllers", "lqr", *SHORT, "--out", str(nominal), "--jobs", "1", "--limit", "nominal"]
     assert compare_main(argv) == 0
-    assert pd.read_csv(nominal / "summary.csv").limit_km.tolist() == pytest.approx([limit("LC2").range_km] * 3)
+    truncated = pd.read_csv(nominal / "summary.csv")
+    assert truncated.limit_km.tolist() == pytest.approx([limit("LC2").range_km] * 3)
+    assert (truncated.termination == "truncated").all() and truncated.range_pct_of_limit.isna().all()
+    assert pd.read_csv(nominal / "stats.csv").range_pct_of_limit_mean.isna().all()  # "n/a", not "3 % of limit"
     none = tmp_path / "none"
     assert compare_main(["--controllers", "lqr", *SHORT, "--out", str(none), "--jobs", "1", "--limit", "none"]) == 0
     assert pd.read_csv(none / "summary.csv").limit_km.isna().all()

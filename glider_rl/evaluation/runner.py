@@ -160,8 +160,10 @@ def fly_scenario(args: tuple[Scenario, Learner, str | None, bool, dict[str, Any]
     if limit_mode != "none":
         optimum = range_limit(launched if limit_mode == "run" else get_launch(scenario.launch),
                               env.active_conditions, env.sim)
-        if optimum is not None:
-            row.update(limit_km=optimum.range_km, range_pct_of_limit=100.0 * summary["range_km"] / optimum.range_km)
+        if optimum is not None:  # a truncated glide is not a range: its limit is kept, its share is not scored
+            row.update(limit_km=optimum.range_km)
+            if summary["termination"] != "truncated":
+                row.update(range_pct_of_limit=100.0 * summary["range_km"] / optimum.range_km)
     return row
 
 
