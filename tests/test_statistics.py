@@ -6,6 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from glider_rl.evaluation.reports import markdown
 from glider_rl.evaluation.rollout import Summary
 from glider_rl.evaluation.statistics import cep50, judge, per_cell
 
@@ -43,6 +44,10 @@ def test_per_cell_counts_failures_by_cause() -> None:
     for column in ("range_km", "impact_north_km", "impact_east_km", "flight_time_s", "limit_km",
                    "range_pct_of_limit"):
         table[column] = [100.0, 90.0, 10.0, np.nan]
+    table.loc[2:, "range_pct_of_limit"] = np.nan  # the alpha exit and the error reached no ground: no share
     cell = per_cell(table).iloc[0]
     assert cell.runs == 4 and cell.success_rate == pytest.approx(0.25)
     assert cell.failures == "alpha 1, error 1, off course 1"
+    assert cell.range_pct_of_limit_mean == pytest.approx(95.0) and cell.range_pct_of_limit_runs == 2
+    shown = markdown(per_cell(table)).splitlines()[2].split(" | ")
+    assert "95.0 (2 of 4 runs)" in shown

@@ -29,7 +29,7 @@ from glider_rl.controllers.policy import Policy
 from glider_rl.dynamics.optimal import OptimalControlError, OptimalGlide, SteadyWind, limit
 from glider_rl.dynamics.polar import load_polar
 from glider_rl.envs.glider_env import Dispersion, GliderEnv
-from glider_rl.evaluation.rollout import fly
+from glider_rl.evaluation.rollout import fly, reached_ground
 from glider_rl.evaluation.scenarios import (
     NOMINAL_RUN,
     SUMMARY_COLUMNS,
@@ -160,9 +160,9 @@ def fly_scenario(args: tuple[Scenario, Learner, str | None, bool, dict[str, Any]
     if limit_mode != "none":
         optimum = range_limit(launched if limit_mode == "run" else get_launch(scenario.launch),
                               env.active_conditions, env.sim)
-        if optimum is not None:  # a truncated glide is not a range: its limit is kept, its share is not scored
+        if optimum is not None:  # only a glide that reached the ground is a range: the others keep their limit only
             row.update(limit_km=optimum.range_km)
-            if summary["termination"] != "truncated":
+            if reached_ground(summary["termination"]):
                 row.update(range_pct_of_limit=100.0 * summary["range_km"] / optimum.range_km)
     return row
 

@@ -72,5 +72,6 @@ def per_cell(summary: pd.DataFrame, course_tolerance_km: float = COURSE_TOLERANC
             "flight_time_mean_s": group.flight_time_s.mean(),
             "limit_mean_km": group.limit_km.mean(),
             "range_pct_of_limit_mean": group.range_pct_of_limit.mean(),
+            "range_pct_of_limit_runs": int(group.range_pct_of_limit.notna().sum()),  # those that reached the ground
         })
     return pd.DataFrame(rows)
