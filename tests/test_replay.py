@@ -54,7 +54,14 @@ def test_compare_acmi_and_glider_replay_agree(tmp_path, capsys) -> None:
     second = {line.split(",")[0]: line for line in other.splitlines() if "Name=" in line}
     assert list(first) == ["1"] and list(second) == ["2"]  # one object per controller, as the spec's ids are
     assert "Name=vtail_glider,Type=Air+FixedWing,Pilot=lqr,Color=Blue" in first["1"]
-    assert "Pilot=lqr-decoupled,Color=Red" in second["2"]
+    assert "Pilot=lqr-decoupled,Color=Orange" in second["2"]  # the figures' second colour
+    cell = Acmi()  # the cell's file: both controllers, side by side, each where its own file has it
+    cell.load_acmi(str(out / "trajectories" / "cell_LC2_calm_0.acmi"))
+    assert sorted(cell.objects) == ["1", "2"]
+    single = Acmi()
+    single.load_acmi(str(out / "trajectories" / "lqr-decoupled_LC2_calm_0.acmi"))
+    assert cell.objects["2"].latitude(5.0) == pytest.approx(single.objects["2"].latitude(5.0), abs=1e-9)
+    assert cell.objects["1"].latitude(5.0) != pytest.approx(cell.objects["2"].latitude(5.0), abs=1e-9)
     (tmp_path / "bad.csv").write_text("a,b\n1,2\n")
     capsys.readouterr()
     assert replay_main([str(tmp_path / "bad.csv"), "--acmi"]) == 2

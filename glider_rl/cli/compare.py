@@ -342,14 +342,27 @@ def _kept_row(path: Path, scenario) -> dict | None:
 
 
 def _write_acmi(todo, folder: Path) -> None:
-    from glider_rl.viz.acmi import write_acmi
+    """An .acmi beside each trajectory CSV, and per cell and run one with every controller (cell_<...>.acmi)."""
+    import pandas as pd
+
+    from glider_rl.common.records import write_text
+    from glider_rl.evaluation.scenarios import cell_name
+    from glider_rl.viz.acmi import cell_acmi, write_acmi
 
     controllers = list(dict.fromkeys(s.controller for s in todo))  # in --controllers order: one id, one colour each
+    cells: dict[tuple[str, str, int], dict[str, pd.DataFrame]] = {}
     for scenario in todo:
         csv = folder / f"{scenario.name}.csv"
         if csv.is_file():
             write_acmi(csv, get_launch(scenario.launch), pilot=scenario.controller,
                        index=controllers.index(scenario.controller))
+            cells.setdefault((scenario.launch, scenario.condition, scenario.run), {})[scenario.controller] = \
+                pd.read_csv(csv)
+    for (launch, condition, run), flown in cells.items():
+        stem = cell_name(launch, condition, run)
+        ordered = {c: flown[c] for c in controllers if c in flown}
+        write_text(folder / f"cell_{stem}.acmi", cell_acmi(ordered, get_launch(launch), title=f"cell {stem}",
+                                                          indices={c: controllers.index(c) for c in ordered}))
 
 
 def _compare_figures(args: argparse.Namespace, summary, out: Path, plots) -> int:

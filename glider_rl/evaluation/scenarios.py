@@ -45,8 +45,12 @@ class Scenario:
     @property
     def name(self) -> str:
         """The trajectory file's stem: ``<controller>_<launch>_<condition>_<run>`` (run ``nominal``)."""
-        run = "nominal" if self.run == NOMINAL_RUN else self.run
-        return f"{self.controller}_{self.launch}_{self.condition.replace('+', '-')}_{run}"
+        return f"{self.controller}_{cell_name(self.launch, self.condition, self.run)}"
+
+
+def cell_name(launch: str, condition: str, run: int) -> str:
+    """``<launch>_<condition>_<run>`` (run ``nominal``, ``+`` as ``-``): one run of a cell, every controller."""
+    return f"{launch}_{condition.replace('+', '-')}_{'nominal' if run == NOMINAL_RUN else run}"
 
 
 def scenario_seed(seed: int, launch: str, condition: str, run: int) -> int:

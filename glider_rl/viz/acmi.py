@@ -25,7 +25,8 @@ from glider_rl.sim.assets import AIRCRAFT_NAME
 from glider_rl.sim.launch import LaunchCondition
 
 REFERENCE_TIME = "2022-04-25T00:00:00Z"  # Din et al.'s publication month; ACMI needs an absolute start
-COLORS = ("Blue", "Red", "Green", "Orange", "Violet", "Cyan", "Yellow")  # ACMI's named colours, in turn
+# ACMI's named colours in the order of the figures' (matplotlib's tab10: blue, orange, green, red, purple, ...)
+COLORS = ("Blue", "Orange", "Green", "Red", "Violet", "Grey", "Yellow", "Cyan")
 NEEDED = ("t_s", "north_ft", "east_ft", "h_ft", "phi_deg", "theta_deg", "psi_deg")
 
 
@@ -37,6 +38,33 @@ def to_acmi(trajectory: pd.DataFrame, launch: LaunchCondition, pilot: str = "gli
             aircraft: str = AIRCRAFT_NAME, index: int = 0) -> str:
     """The ACMI text of one trajectory flown from ``launch`` (whose latitude and longitude place it) by ``pilot``;
     ``index`` (the controller's place in a comparison) picks the object id (``index + 1``) and the colour."""
+    return cell_acmi({pilot: trajectory}, launch, title, aircraft, indices={pilot: index})
+
+
+def cell_acmi(trajectories: dict[str, pd.DataFrame], launch: LaunchCondition, title: str = "glider-rl",
+              aircraft: str = AIRCRAFT_NAME, indices: dict[str, int] | None = None) -> str:
+    """One ACMI file with every controller's glide of a cell as its own object, the frames merged by time, so
+    Tacview replays them side by side. ``indices`` (default: their order) pick each one's id and colour."""
+    for trajectory in trajectories.values():
+        _check(trajectory)
+    lat0, lon0 = launch.latitude_deg, launch.longitude_deg
+    lines = ["FileType=text/acmi/tacview", "FileVersion=2.2",
+             f"0,ReferenceTime={REFERENCE_TIME},ReferenceLongitude={lon0:.7f},ReferenceLatitude={lat0:.7f},"
+             f"Title={_escape(title)},DataSource=glider-rl (JSBSim)"]
+    frames: dict[str, list[str]] = {}
+    for order, (pilot, trajectory) in enumerate(trajectories.items()):
+        index = indices[pilot] if indices is not None else order
+        header = [f"Name={_escape(aircraft)}", "Type=Air+FixedWing", f"Pilot={_escape(pilot)}",
+                  f"Color={COLORS[index % len(COLORS)]}"]
+        for i, (time_s, fields) in enumerate(_object_lines(trajectory, launch)):
+            frames.setdefault(f"{time_s:.3f}", []).append(",".join([f"{index + 1:x}", *fields[:1],
+                                                                   *(header if i == 0 else []), *fields[1:]]))
+    for time_s in sorted(frames, key=float):
+        lines += [f"#{time_s}", *frames[time_s]]
+    return "\n".join(lines) + "\n"
+
+
+def _check(trajectory: pd.DataFrame) -> None:
     missing = [c for c in NEEDED if c not in trajectory.columns]
     if missing:
         raise ReplayError(f"not a glider-rl trajectory: columns {', '.join(missing)} missing")
@@ -45,26 +73,22 @@ def to_acmi(trajectory: pd.DataFrame, launch: LaunchCondition, pilot: str = "gli
             row = int(pd.to_numeric(trajectory[column], errors="coerce").isna().to_numpy().argmax())
             raise ReplayError(f"not a glider-rl trajectory: column {column} holds {trajectory[column].iloc[row]!r} "
                               f"(row {row + 1}), not a number")
-    lat0, lon0 = launch.latitude_deg, launch.longitude_deg
-    north_per_rad, east_per_rad = ft_per_rad(math.radians(lat0))
-    lines = ["FileType=text/acmi/tacview", "FileVersion=2.2",
-             f"0,ReferenceTime={REFERENCE_TIME},ReferenceLongitude={lon0:.7f},ReferenceLatitude={lat0:.7f},"
-             f"Title={_escape(title)},DataSource=glider-rl (JSBSim)"]
-    extra = [(c, key, scale) for c, key, scale in (("alpha_deg", "AOA", 1.0), ("beta_deg", "AOS", 1.0),
-                                                   ("mach", "Mach", 1.0)) if c in trajectory.columns]
-    first = True
+
+
+def _object_lines(trajectory: pd.DataFrame, launch: LaunchCondition) -> list[tuple[float, list[str]]]:
+    """Per row: its time and the object's fields (the transform first, then AOA, AOS, Mach where finite)."""
+    north_per_rad, east_per_rad = ft_per_rad(math.radians(launch.latitude_deg))
+    extra = [(c, key) for c, key in (("alpha_deg", "AOA"), ("beta_deg", "AOS"), ("mach", "Mach"))
+             if c in trajectory.columns]
+    out = []
     for row in trajectory.itertuples(index=False):
         d_lat = row.north_ft / north_per_rad * RAD_TO_DEG
         d_lon = row.east_ft / east_per_rad * RAD_TO_DEG
-        fields = [f"{index + 1:x}", f"T={d_lon:.8f}|{d_lat:.8f}|{row.h_ft * FT_TO_M:.2f}|{row.phi_deg:.3f}|"
-                             f"{row.theta_deg:.3f}|{row.psi_deg:.3f}"]
-        if first:
-            fields += [f"Name={_escape(aircraft)}", "Type=Air+FixedWing", f"Pilot={_escape(pilot)}",
-                       f"Color={COLORS[index % len(COLORS)]}"]
-            first = False
-        fields += [f"{key}={getattr(row, c) * scale:.4f}" for c, key, scale in extra if math.isfinite(getattr(row, c))]
-        lines += [f"#{row.t_s:.3f}", ",".join(fields)]
-    return "\n".join(lines) + "\n"
+        fields = [f"T={d_lon:.8f}|{d_lat:.8f}|{row.h_ft * FT_TO_M:.2f}|{row.phi_deg:.3f}|"
+                  f"{row.theta_deg:.3f}|{row.psi_deg:.3f}"]
+        fields += [f"{key}={getattr(row, c):.4f}" for c, key in extra if math.isfinite(getattr(row, c))]
+        out.append((float(row.t_s), fields))
+    return out
 
 
 def write_acmi(csv: Path, launch: LaunchCondition, out: Path | None = None, pilot: str | None = None,

@@ -163,7 +163,8 @@ def ground_tracks(trajectories: Trajectories, out: Path, label: str) -> Path:
     return out / "fig9_10_ground_tracks.png"
 
 
-def impact_scatter(summary: pd.DataFrame, condition: str, out: Path, label: str) -> Path:
+def impact_scatter(summary: pd.DataFrame, condition: str, out: Path, label: str,
+                   order: Sequence[str] | None = None) -> Path:
     """One launch's impact points in one condition, a panel per controller on its own scale: every run, the
     CEP50 circle about their mean (+ its centre) and the nominal calm impact (x) ``cep50_about_nominal_km`` is
     measured from. The title names the cell (its launch and condition), not ``label``'s figure run: the panels
@@ -174,7 +175,7 @@ def impact_scatter(summary: pd.DataFrame, condition: str, out: Path, label: str)
     runs = summary[(summary.run >= 0) & (summary.condition == condition)].dropna(subset=["impact_north_km"])
     groups = list(runs.groupby("controller"))
     fig, axes = plt.subplots(1, max(len(groups), 1), figsize=(4.2 * max(len(groups), 1), 4.4), squeeze=False)
-    style = styles(sorted(summary.controller.unique()))
+    style = styles(list(order) if order is not None else sorted(summary.controller.unique()))  # the others' colours
     for ax, (controller, group) in zip(axes[0], groups, strict=False):
         colour = style[controller]["color"]
         pts = group[["impact_east_km", "impact_north_km"]].to_numpy()
@@ -239,7 +240,9 @@ def all_figures(trajectories: Trajectories, summary: pd.DataFrame, condition: st
     """Every figure of one launch and condition (``summary``: that launch's rows, with the nominal glides);
     Fig. 8 when a training run's progress.csv is given."""
     written = [*time_histories(trajectories, out, label, reference), glide_path(trajectories, out, label, reference),
-               ground_tracks(trajectories, out, label), impact_scatter(summary, condition, out, label)]
+               ground_tracks(trajectories, out, label),
+               impact_scatter(summary, condition, out, label, order=list(dict.fromkeys([*trajectories,
+                                                                                       *summary.controller])))]
     for progress in learning_curve_from:
         plot_learning_curve(progress, out / "fig8_learning_curve.png")
         written.append(out / "fig8_learning_curve.png")
