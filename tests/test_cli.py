@@ -169,11 +169,14 @@ def test_help_says_each_default_once_and_marks_what_is_required(name: str, capsy
         assert flat.count("default") <= 1, flat
     if name == "train":
         assert any(o.lstrip().startswith("--out") and "required" in o for o in options)
+        flat = " ".join(text.split())
+        assert "A budget (--episodes or --steps) is required" in flat
+        assert "paper: 8000 episodes, LC1, calm, reward paper" in flat and "ddpg: 120000 steps" in flat
 
 
 def test_shipped_recipes_resolve_by_name(tmp_path, capsys) -> None:
     assert train_main(["--list-configs"]) == 0
-    listed = {line.split()[0] for line in capsys.readouterr().out.splitlines()}
+    listed = {line.split(":")[0] for line in capsys.readouterr().out.splitlines()}
     assert {"ddpg", "paper"} <= listed
     out = tmp_path / "paper"
     assert train_main(["--config", "paper", "--episodes", "1", "--out", str(out), "--quiet"]) == 0

@@ -47,53 +47,60 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="glider-compare", description=plain(main.__doc__),
                                      formatter_class=HelpFormatter)
     parser.add_argument("--list", action="store_true", help="list the launches, conditions and controllers, and exit")
-    parser.add_argument("--policy", default=None,
-                        help="the learned controller: a glider-train checkpoint (.pt), a Stable-Baselines3 model "
-                             "(.zip: TD3, SAC, DDPG, PPO or A2C trained on a GliderEnv observation), or "
-                             "module:attr naming a Policy (reset(), __call__(obs) -> action), a class or a factory")
-    parser.add_argument("--label", default=None,
-                        help="the learned controller's name in tables and files (default: the model's algorithm, "
-                             "e.g. ddpg, td3, sac; for module:attr the attr)")
-    parser.add_argument("--vecnormalize", default=None, metavar="FILE",
-                        help="an SB3 VecNormalize statistics file saved with the .zip model: observations are "
-                             "normalised as in training")
-    parser.add_argument("--observation", default=None, choices=OBSERVATIONS,
-                        help="the observation the model was trained on (default: from the model)")
-    parser.add_argument("--control-hz", type=float, default=None,
-                        help="the control rate the model was trained at (default: from a .pt checkpoint, else 10)")
-    parser.add_argument("--controllers", nargs="+", default=list(VARIANTS),
-                        help=f"any of {', '.join(scenarios.CONTROLLERS)} ('learned' or 'ddpg' is the --policy)")
-    parser.add_argument("--launch", nargs="+", default=["LC1", "LC2"], help="launch conditions")
-    parser.add_argument("--condition", nargs="+", default=["calm"],
-                        help="calm, wind, random-wind (0-30 kt drawn per run), turbulence, gusts or a + mix")
-    parser.add_argument("--runs", type=int, default=5,
-                        help=f"dispersed runs per launch and condition (at most {scenarios.MAX_RUNS})")
-    parser.add_argument("--seed", type=int, default=0, help="base seed of the scenarios (non-negative)")
-    parser.add_argument("--out", type=Path, default=None, help="output directory, required (locked while the run "
-                                                                "writes)")
-    parser.add_argument("--force", action="store_true", help="clear a non-empty --out first")
-    parser.add_argument("--resume", action="store_true",
+    controllers = parser.add_argument_group("controllers", "what flies (a learned --policy and the baselines)")
+    controllers.add_argument("--controllers", nargs="+", default=list(VARIANTS),
+                             help=f"any of {', '.join(scenarios.CONTROLLERS)} ('learned' or 'ddpg' is the --policy)")
+    controllers.add_argument("--policy", default=None,
+                             help="the learned controller: a glider-train checkpoint (.pt), a Stable-Baselines3 model "
+                                  "(.zip: TD3, SAC, DDPG, PPO or A2C trained on a GliderEnv observation), or "
+                                  "module:attr naming a Policy (reset(), __call__(obs) -> action), a class or a "
+                                  "factory")
+    controllers.add_argument("--label", default=None,
+                             help="the learned controller's name in tables and files (default: the model's algorithm, "
+                                  "e.g. ddpg, td3, sac; for module:attr the attr)")
+    controllers.add_argument("--vecnormalize", default=None, metavar="FILE",
+                             help="an SB3 VecNormalize statistics file saved with the .zip model: observations are "
+                                  "normalised as in training")
+    controllers.add_argument("--observation", default=None, choices=OBSERVATIONS,
+                             help="the observation the model was trained on (default: from the model)")
+    controllers.add_argument("--control-hz", type=float, default=None,
+                             help="the control rate the model was trained at (default: from a .pt checkpoint, else 10)")
+    scenarios_group = parser.add_argument_group("scenarios", "the scenarios every controller flies")
+    scenarios_group.add_argument("--launch", nargs="+", default=["LC1", "LC2"], help="launch conditions")
+    scenarios_group.add_argument("--condition", nargs="+", default=["calm"],
+                                 help="calm, wind, random-wind (0-30 kt drawn per run), turbulence, gusts or a + mix")
+    scenarios_group.add_argument("--runs", type=int, default=5,
+                                 help=f"dispersed runs per launch and condition (at most {scenarios.MAX_RUNS})")
+    scenarios_group.add_argument("--seed", type=int, default=0, help="base seed of the scenarios (non-negative)")
+    scenarios_group.add_argument("--no-dispersion", action="store_true", help="fly every run from the nominal launch")
+    scenarios_group.add_argument("--max-flight-time-s", type=float, default=None,
+                                 help="truncate glides (default: the env's)")
+    scenarios_group.add_argument("--limit", default="run", choices=scenarios.LIMITS,
+                                 help="range limit per run: from its own launch state (run, about 5 s of IPOPT per new "
+                                      "launch state, cached), from the nominal launch (nominal), or not at all (none)")
+    scenarios_group.add_argument("--course-tolerance-km", type=float, default=rollout.COURSE_TOLERANCE_KM,
+                                 help="a run is on course when abs(cross-track) at the end is under this; success = "
+                                      "reached the ground inside the envelope and on course")
+    airframe_arguments(scenarios_group)
+    output = parser.add_argument_group("output", "what is written")
+    output.add_argument("--out", type=Path, default=None,
+                        help="output directory, required (locked while the run writes)")
+    output.add_argument("--force", action="store_true", help="clear a non-empty --out first")
+    output.add_argument("--resume", action="store_true",
                         help="keep the runs an interrupted comparison flew into --out and fly the rest")
-    parser.add_argument("--jobs", type=int, default=available_cores(), help="worker processes (capped at the cores)")
-    parser.add_argument("--backend", default="pool", choices=BACKENDS,
-                        help="pool: processes on this machine (--jobs); ray: Ray tasks, one CPU each, on a local "
-                             "Ray instance or the cluster at --address (needs the ray extra)")
-    parser.add_argument("--address", default=None, help="with --backend ray: a running cluster, e.g. HOST:6379")
-    parser.add_argument("--no-dispersion", action="store_true", help="fly every run from the nominal launch")
-    parser.add_argument("--figure-run", type=int, default=0, help="the run whose trajectories the figures show")
-    parser.add_argument("--max-flight-time-s", type=float, default=None, help="truncate glides (default: the env's)")
-    parser.add_argument("--limit", default="run", choices=scenarios.LIMITS,
-                        help="range limit per run: from its own launch state (run, about 5 s of IPOPT per new "
-                             "launch state, cached), from the nominal launch (nominal), or not at all (none)")
-    parser.add_argument("--course-tolerance-km", type=float, default=rollout.COURSE_TOLERANCE_KM,
-                        help="a run is on course when abs(cross-track) at the end is under this; success = reached "
-                             "the ground inside the envelope and on course")
-    parser.add_argument("--figures", nargs="+", default=["all"], metavar="LAUNCH:CONDITION",
+    output.add_argument("--figures", nargs="+", default=["all"], metavar="LAUNCH:CONDITION",
                         help="the cells to draw, each in figures/<launch>_<condition>/: all, none, or e.g. LC1:calm")
-    parser.add_argument("--acmi", action="store_true",
-                        help="also write each trajectory as Tacview ACMI (trajectories/*.acmi)")
-    airframe_arguments(parser)
-    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    output.add_argument("--figure-run", type=int, default=0, help="the run whose trajectories the figures show")
+    output.add_argument("--acmi", action="store_true",
+                        help="also write Tacview ACMI: each trajectory (trajectories/*.acmi) and each cell's run with "
+                             "every controller (trajectories/cell_*.acmi)")
+    output.add_argument("--quiet", action="store_true", help="no progress bar")
+    execution = parser.add_argument_group("execution", "where the glides run")
+    execution.add_argument("--jobs", type=int, default=available_cores(), help="worker processes (capped at the cores)")
+    execution.add_argument("--backend", default="pool", choices=BACKENDS,
+                           help="pool: processes on this machine (--jobs); ray: Ray tasks, one CPU each, on a local "
+                                "Ray instance or the cluster at --address (needs the ray extra)")
+    execution.add_argument("--address", default=None, help="with --backend ray: a running cluster, e.g. HOST:6379")
     args = parser.parse_args(argv)
     from glider_rl.rl.ddpg import CheckpointError  # torch: imported once the options are parsed, not for --help
     if args.list:

@@ -27,7 +27,10 @@ def main(argv: list[str] | None = None) -> int:
     from glider_rl.envs.reward import UnknownRewardError
     from glider_rl.sim.conditions import UnknownConditionError
 
-    parser = argparse.ArgumentParser(prog="glider-train", description=plain(main.__doc__),
+    epilog = ("A budget (--episodes or --steps) is required unless --config or --resume gives one. Shipped "
+              "recipes (--config NAME): " + "; ".join(_recipes()) + ". paper is the paper's Sec. 2.3 "
+              "configuration (DDPG 400-300, batch norm, the eqs. 7-8 reward); ddpg trained the shipped policy.")
+    parser = argparse.ArgumentParser(prog="glider-train", description=plain(main.__doc__), epilog=epilog,
                                      formatter_class=HelpFormatter)
     parser.add_argument("--launch", default=None,
                         help=f"launch condition: {', '.join(LAUNCH_CONDITIONS)} (default: --config's, else LC1)")
@@ -36,7 +39,8 @@ def main(argv: list[str] | None = None) -> int:
                              "(default: --config's, else calm)")
     parser.add_argument("--reward", default=None, help="paper (eqs. 7-8) or range (default: --config's, else paper)")
     budget = parser.add_mutually_exclusive_group()
-    budget.add_argument("--episodes", type=int, default=None, help="training budget in episodes")
+    budget.add_argument("--episodes", type=int, default=None,
+                        help="training budget in episodes (a budget is required, here or in --config)")
     budget.add_argument("--steps", type=int, default=None, help="training budget in env steps")
     parser.add_argument("--seed", type=int, default=None,
                         help="seed of the env, the networks and the noise (default: --config's, else 0)")
@@ -108,18 +112,26 @@ def _train(args: argparse.Namespace, config) -> int:
 
 
 def _list_configs() -> int:
-    """The shipped recipes, one per line: name, budget and what it trains."""
+    """The shipped recipes, one per line."""
+    for line in _recipes():
+        print(line)
+    return 0
+
+
+def _recipes() -> list[str]:
+    """Each shipped recipe as ``name: budget, launches, condition, reward, observation, exploration``."""
     from glider_rl.common.records import read_json
     from glider_rl.sim.assets import configs_dir, shipped_configs
 
+    lines = []
     for name in shipped_configs():
         data = read_json(configs_dir() / f"{name}.json", "a shipped recipe")
         budget = f"{data['steps']} steps" if data.get("steps") else f"{data.get('episodes')} episodes"
-        launches = ",".join(data.get("launches") or [data.get("launch", "LC1")])
-        print(f"{name:16s} {budget:>14s}  {launches} {data.get('condition', 'calm')}, reward "
-              f"{data.get('reward', 'paper')}, observation {data.get('observation', 'state')}, exploration "
-              f"{data.get('exploration', 'random')}")
-    return 0
+        launches = "+".join(data.get("launches") or [data.get("launch", "LC1")])
+        lines.append(f"{name}: {budget}, {launches}, {data.get('condition', 'calm')}, reward "
+                     f"{data.get('reward', 'paper')}, observation {data.get('observation', 'state')}, exploration "
+                     f"{data.get('exploration', 'random')}")
+    return lines
 
 
 def _train_config(args: argparse.Namespace):
