@@ -14,7 +14,6 @@ import numpy as np
 
 from glider_rl.common.units import FT_TO_M, KT_TO_FPS, RAD_TO_DEG, to_course_frame, wrap_pi
 from glider_rl.envs.observations import POSITION, bounds, check_observation
-from glider_rl.envs.render import FlightPicture, Snapshot
 from glider_rl.envs.reward import Flight, Reward, make_reward
 from glider_rl.sim import properties as prop
 from glider_rl.sim.assets import AIRCRAFT_NAME, flightgear_directive
@@ -221,7 +220,11 @@ class GliderEnv(gym.Env):
         self.observation_space = gym.spaces.Box(self._low.astype(np.float32), self._high.astype(np.float32),
                                                 dtype=np.float32)
         self.metadata = {**self.metadata, "render_fps": cfg.control_hz}
-        self._picture = FlightPicture()
+        self._picture = None  # the renderer (matplotlib), built only for a render mode
+        if render_mode is not None:
+            from glider_rl.envs.render import FlightPicture
+
+            self._picture = FlightPicture()
 
         directive = None
         if cfg.flightgear_port is not None:
@@ -270,7 +273,8 @@ class GliderEnv(gym.Env):
         wind = conditions.wind
         info["wind_kt"], info["wind_from_deg"] = (wind.speed_fps / KT_TO_FPS, wind.from_deg) if wind else (0.0, 0.0)
         self._ended = None
-        self._picture.clear()
+        if self._picture is not None:
+            self._picture.clear()
         self._remember(info, self._flight)
         return self._observe(x, self._flight), info
 
@@ -312,7 +316,8 @@ class GliderEnv(gym.Env):
 
     def close(self) -> None:
         self._flight = None
-        self._picture.clear()
+        if self._picture is not None:
+            self._picture.clear()
 
     # ----------------------------------------------------------------- internals
     def _bind_nodes(self) -> None:
@@ -355,6 +360,8 @@ class GliderEnv(gym.Env):
         x = info["state"]
         ground_speed = math.hypot(self._v_north.get_double_value(), self._v_east.get_double_value())
         gamma_deg = math.atan2(self._h_dot.get_double_value(), ground_speed) * RAD_TO_DEG
+        from glider_rl.envs.render import Snapshot
+
         self._picture.add(Snapshot(info["time_s"], x[3], x[4], info["rcf_deg"], info["lcf_deg"], info["alpha_deg"],
                                    info["beta_deg"], info["mach"], info["h_ft"], info["downrange_m"],
                                    info["crossrange_m"], flight.vt_fps / KT_TO_FPS, gamma_deg,

@@ -29,7 +29,6 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
-from scipy import stats as scipy_stats
 
 from glider_rl.common.records import write_json, write_text
 
@@ -250,12 +249,16 @@ def evaluate(todo: Sequence[Trial], out: Path, matrix: Matrix, jobs: int, backen
 def _interval(values: np.ndarray, statistic) -> str:
     if len(values) < 2 or np.ptp(values) == 0:
         return "n/a"
+    from scipy import stats as scipy_stats  # SciPy's statistics load only when a table is written, not for --help
+
     ci = scipy_stats.bootstrap((values,), statistic, confidence_level=0.95, method="percentile",
                                random_state=np.random.default_rng(0)).confidence_interval
     return f"[{ci.low:.1f}, {ci.high:.1f}]"
 
 
 def _iqm(values: np.ndarray, axis: int = -1) -> np.ndarray:
+    from scipy import stats as scipy_stats
+
     return scipy_stats.trim_mean(values, 0.25, axis=axis)
 
 
