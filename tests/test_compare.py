@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import io
+import re
 from pathlib import Path
 
 import numpy as np
@@ -20,6 +21,13 @@ from glider_rl.sim.assets import AIRCRAFT_NAME
 
 SHIPPED = Path(__file__).resolve().parents[1] / "results" / "policies" / "ddpg_lc1.pt"
 SHORT = ["--launch", "LC2", "--condition", "turbulence", "--runs", "2", "--max-flight-time-s", "20", "--quiet"]
+
+
+def markdown_rows(path: Path) -> list[list[str]]:
+    """A Markdown table's rows as stripped cells (the header first, the rule left out)."""
+    lines = path.read_text().splitlines()
+    return [[cell.strip().replace("\\|", "|") for cell in re.split(r"(?<!\\)\|", line.strip())[1:-1]]
+            for i, line in enumerate(lines) if i != 1 and line.startswith("|")]
 
 
 @pytest.fixture(scope="module")
@@ -52,7 +60,7 @@ def test_csv_schemas_and_files(short):
     for figure in ("fig2_rates.png", "fig3_euler.png", "fig4_glide_path.png", "fig5_alpha_beta.png", "fins.png",
                    "fig6_velocity.png", "fig7_altitude.png", "fig9_10_ground_tracks.png", "impacts_cep.png"):
         assert (out / "figures" / "LC2_turbulence" / figure).stat().st_size > 1000, figure
-    assert (out / "summary.md").read_text().startswith("| controller |")
+    assert markdown_rows(out / "summary.md")[0][:4] == ["controller", "launch", "condition", "runs"]
 
 
 def test_success_needs_the_ground_and_the_course(tmp_path):
@@ -192,7 +200,7 @@ def test_every_run_is_measured_against_its_own_range_limit(tmp_path):
     assert dispersed.limit_km.nunique() == len(dispersed)  # each dispersed launch has its own limit
     stats = pd.read_csv(out / "stats.csv")
     assert stats.range_pct_of_limit_mean.iloc[0] == pytest.approx(dispersed.range_pct_of_limit.mean())
-    assert "| % of limit |" in (out / "summary.md").read_text()
+    assert "% of limit" in markdown_rows(out / "summary.md")[0]
 
     nominal = tmp_path / "nominal"
     argv = ["--controllers", "lqr", *SHORT, "--out", str(nominal), "--jobs", "1", "--limit", "nominal"]
@@ -204,7 +212,8 @@ def test_every_run_is_measured_against_its_own_range_limit(tmp_path):
     none = tmp_path / "none"
     assert compare_main(["--controllers", "lqr", *SHORT, "--out", str(none), "--jobs", "1", "--limit", "none"]) == 0
     assert pd.read_csv(none / "summary.csv").limit_km.isna().all()
-    assert "| n/a |" in (none / "summary.md").read_text()
+    header, *rows = markdown_rows(none / "summary.md")
+    assert rows[0][header.index("% of limit")] == "n/a"
 
 
 def test_random_wind_per_run_shared_by_controllers_and_in_the_limit(tmp_path):

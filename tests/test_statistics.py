@@ -49,5 +49,5 @@ def test_per_cell_counts_failures_by_cause() -> None:
     assert cell.runs == 4 and cell.success_rate == pytest.approx(0.25)
     assert cell.failures == "alpha 1, error 1, off course 1"
     assert cell.range_pct_of_limit_mean == pytest.approx(95.0) and cell.range_pct_of_limit_runs == 2
-    shown = markdown(per_cell(table)).splitlines()[2].split(" | ")
+    shown = [cell.strip() for cell in markdown(per_cell(table)).splitlines()[2].split("|")]
     assert "95.0 (2 of 4 runs)" in shown

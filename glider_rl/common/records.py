@@ -132,7 +132,7 @@ class RunDirectory:
 
     def __init__(self, path: str | Path) -> None:
         self.path = Path(path)
-        self._lock: IO[str] | None = None
+        self._lock: Any = None  # a filelock.FileLock while the run holds the directory
 
     def prepare(self, force: bool = False, resume: bool = False, option: str = "--out") -> None:
         where = self.path
@@ -163,23 +163,18 @@ class RunDirectory:
                                        "continue the run in it")
 
     def _acquire(self, option: str) -> None:
-        import fcntl
+        from filelock import FileLock, Timeout
 
-        handle = open(self.path / self.LOCK, "a+")  # held open for the life of the run
+        lock = FileLock(self.path / self.LOCK)  # an OS lock (flock), so it dies with its process
         try:
-            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            handle.seek(0)
-            holder = handle.read().strip() or "unknown"
-            handle.close()
+            lock.acquire(timeout=0)
+        except Timeout:
+            holder = (self.path / self.LOCK).read_text().strip() or "unknown"
             raise OutputDirectoryError(f"{option} {self.path} is in use by another run (pid {holder})") from None
-        handle.seek(0)
-        handle.truncate()
-        handle.write(f"{os.getpid()}\n")
-        handle.flush()
-        self._lock = handle
+        (self.path / self.LOCK).write_text(f"{os.getpid()}\n")  # who holds it, for a refused second run to say
+        self._lock = lock
 
     def release(self) -> None:
         if self._lock is not None:
-            self._lock.close()
+            self._lock.release()
             self._lock = None

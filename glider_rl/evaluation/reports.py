@@ -1,4 +1,7 @@
-"""``stats.csv`` as tables: Markdown for ``summary.md`` and the README, aligned text for the terminal."""
+"""``stats.csv`` as tables: Markdown for ``summary.md`` and the README, aligned text for the terminal.
+
+The cells (formats, ``n/a``, the range's ``mean ± std``) are ours; the layout is ``tabulate``'s.
+"""
 
 from __future__ import annotations
 
@@ -6,6 +9,7 @@ import math
 from typing import Any
 
 import pandas as pd
+from tabulate import tabulate
 
 _TABLE = (  # (header, stats column, format); None: the range's "mean ± std" cell
     ("controller", "controller", "{}"), ("launch", "launch", "{}"), ("condition", "condition", "{}"),
@@ -39,16 +43,12 @@ def _covered(r: Any) -> int:
 
 def markdown(stats: pd.DataFrame) -> str:
     """stats.csv as the Markdown table summary.md and the README show (n/a where a statistic needs two runs)."""
-    header = [h.replace("|", "\\|") for h, _, _ in _TABLE]
-    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(_TABLE)]
-    lines += ["| " + " | ".join(_cells(r)) + " |" for r in stats.itertuples()]
-    return "\n".join(lines) + "\n"
+    header = [h.replace("|", "\\|") for h, _, _ in _TABLE]  # tabulate leaves a cell's pipe as it is
+    return tabulate([_cells(r) for r in stats.itertuples()], headers=header, tablefmt="github",
+                    disable_numparse=True) + "\n"
 
 
 def text_table(stats: pd.DataFrame) -> str:
     """stats.csv as a plain-text table for the terminal: aligned columns, no Markdown escapes."""
-    rows = [[h for h, _, _ in _TABLE], *(_cells(r) for r in stats.itertuples())]
-    widths = [max(len(row[i]) for row in rows) for i in range(len(_TABLE))]
-    lines = ["  ".join(cell.ljust(w) for cell, w in zip(row, widths, strict=True)).rstrip() for row in rows]
-    lines.insert(1, "  ".join("-" * w for w in widths))
-    return "\n".join(lines) + "\n"
+    return tabulate([_cells(r) for r in stats.itertuples()], headers=[h for h, _, _ in _TABLE], tablefmt="simple",
+                    disable_numparse=True) + "\n"
