@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import hashlib
+from collections.abc import Callable
 from pathlib import Path
 
 AIRCRAFT_NAME = "vtail_glider"
@@ -63,28 +64,35 @@ def stock_scripts(root: Path | None = None) -> list[str]:
     return sorted(p.stem for p in ((root or jsbsim_root()) / "scripts").glob("*.xml"))
 
 
-def policies_dir() -> Path:
-    """The shipped trained policies: the wheel's ``glider_rl/policies``, else the checkout's results/policies."""
-    for candidate in (_PACKAGE_DIR / "policies", _PACKAGE_DIR.parent / "results" / "policies"):
+def _shipped_dir(in_wheel: str, in_checkout: Path, what: str) -> Path:
+    """A folder the wheel carries inside the package and a checkout keeps at the repository root."""
+    for candidate in (_PACKAGE_DIR / in_wheel, _PACKAGE_DIR.parent / in_checkout):
         if candidate.is_dir():
             return candidate
-    raise AircraftNotFoundError(f"no shipped policies under {_PACKAGE_DIR / 'policies'}; reinstall glider-rl")
+    raise AircraftNotFoundError(f"no shipped {what} under {_PACKAGE_DIR / in_wheel}; reinstall glider-rl")
+
+
+def _stems(folder: Callable[[], Path], pattern: str) -> list[str]:
+    """The names of a shipped folder's files (none if the folder is missing)."""
+    try:
+        return sorted(p.stem for p in folder().glob(pattern))
+    except AircraftNotFoundError:
+        return []
+
+
+def policies_dir() -> Path:
+    """The shipped trained policies: the wheel's ``glider_rl/policies``, else the checkout's results/policies."""
+    return _shipped_dir("policies", Path("results") / "policies", "policies")
 
 
 def configs_dir() -> Path:
     """The shipped training recipes: the wheel's ``glider_rl/configs``, else the checkout's configs/."""
-    for candidate in (_PACKAGE_DIR / "configs", _PACKAGE_DIR.parent / "configs"):
-        if candidate.is_dir():
-            return candidate
-    raise AircraftNotFoundError(f"no shipped configs under {_PACKAGE_DIR / 'configs'}; reinstall glider-rl")
+    return _shipped_dir("configs", Path("configs"), "configs")
 
 
 def shipped_configs() -> list[str]:
     """Names ``glider-train --config`` accepts for the shipped recipes (e.g. ``ddpg``, ``paper``)."""
-    try:
-        return sorted(p.stem for p in configs_dir().glob("*.json"))
-    except AircraftNotFoundError:
-        return []
+    return _stems(configs_dir, "*.json")
 
 
 def config_file(spec: str | Path) -> Path:
@@ -99,7 +107,4 @@ def config_file(spec: str | Path) -> Path:
 
 def shipped_policies() -> list[str]:
     """Names ``glider-compare --policy`` accepts for the shipped checkpoints (e.g. ``ddpg_lc1``)."""
-    try:
-        return sorted(p.stem for p in policies_dir().glob("*.pt"))
-    except AircraftNotFoundError:
-        return []
+    return _stems(policies_dir, "*.pt")
