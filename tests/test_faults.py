@@ -432,7 +432,8 @@ def test_a_stopped_sweep_resumes_to_the_uninterrupted_trials(tmp_path: Path, uni
     progress0 = pd.read_csv(out / "trials" / "seed0" / "progress.csv")
     assert table.time_to_best_s[0] == progress0[progress0.best].wall_s.iloc[-1] <= table.wall_s[0]
     assert table.time_to_policy_s.isna().all()  # 10 s glides never reach the ground
-    assert (out / "sweep.md").read_text().startswith("| grid point | seeds | median range km")
+    header = [cell.strip() for cell in (out / "sweep.md").read_text().splitlines()[0].split("|")[1:-1]]
+    assert header[:3] == ["grid point", "seeds", "median range km [95 % CI]"]
     assert (out / "learning_curves.png").stat().st_size > 10_000
     # seed 0 is the uninterrupted fixture's run: the stopped and restored trial ends exactly there
     progress, state = finished_state(out / "trials" / "seed0")

@@ -31,16 +31,20 @@ import math
 import time
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import casadi as ca
 import numpy as np
 import pandas as pd
 
 from glider_rl.common.cache import cache_dir, keep, remembered, store_text
 from glider_rl.common.units import DEG_TO_RAD, EARTH_RADIUS_FT, FT_TO_M, KT_TO_FPS, RAD_TO_DEG
-from glider_rl.dynamics.polar import Polar, load_polar
 from glider_rl.sim.conditions import Conditions, get_conditions
 from glider_rl.sim.launch import LaunchCondition, get_launch
+
+if TYPE_CHECKING:  # CasADi and the polar (SciPy) load with the first solve, not with the module (--help)
+    import casadi as ca
+
+    from glider_rl.dynamics.polar import Polar
 
 OPTIMAL_FORMAT = 3  # bump when the problem or the stored result changes: old cache files are then never read (3: on
 # format-2 polars, computed on a private calm sim; the schedule stored with every digit)
@@ -109,6 +113,8 @@ class OptimalGlide:
 
 # ---------------------------------------------------------------------------- the model
 def _interpolants(polar: Polar) -> dict[str, ca.Function]:
+    import casadi as ca
+
     grid = [polar.alpha_deg.tolist(), polar.mach.tolist()]
     flat = {"cl": polar.cl.ravel(order="F"), "cd": polar.cd.ravel(order="F")}  # CasADi: first axis fastest
     out = {name: ca.interpolant(name, "bspline", grid, values) for name, values in flat.items()}
@@ -119,6 +125,8 @@ def _interpolants(polar: Polar) -> dict[str, ca.Function]:
 
 def _dynamics(polar: Polar, wind: SteadyWind) -> ca.Function:
     """The scaled point-mass ODE: d(state/scale)/dt as a CasADi function of (state/scale, alpha_deg)."""
+    import casadi as ca
+
     f = _interpolants(polar)
     xs, alpha = ca.MX.sym("xs", 4), ca.MX.sym("alpha_deg")
     _, h, v, gamma = (xs[i] * _SCALE[i] for i in range(4))
@@ -139,6 +147,8 @@ def _dynamics(polar: Polar, wind: SteadyWind) -> ca.Function:
 
 def _radau() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Collocation coefficients C (derivatives), D (end values) of the degree-3 Radau points (CasADi's recipe)."""
+    import casadi as ca
+
     tau = np.append(0.0, ca.collocation_points(_DEGREE, "radau"))
     C, D = np.zeros((_DEGREE + 1, _DEGREE + 1)), np.zeros(_DEGREE + 1)
     for j in range(_DEGREE + 1):
@@ -160,6 +170,10 @@ def solve(launch: str | LaunchCondition, wind: SteadyWind | None = None, polar: 
 
     Raises :class:`OptimalControlError` when IPOPT does not report success.
     """
+    import casadi as ca
+
+    from glider_rl.dynamics.polar import load_polar
+
     lc, wind, cfg = get_launch(launch), wind or SteadyWind(), config or OptimalConfig()
     polar = polar or load_polar()
     _, a0, _ = polar.atmosphere(lc.altitude_ft)
@@ -257,6 +271,8 @@ def flare_start(h_ft: np.ndarray, gamma: np.ndarray) -> int:
 def limit(launch: str | LaunchCondition, wind: SteadyWind | None = None, polar: Polar | None = None,
           config: OptimalConfig | None = None) -> OptimalGlide:
     """:func:`solve`, through the on-disk cache (keyed by the polar's hash, the launch, the wind and the mesh)."""
+    from glider_rl.dynamics.polar import load_polar
+
     lc, wind, cfg = get_launch(launch), wind or SteadyWind(), config or OptimalConfig()
     polar = polar or load_polar()
     # What the point mass sees of the launch (not its name, heading or initial alpha)

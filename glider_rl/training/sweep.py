@@ -264,15 +264,17 @@ def _iqm(values: np.ndarray, axis: int = -1) -> np.ndarray:
 
 def summary_markdown(table: pd.DataFrame, todo: Sequence[Trial]) -> str:
     """sweep.md: across seeds, per grid point, the median and IQM of the mean range with bootstrap intervals."""
+    from tabulate import tabulate
+
     points = {t.name: t.point for t in todo}
-    lines = ["| grid point | seeds | median range km [95 % CI] | IQM range km [95 % CI] | mean success |",
-             "|---|---|---|---|---|"]
+    rows = []
     table = table.assign(point=table.trial.map(points))
     for point, group in table.groupby("point", sort=False):
         x = group.range_km_mean.to_numpy(dtype=float)
-        lines.append(f"| {point} | {len(x)} | {np.median(x):.1f} {_interval(x, np.median)} | "
-                     f"{float(_iqm(x)):.1f} {_interval(x, _iqm)} | {group.success_mean.mean():.0%} |")
-    return "\n".join(lines) + "\n"
+        rows.append([point, len(x), f"{np.median(x):.1f} {_interval(x, np.median)}",
+                     f"{float(_iqm(x)):.1f} {_interval(x, _iqm)}", f"{group.success_mean.mean():.0%}"])
+    header = ["grid point", "seeds", "median range km [95 % CI]", "IQM range km [95 % CI]", "mean success"]
+    return tabulate(rows, headers=header, tablefmt="github", disable_numparse=True) + "\n"
 
 
 def learning_curves(todo: Sequence[Trial], out: Path, png: Path) -> Path:
