@@ -29,22 +29,28 @@ def main(argv: list[str] | None = None) -> int:
 
     parser = argparse.ArgumentParser(prog="glider-sweep", description=plain(main.__doc__),
                                      formatter_class=HelpFormatter)
-    parser.add_argument("--config", type=Path, required=True, help="JSON file of TrainConfig fields: the base recipe")
-    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3, 4], help="one trial per seed and point")
-    parser.add_argument("--grid", nargs="*", default=[], metavar="KEY=V1,V2",
+    trials = parser.add_argument_group("the trials", "one glider-train run per seed and grid point")
+    trials.add_argument("--config", type=Path, required=True, help="JSON file of TrainConfig fields: the base recipe")
+    trials.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3, 4], help="one trial per seed and point")
+    trials.add_argument("--grid", nargs="*", default=[], metavar="KEY=V1,V2",
                         help="config values to sweep, dotted for the agent (agent.actor_lr=1e-4,3e-4)")
-    parser.add_argument("--out", type=Path, required=True, help="sweep directory (trials/, tune/, sweep.csv, ...)")
-    parser.add_argument("--backend", default="ray", choices=("ray", "local"),
-                        help="ray: Ray Tune trials of one CPU each; local: one after another in this process")
-    parser.add_argument("--address", default=None, help="with --backend ray: a running cluster, e.g. HOST:6379")
-    parser.add_argument("--resume", action="store_true", help="continue a stopped sweep in --out (Tune's restore)")
-    parser.add_argument("--force", action="store_true", help="clear a non-empty --out first")
-    parser.add_argument("--eval-launch", nargs="+", default=list(sweep.Matrix.launches), help="evaluation launches")
-    parser.add_argument("--eval-condition", nargs="+", default=list(sweep.Matrix.conditions),
-                        help="evaluation conditions")
-    parser.add_argument("--eval-runs", type=int, default=sweep.Matrix.runs, help="dispersed runs per evaluation cell")
-    parser.add_argument("--eval-max-flight-time-s", type=float, default=None, help="truncate evaluation glides")
-    parser.add_argument("--jobs", type=int, default=available_cores(), help="evaluation worker processes (local)")
+    evaluation = parser.add_argument_group("the evaluation", "every trial's best.pt on the same scenarios")
+    evaluation.add_argument("--eval-launch", nargs="+", default=list(sweep.Matrix.launches),
+                            help="evaluation launches")
+    evaluation.add_argument("--eval-condition", nargs="+", default=list(sweep.Matrix.conditions),
+                            help="evaluation conditions")
+    evaluation.add_argument("--eval-runs", type=int, default=sweep.Matrix.runs,
+                            help="dispersed runs per evaluation cell")
+    evaluation.add_argument("--eval-max-flight-time-s", type=float, default=None, help="truncate evaluation glides")
+    output = parser.add_argument_group("output", "the sweep directory")
+    output.add_argument("--out", type=Path, required=True, help="sweep directory (trials/, tune/, sweep.csv, ...)")
+    output.add_argument("--resume", action="store_true", help="continue a stopped sweep in --out (Tune's restore)")
+    output.add_argument("--force", action="store_true", help="clear a non-empty --out first")
+    execution = parser.add_argument_group("execution", "where the trials and glides run")
+    execution.add_argument("--backend", default="ray", choices=("ray", "local"),
+                           help="ray: Ray Tune trials of one CPU each; local: one after another in this process")
+    execution.add_argument("--address", default=None, help="with --backend ray: a running cluster, e.g. HOST:6379")
+    execution.add_argument("--jobs", type=int, default=available_cores(), help="evaluation worker processes (local)")
     args = parser.parse_args(argv)
     folder = RunDirectory(args.out)
     try:

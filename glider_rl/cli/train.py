@@ -32,29 +32,32 @@ def main(argv: list[str] | None = None) -> int:
               "configuration (DDPG 400-300, batch norm, the eqs. 7-8 reward); ddpg trained the shipped policy.")
     parser = argparse.ArgumentParser(prog="glider-train", description=plain(main.__doc__), epilog=epilog,
                                      formatter_class=HelpFormatter)
-    parser.add_argument("--launch", default=None,
-                        help=f"launch condition: {', '.join(LAUNCH_CONDITIONS)} (default: --config's, else LC1)")
-    parser.add_argument("--condition", default=None,
-                        help="calm, wind, random-wind, turbulence, gusts or a + combination "
-                             "(default: --config's, else calm)")
-    parser.add_argument("--reward", default=None, help="paper (eqs. 7-8) or range (default: --config's, else paper)")
-    budget = parser.add_mutually_exclusive_group()
+    task = parser.add_argument_group("the task", "what is learned: a --config, and options that override its fields")
+    task.add_argument("--config", default=None,
+                      help="a JSON file of TrainConfig fields (agent: DDPGConfig), or a shipped recipe by name "
+                           "(--list-configs): ddpg is the shipped policy's, paper the paper's Sec. 2.3 setup")
+    task.add_argument("--launch", default=None,
+                      help=f"launch condition: {', '.join(LAUNCH_CONDITIONS)} (default: --config's, else LC1)")
+    task.add_argument("--condition", default=None,
+                      help="calm, wind, random-wind, turbulence, gusts or a + combination "
+                           "(default: --config's, else calm)")
+    task.add_argument("--reward", default=None, help="paper (eqs. 7-8) or range (default: --config's, else paper)")
+    task.add_argument("--seed", type=int, default=None,
+                      help="seed of the env, the networks and the noise (default: --config's, else 0)")
+    budget_group = parser.add_argument_group("the budget", "one of them, here or in --config")
+    budget = budget_group.add_mutually_exclusive_group()
     budget.add_argument("--episodes", type=int, default=None,
                         help="training budget in episodes (a budget is required, here or in --config)")
     budget.add_argument("--steps", type=int, default=None, help="training budget in env steps")
-    parser.add_argument("--seed", type=int, default=None,
-                        help="seed of the env, the networks and the noise (default: --config's, else 0)")
-    parser.add_argument("--out", type=Path, default=None, help="run directory, required (locked while the run writes)")
-    parser.add_argument("--resume", action="store_true", help="continue the run in --out from its last.pt")
-    parser.add_argument("--force", action="store_true", help="clear a non-empty run directory first")
-    parser.add_argument("--config", default=None,
-                        help="a JSON file of TrainConfig fields (agent: DDPGConfig), or a shipped recipe by name "
-                             "(--list-configs): ddpg is the shipped policy's, paper the paper's Sec. 2.3 setup")
+    run = parser.add_argument_group("the run", "where it is written, and how")
+    run.add_argument("--out", type=Path, default=None, help="run directory, required (locked while the run writes)")
+    run.add_argument("--resume", action="store_true", help="continue the run in --out from its last.pt")
+    run.add_argument("--force", action="store_true", help="clear a non-empty run directory first")
+    run.add_argument("--no-save-buffer", action="store_true",
+                     help="leave the replay buffer out of last.pt (about 100 bytes per transition); a resume "
+                          "then starts from an empty buffer and is not a continuation")
+    run.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.add_argument("--list-configs", action="store_true", help="list the shipped recipes and exit")
-    parser.add_argument("--no-save-buffer", action="store_true",
-                        help="leave the replay buffer out of last.pt (about 100 bytes per transition); a resume "
-                             "then starts from an empty buffer and is not a continuation")
-    parser.add_argument("--quiet", action="store_true", help="no progress bar")
     args = parser.parse_args(argv)
     from glider_rl.rl.ddpg import CheckpointError  # torch: imported once the options are parsed, not for --help
 
