@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
-from glider_rl.cli.runner import HelpFormatter, command, plain
+from glider_rl.cli.runner import argument_parser, command
 
 
 @command("glider-aero")
@@ -16,8 +15,7 @@ def main(argv: list[str] | None = None) -> int:
     Exit status: 0 written or up to date, 1 the file differs from the generator (--check), 2 the
     ``aero`` extra (AeroSandbox) is missing.
     """
-    parser = argparse.ArgumentParser(prog="glider-aero", description=plain(main.__doc__),
-                                     formatter_class=HelpFormatter)
+    parser = argument_parser("glider-aero", main.__doc__)
     parser.add_argument("--xml", type=Path, default=None, help="aircraft file (default: the shipped one)")
     parser.add_argument("--check", action="store_true", help="exit 1 if the file differs from the generator")
     args = parser.parse_args(argv)

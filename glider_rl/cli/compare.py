@@ -9,15 +9,7 @@ import math
 import sys
 from pathlib import Path
 
-from glider_rl.cli.runner import (
-    HelpFormatter,
-    airframe,
-    airframe_arguments,
-    check_folder_and_backend,
-    command,
-    fail,
-    plain,
-)
+from glider_rl.cli.runner import airframe, airframe_arguments, argument_parser, check_folder_and_backend, command, fail
 from glider_rl.common.termination import stopped_by
 from glider_rl.controllers.variants import VARIANTS
 from glider_rl.envs.observations import OBSERVATIONS
@@ -44,8 +36,7 @@ def main(argv: list[str] | None = None) -> int:
     from glider_rl.parallel.workers import available_cores
     from glider_rl.sim.conditions import UnknownConditionError
 
-    parser = argparse.ArgumentParser(prog="glider-compare", description=plain(main.__doc__),
-                                     formatter_class=HelpFormatter)
+    parser = argument_parser("glider-compare", main.__doc__)
     parser.add_argument("--list", action="store_true", help="list the launches, conditions and controllers, and exit")
     controllers = parser.add_argument_group("controllers", "what flies (a learned --policy and the baselines)")
     controllers.add_argument("--controllers", nargs="+", default=list(VARIANTS),
@@ -354,17 +345,18 @@ def _write_acmi(todo, folder: Path) -> None:
 
     from glider_rl.common.records import write_text
     from glider_rl.evaluation.scenarios import cell_name
-    from glider_rl.viz.acmi import cell_acmi, write_acmi
+    from glider_rl.viz.acmi import cell_acmi, to_acmi
 
     controllers = list(dict.fromkeys(s.controller for s in todo))  # in --controllers order: one id, one colour each
     cells: dict[tuple[str, str, int], dict[str, pd.DataFrame]] = {}
     for scenario in todo:
         csv = folder / f"{scenario.name}.csv"
         if csv.is_file():
-            write_acmi(csv, get_launch(scenario.launch), pilot=scenario.controller,
-                       index=controllers.index(scenario.controller))
-            cells.setdefault((scenario.launch, scenario.condition, scenario.run), {})[scenario.controller] = \
-                pd.read_csv(csv)
+            trajectory = pd.read_csv(csv)  # read once, for its own file and its cell's
+            write_text(csv.with_suffix(".acmi"), to_acmi(trajectory, get_launch(scenario.launch), scenario.controller,
+                                                         title=scenario.name,
+                                                         index=controllers.index(scenario.controller)))
+            cells.setdefault((scenario.launch, scenario.condition, scenario.run), {})[scenario.controller] = trajectory
     for (launch, condition, run), flown in cells.items():
         stem = cell_name(launch, condition, run)
         ordered = {c: flown[c] for c in controllers if c in flown}

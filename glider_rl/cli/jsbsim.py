@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
-from glider_rl.cli.runner import HelpFormatter, command, fail, plain
+from glider_rl.cli.runner import argument_parser, command, fail
 from glider_rl.sim.assets import AircraftNotFoundError
 from glider_rl.sim.simulator import SimulationError
 
@@ -20,8 +19,7 @@ def main(argv: list[str] | None = None) -> int:
     from glider_rl.sim.assets import jsbsim_root, stock_scripts
     from glider_rl.sim.simulator import run_script
 
-    parser = argparse.ArgumentParser(prog="glider-jsbsim", description=plain(main.__doc__),
-                                     formatter_class=HelpFormatter)
+    parser = argument_parser("glider-jsbsim", main.__doc__)
     parser.add_argument("script", nargs="?", default=None,
                         help=f"a stock script name or file: {', '.join(stock_scripts())}")
     parser.add_argument("--out", type=Path, default=Path("."), help="folder for the script's output files")

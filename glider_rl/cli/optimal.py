@@ -7,7 +7,7 @@ import json
 import sys
 from pathlib import Path
 
-from glider_rl.cli.runner import HelpFormatter, command, fail, plain
+from glider_rl.cli.runner import argument_parser, command, fail
 from glider_rl.sim.launch import (
     LAUNCH_CONDITIONS,
     UnknownLaunchConditionError,
@@ -21,8 +21,7 @@ def main(argv: list[str] | None = None) -> int:
     from glider_rl.dynamics import optimal
     from glider_rl.sim.conditions import UnknownConditionError
 
-    parser = argparse.ArgumentParser(prog="glider-optimal", description=plain(main.__doc__),
-                                     formatter_class=HelpFormatter)
+    parser = argument_parser("glider-optimal", main.__doc__)
     parser.add_argument("--launch", default="LC1", help=f"launch condition: {', '.join(LAUNCH_CONDITIONS)}")
     parser.add_argument("--condition", default="calm", help="its steady wind is used: calm, wind, ...")
     parser.add_argument("--wind-kt", type=float, default=None, help="steady wind speed, kt (default: the condition's)")

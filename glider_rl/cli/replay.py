@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
-from glider_rl.cli.runner import HelpFormatter, command, fail, plain
+from glider_rl.cli.runner import argument_parser, command, fail
 from glider_rl.sim.launch import (
     LAUNCH_CONDITIONS,
     UnknownLaunchConditionError,
@@ -18,8 +17,7 @@ def main(argv: list[str] | None = None) -> int:
     """``glider-replay CSV... --acmi``: trajectory CSVs as Tacview ACMI files (open them in Tacview)."""
     from glider_rl.viz.acmi import ReplayError, write_acmi
 
-    parser = argparse.ArgumentParser(prog="glider-replay", description=plain(main.__doc__),
-                                     formatter_class=HelpFormatter)
+    parser = argument_parser("glider-replay", main.__doc__)
     parser.add_argument("csv", nargs="+", type=Path, help="trajectory CSVs written by glider-compare")
     parser.add_argument("--acmi", action="store_true", required=True, help="write <csv stem>.acmi (Tacview)")
     parser.add_argument("--launch", default=None,

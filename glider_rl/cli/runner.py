@@ -64,6 +64,11 @@ def plain(doc: str | None) -> str:
     return (doc or "").replace("``", "")
 
 
+def argument_parser(prog: str, doc: str | None, epilog: str | None = None) -> argparse.ArgumentParser:
+    """A command's parser: its docstring as the description, the defaults said once (:class:`HelpFormatter`)."""
+    return argparse.ArgumentParser(prog=prog, description=plain(doc), epilog=epilog, formatter_class=HelpFormatter)
+
+
 def fail(prog: str, error: Exception) -> int:
     print(f"{prog}: error: {error}", file=sys.stderr)
     return 2

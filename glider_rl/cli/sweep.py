@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import sys
 from pathlib import Path
 
-from glider_rl.cli.runner import HelpFormatter, check_folder_and_backend, command, fail, plain
+from glider_rl.cli.runner import argument_parser, check_folder_and_backend, command, fail
 from glider_rl.common.termination import stopped_by
 from glider_rl.sim.launch import (
     UnknownLaunchConditionError,
@@ -27,8 +26,7 @@ def main(argv: list[str] | None = None) -> int:
     from glider_rl.parallel.workers import available_cores
     from glider_rl.training import sweep
 
-    parser = argparse.ArgumentParser(prog="glider-sweep", description=plain(main.__doc__),
-                                     formatter_class=HelpFormatter)
+    parser = argument_parser("glider-sweep", main.__doc__)
     trials = parser.add_argument_group("the trials", "one glider-train run per seed and grid point")
     trials.add_argument("--config", type=Path, required=True, help="JSON file of TrainConfig fields: the base recipe")
     trials.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3, 4], help="one trial per seed and point")

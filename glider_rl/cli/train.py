@@ -7,7 +7,7 @@ import dataclasses
 import sys
 from pathlib import Path
 
-from glider_rl.cli.runner import HelpFormatter, check_force_or_resume, command, fail, plain
+from glider_rl.cli.runner import argument_parser, check_force_or_resume, command, fail
 from glider_rl.common.termination import stopped_by
 from glider_rl.sim.launch import (
     LAUNCH_CONDITIONS,
@@ -30,8 +30,7 @@ def main(argv: list[str] | None = None) -> int:
     epilog = ("A budget (--episodes or --steps) is required unless --config or --resume gives one. Shipped "
               "recipes (--config NAME): " + "; ".join(_recipes()) + ". paper is the paper's Sec. 2.3 "
               "configuration (DDPG 400-300, batch norm, the eqs. 7-8 reward); ddpg trained the shipped policy.")
-    parser = argparse.ArgumentParser(prog="glider-train", description=plain(main.__doc__), epilog=epilog,
-                                     formatter_class=HelpFormatter)
+    parser = argument_parser("glider-train", main.__doc__, epilog)
     task = parser.add_argument_group("the task", "what is learned: a --config, and options that override its fields")
     task.add_argument("--config", default=None,
                       help="a JSON file of TrainConfig fields (agent: DDPGConfig), or a shipped recipe by name "

@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import json
 
-from glider_rl.cli.runner import HelpFormatter, airframe_arguments, command, fail, plain
+from glider_rl.cli.runner import airframe_arguments, argument_parser, command, fail
 from glider_rl.controllers.variants import VARIANTS
 from glider_rl.sim.assets import AircraftNotFoundError
 from glider_rl.sim.launch import (
@@ -24,8 +23,7 @@ _TRIM_KEYS = ("alpha_deg", "theta_deg", "gamma_deg", "l_over_d", "rcf_deg", "lcf
 @command("glider-trim")
 def main(argv: list[str] | None = None) -> int:
     """``glider-trim --launch LC2 [--json]``: the steady glide and its modal table."""
-    parser = argparse.ArgumentParser(prog="glider-trim", description=plain(main.__doc__),
-                                     formatter_class=HelpFormatter)
+    parser = argument_parser("glider-trim", main.__doc__)
     parser.add_argument("--launch", default="LC2", help=f"launch condition: {', '.join(LAUNCH_CONDITIONS)}")
     parser.add_argument("--altitude-ft", type=float, default=None, help="trim altitude (default: the launch's)")
     parser.add_argument("--mach", type=float, default=None, help="trim Mach number (default: the launch's)")

@@ -46,7 +46,7 @@ from glider_rl.dynamics.linearise import LinearModel, linearise, linearise_at
 from glider_rl.dynamics.optimal import OptimalGlide, SteadyWind, limit, reference_body_states
 from glider_rl.dynamics.polar import load_polar
 from glider_rl.dynamics.trim import TrimResult, trim_glide
-from glider_rl.envs.observations import INDEX, energy_height_of
+from glider_rl.envs.observations import INDEX
 from glider_rl.sim import properties as prop
 from glider_rl.sim.launch import LaunchCondition, get_launch
 from glider_rl.sim.simulator import GliderSim, launch_ic
@@ -321,7 +321,8 @@ class LQRController:
         z = [full[i] for i in self._order]
         if self._integrate:
             self._y_int += y * self._dt
-        value = float(energy_height_of(obs)) if self._energy else x[_H]
+        # per step: the scalar form of observations.energy_height_of (a NumPy call costs 4 of this call's 19 us)
+        value = energy_height_ft(x[_H], math.sqrt(x[0] ** 2 + x[1] ** 2 + x[2] ** 2)) if self._energy else x[_H]
         K, z0, u0 = self.gains(value)
         rcf, lcf = (u0 - K @ (np.array(z) - z0)).tolist()
         return np.array([min(max(rcf, -1.0), 1.0), min(max(lcf, -1.0), 1.0)], dtype=np.float32)

@@ -222,9 +222,9 @@ class GliderEnv(gym.Env):
         self.metadata = {**self.metadata, "render_fps": cfg.control_hz}
         self._picture = None  # the renderer (matplotlib), built only for a render mode
         if render_mode is not None:
-            from glider_rl.envs.render import FlightPicture
+            from glider_rl.envs.render import FlightPicture, Snapshot
 
-            self._picture = FlightPicture()
+            self._picture, self._snapshot = FlightPicture(), Snapshot
 
         directive = None
         if cfg.flightgear_port is not None:
@@ -360,12 +360,11 @@ class GliderEnv(gym.Env):
         x = info["state"]
         ground_speed = math.hypot(self._v_north.get_double_value(), self._v_east.get_double_value())
         gamma_deg = math.atan2(self._h_dot.get_double_value(), ground_speed) * RAD_TO_DEG
-        from glider_rl.envs.render import Snapshot
-
-        self._picture.add(Snapshot(info["time_s"], x[3], x[4], info["rcf_deg"], info["lcf_deg"], info["alpha_deg"],
-                                   info["beta_deg"], info["mach"], info["h_ft"], info["downrange_m"],
-                                   info["crossrange_m"], flight.vt_fps / KT_TO_FPS, gamma_deg,
-                                   flight.course_error_rad * RAD_TO_DEG))
+        snapshot = self._snapshot(info["time_s"], x[3], x[4], info["rcf_deg"], info["lcf_deg"], info["alpha_deg"],
+                                  info["beta_deg"], info["mach"], info["h_ft"], info["downrange_m"],
+                                  info["crossrange_m"], flight.vt_fps / KT_TO_FPS, gamma_deg,
+                                  flight.course_error_rad * RAD_TO_DEG)
+        self._picture.add(snapshot)
 
     def _termination(self, x: list[float], flight: Flight, airborne: bool) -> tuple[str | None, float]:
         env = self.config.envelope

@@ -31,14 +31,9 @@ def _cells(r: Any) -> list[str]:
         value = getattr(r, column)
         missing = isinstance(value, float) and not math.isfinite(value)
         cells.append("n/a" if missing else (fmt.format(value) if value != "" else "none"))
-        if column == "range_pct_of_limit_mean" and not missing and 0 < _covered(r) < r.runs:
-            cells[-1] += f" ({_covered(r)} of {r.runs} runs)"  # the mean is of the glides that reached the ground
+        if column == "range_pct_of_limit_mean" and not missing and 0 < r.range_pct_of_limit_runs < r.runs:
+            cells[-1] += f" ({r.range_pct_of_limit_runs} of {r.runs} runs)"  # the mean is of those that reached ground
     return cells
-
-
-def _covered(r: Any) -> int:
-    """How many runs the cell's mean % of limit covers (all, for a stats.csv written before the count was)."""
-    return int(getattr(r, "range_pct_of_limit_runs", r.runs))
 
 
 def markdown(stats: pd.DataFrame) -> str:
