@@ -299,3 +299,58 @@ def test_resume_refuses_an_aircraft_edited_since(tmp_path, capsys):
     capsys.readouterr()
     assert compare_main([*argv, "--resume"]) == 2
     assert "differs in the aircraft's XML files" in capsys.readouterr().err
+
+
+class _Blind:
+    """An env that shows a planner only what the avionics know: its reset (observation and info) and the aircraft's
+    name; the true launch, conditions and aircraft raise AttributeError."""
+
+    def __init__(self, env) -> None:
+        self._env = env
+        self.sim = argparse.Namespace(root=env.sim.root, aircraft=env.sim.aircraft)
+
+    def reset(self, **kwargs):
+        return self._env.reset(**kwargs)
+
+
+def test_no_planner_reads_the_true_launch_or_wind():
+    from glider_rl.envs.glider_env import Dispersion, GliderEnv
+    from glider_rl.evaluation import runner
+    from glider_rl.evaluation.scenarios import Scenario
+
+    scenario = Scenario("lqr-optimal", "LC2", "wind", 0, 11, "moderate")
+    env = GliderEnv(launch="LC2", condition="wind", dispersion=Dispersion(), uncertainty="moderate")
+    planned = runner._planned(_Blind(env), scenario)
+    _, info = env.reset(seed=11)
+    sensed = info["sensed_launch"]
+    assert sensed["altitude_ft"] != env.active_launch.altitude_ft  # the altimeter's error is in what it knows
+    calm_plan = runner.planned_from_sensors(sensed, "LC2", env.sim)
+    assert [p.K.tolist() for p in planned.points] == [p.K.tolist() for p in calm_plan.points]  # planned in calm air
+    with pytest.raises(AttributeError):  # the oracle does read the truth: the blind env catches it
+        runner._planned(_Blind(env), Scenario("lqr-optimal-oracle", "LC2", "wind", 0, 11, "moderate"))
+
+
+def test_uncertainty_axis_same_runs_and_draws_for_every_controller(tmp_path):
+    out = tmp_path / "cmp"
+    assert compare_main(["--controllers", "lqr", "lqr-glide", "--launch", "LC2", "--condition", "turbulence",
+                         "--runs", "1", "--max-flight-time-s", "30", "--quiet", "--uncertainty", "none", "light",
+                         "--out", str(out), "--jobs", "1", "--figures", "none"]) == 0
+    summary = pd.read_csv(out / "summary.csv", keep_default_na=False, na_values=[""])
+    runs = summary[summary.run == 0]
+    assert sorted(set(runs.uncertainty)) == ["light", "none"]
+    light = runs[runs.uncertainty == "light"]
+    factors = ["cl_scale", "cd_scale", "mass_scale", "fin_lag_scale", "rcf_bias_deg"]
+    assert (light[factors].nunique() == 1).all()  # one aircraft for both controllers
+    assert (light.cd_scale != 1.0).all() and (runs[runs.uncertainty == "none"].cd_scale == 1.0).all()
+    assert light.seed.nunique() == 1 and set(runs.seed) == set(light.seed)  # the same run at both levels
+    assert (light.limit_km != runs[runs.uncertainty == "none"].limit_km.iloc[0]).all()  # its own aircraft's limit
+    stats = pd.read_csv(out / "stats.csv")
+    assert list(stats.uncertainty) == ["none", "light", "none", "light"]
+    assert (out / "figures" / "robustness.png").is_file()
+    assert "uncertainty" in (out / "summary.md").read_text().splitlines()[0]
+    assert (out / "trajectories" / "lqr_LC2_turbulence_light_0.csv").is_file()
+
+
+def test_an_unknown_uncertainty_level_is_exit_2(tmp_path, capsys):
+    assert compare_main(["--controllers", "lqr", "--uncertainty", "extreme", "--out", str(tmp_path / "x")]) == 2
+    assert "unknown --uncertainty 'extreme'; valid: none, light, moderate, severe" in capsys.readouterr().err

@@ -63,6 +63,37 @@
     <location name="CG" unit="IN">
       <x> 45.36 </x> <y> 0.0 </y> <z> 28.8 </z>
     </location>
+    <!-- Seven massless pointmasses (weight 0 for the nominal aircraft): glider_rl.sim.uncertainty weighs
+         them to change the mass (at the cg), the cg (an unequal pair along X) and the inertia (pairs
+         along X, Y and Z, 120 in either side of the cg; their mass is taken back at the cg). -->
+    <pointmass name="ballast">
+      <weight unit="LBS"> 0.0 </weight>
+      <location unit="IN"> <x> 45.36 </x> <y> 0.0 </y> <z> 28.8 </z> </location>
+    </pointmass>
+    <pointmass name="x-fore">
+      <weight unit="LBS"> 0.0 </weight>
+      <location unit="IN"> <x> -74.64 </x> <y> 0.0 </y> <z> 28.8 </z> </location>
+    </pointmass>
+    <pointmass name="x-aft">
+      <weight unit="LBS"> 0.0 </weight>
+      <location unit="IN"> <x> 165.36 </x> <y> 0.0 </y> <z> 28.8 </z> </location>
+    </pointmass>
+    <pointmass name="y-left">
+      <weight unit="LBS"> 0.0 </weight>
+      <location unit="IN"> <x> 45.36 </x> <y> -120.0 </y> <z> 28.8 </z> </location>
+    </pointmass>
+    <pointmass name="y-right">
+      <weight unit="LBS"> 0.0 </weight>
+      <location unit="IN"> <x> 45.36 </x> <y> 120.0 </y> <z> 28.8 </z> </location>
+    </pointmass>
+    <pointmass name="z-up">
+      <weight unit="LBS"> 0.0 </weight>
+      <location unit="IN"> <x> 45.36 </x> <y> 0.0 </y> <z> 148.8 </z> </location>
+    </pointmass>
+    <pointmass name="z-down">
+      <weight unit="LBS"> 0.0 </weight>
+      <location unit="IN"> <x> 45.36 </x> <y> 0.0 </y> <z> -91.2 </z> </location>
+    </pointmass>
   </mass_balance>
 
   <ground_reactions>
@@ -93,12 +124,21 @@
   <propulsion/>
 
   <system file="vtail_glider_sas"/>
+  <system file="vtail_glider_uncertainty"/>
 
   <flight_control name="vtail_glider FCS">
     <property value="0">fcs/rcf-cmd-norm</property>
     <property value="0">fcs/lcf-cmd-norm</property>
     <property value="0">fcs/pitch-cmd-norm</property>
     <property value="0">fcs/yaw-cmd-norm</property>
+    <!-- Fin actuators (REFERENCES.md): +/-20 deg as the 1,360 kg CADAC AGM6 glide missile,
+         200 deg/s rate limit and a 0.02 s first-order lag, between the AGM6 (600 deg/s, 10 Hz)
+         and the Babyshark UAV fit (200 deg/s, 0.028 s). Properties, so that glider_rl.sim.uncertainty
+         can draw a slower actuator and a fin bias (a rigging offset) per episode. -->
+    <property value="50.0">fcs/fin-lag-per-sec</property>
+    <property value="3.490659">fcs/fin-rate-limit-rad_sec</property>
+    <property value="0">fcs/rcf-bias-rad</property>
+    <property value="0">fcs/lcf-bias-rad</property>
 
     <channel name="Mixer">
       <summer name="fcs/rcf-mix-norm">
@@ -119,18 +159,19 @@
       </summer>
     </channel>
 
-    <!-- Fin actuators (REFERENCES.md): +/-20 deg as the 1,360 kg CADAC AGM6 glide missile,
-         200 deg/s rate limit and a 0.02 s first-order lag, between the AGM6 (600 deg/s, 10 Hz)
-         and the Babyshark UAV fit (200 deg/s, 0.028 s). -->
     <channel name="Actuators">
       <pure_gain name="fcs/rcf-demand-rad">
         <input>fcs/rcf-mix-norm</input>
         <gain> 0.349066 </gain>
       </pure_gain>
-      <actuator name="fcs/rcf-actuator">
+      <summer name="fcs/rcf-biased-rad">
         <input>fcs/rcf-demand-rad</input>
-        <lag> 50.0 </lag>
-        <rate_limit> 3.490659 </rate_limit>
+        <input>fcs/rcf-bias-rad</input>
+      </summer>
+      <actuator name="fcs/rcf-actuator">
+        <input>fcs/rcf-biased-rad</input>
+        <lag> fcs/fin-lag-per-sec </lag>
+        <rate_limit> fcs/fin-rate-limit-rad_sec </rate_limit>
         <clipto> <min> -0.349066 </min> <max> 0.349066 </max> </clipto>
         <output>fcs/rcf-pos-rad</output>
       </actuator>
@@ -138,10 +179,14 @@
         <input>fcs/lcf-mix-norm</input>
         <gain> 0.349066 </gain>
       </pure_gain>
-      <actuator name="fcs/lcf-actuator">
+      <summer name="fcs/lcf-biased-rad">
         <input>fcs/lcf-demand-rad</input>
-        <lag> 50.0 </lag>
-        <rate_limit> 3.490659 </rate_limit>
+        <input>fcs/lcf-bias-rad</input>
+      </summer>
+      <actuator name="fcs/lcf-actuator">
+        <input>fcs/lcf-biased-rad</input>
+        <lag> fcs/fin-lag-per-sec </lag>
+        <rate_limit> fcs/fin-rate-limit-rad_sec </rate_limit>
         <clipto> <min> -0.349066 </min> <max> 0.349066 </max> </clipto>
         <output>fcs/lcf-pos-rad</output>
       </actuator>
@@ -163,6 +208,7 @@
         <description>Drag at zero sideslip and neutral fins, incl. Korn drag rise</description>
         <product>
           <property>aero/qbar-area</property>
+          <property>uncertainty/cd-scale</property>
           <table>
             <independentVar lookup="row">aero/alpha-rad</independentVar>
             <independentVar lookup="column">velocities/mach</independentVar>
@@ -195,6 +241,7 @@
           <property>aero/qbar-area</property>
           <property>aero/beta-rad</property>
           <property>aero/beta-rad</property>
+          <property>uncertainty/cd-scale</property>
           <table>
             <independentVar lookup="row">aero/alpha-rad</independentVar>
             <independentVar lookup="column">velocities/mach</independentVar>
@@ -227,6 +274,7 @@
           <property>aero/qbar-area</property>
           <property>fcs/rcf-pos-rad</property>
           <property>fcs/rcf-pos-rad</property>
+          <property>uncertainty/cd-scale</property>
           <table>
             <independentVar lookup="row">aero/alpha-rad</independentVar>
             <independentVar lookup="column">velocities/mach</independentVar>
@@ -259,6 +307,7 @@
           <property>aero/qbar-area</property>
           <property>fcs/lcf-pos-rad</property>
           <property>fcs/lcf-pos-rad</property>
+          <property>uncertainty/cd-scale</property>
           <table>
             <independentVar lookup="row">aero/alpha-rad</independentVar>
             <independentVar lookup="column">velocities/mach</independentVar>
@@ -324,6 +373,7 @@
           <property>aero/qbar-area</property>
           <property>aero/bi2vel</property>
           <property>velocities/p-aero-rad_sec</property>
+          <property>uncertainty/damping-scale</property>
           <table>
             <independentVar lookup="row">aero/alpha-rad</independentVar>
             <independentVar lookup="column">velocities/mach</independentVar>
@@ -356,6 +406,7 @@
           <property>aero/qbar-area</property>
           <property>aero/bi2vel</property>
           <property>velocities/r-aero-rad_sec</property>
+          <property>uncertainty/damping-scale</property>
           <table>
             <independentVar lookup="row">aero/alpha-rad</independentVar>
             <independentVar lookup="column">velocities/mach</independentVar>
@@ -387,6 +438,7 @@
         <product>
           <property>aero/qbar-area</property>
           <property>fcs/rcf-pos-rad</property>
+          <property>uncertainty/rcf-effectiveness</property>
           <table>
             <independentVar lookup="row">aero/alpha-rad</independentVar>
             <independentVar lookup="column">velocities/mach</independentVar>
@@ -418,6 +470,7 @@
         <product>
           <property>aero/qbar-area</property>
           <property>fcs/lcf-pos-rad</property>
+          <property>uncertainty/lcf-effectiveness</property>
           <table>
             <independentVar lookup="row">aero/alpha-rad</independentVar>
             <independentVar lookup="column">velocities/mach</independentVar>
@@ -450,6 +503,7 @@
         <description>Lift at neutral fins</description>
         <product>
           <property>aero/qbar-area</property>
+          <property>uncertainty/cl-scale</property>
           <table>
             <independentVar lookup="row">aero/alpha-rad</independentVar>
             <independentVar lookup="column">velocities/mach</independentVar>
@@ -482,6 +536,7 @@
           <property>aero/qbar-area</property>
           <property>aero/ci2vel</property>
           <property>velocities/q-aero-rad_sec</property>
+          <property>uncertainty/damping-scale</property>
           <table>
             <independentVar lookup="row">aero/alpha-rad</independentVar>
             <independentVar lookup="column">velocities/mach</independentVar>
@@ -513,6 +568,7 @@
         <product>
           <property>aero/qbar-area</property>
           <property>fcs/rcf-pos-rad</property>
+          <property>uncertainty/rcf-effectiveness</property>
           <table>
             <independentVar lookup="row">aero/alpha-rad</independentVar>
             <independentVar lookup="column">velocities/mach</independentVar>
@@ -544,6 +600,7 @@
         <product>
           <property>aero/qbar-area</property>
           <property>fcs/lcf-pos-rad</property>
+          <property>uncertainty/lcf-effectiveness</property>
           <table>
             <independentVar lookup="row">aero/alpha-rad</independentVar>
             <independentVar lookup="column">velocities/mach</independentVar>
@@ -611,6 +668,7 @@
           <property>metrics/bw-ft</property>
           <property>aero/bi2vel</property>
           <property>velocities/p-aero-rad_sec</property>
+          <property>uncertainty/damping-scale</property>
           <table>
             <independentVar lookup="row">aero/alpha-rad</independentVar>
             <independentVar lookup="column">velocities/mach</independentVar>
@@ -644,6 +702,7 @@
           <property>metrics/bw-ft</property>
           <property>aero/bi2vel</property>
           <property>velocities/r-aero-rad_sec</property>
+          <property>uncertainty/damping-scale</property>
           <table>
             <independentVar lookup="row">aero/alpha-rad</independentVar>
             <independentVar lookup="column">velocities/mach</independentVar>
@@ -676,6 +735,7 @@
           <property>aero/qbar-area</property>
           <property>metrics/bw-ft</property>
           <property>fcs/rcf-pos-rad</property>
+          <property>uncertainty/rcf-effectiveness</property>
           <table>
             <independentVar lookup="row">aero/alpha-rad</independentVar>
             <independentVar lookup="column">velocities/mach</independentVar>
@@ -708,6 +768,7 @@
           <property>aero/qbar-area</property>
           <property>metrics/bw-ft</property>
           <property>fcs/lcf-pos-rad</property>
+          <property>uncertainty/lcf-effectiveness</property>
           <table>
             <independentVar lookup="row">aero/alpha-rad</independentVar>
             <independentVar lookup="column">velocities/mach</independentVar>
@@ -741,6 +802,7 @@
         <product>
           <property>aero/qbar-area</property>
           <property>metrics/cbarw-ft</property>
+          <property>uncertainty/cm-scale</property>
           <table>
             <independentVar lookup="row">aero/alpha-rad</independentVar>
             <independentVar lookup="column">velocities/mach</independentVar>
@@ -774,6 +836,7 @@
           <property>metrics/cbarw-ft</property>
           <property>aero/ci2vel</property>
           <property>velocities/q-aero-rad_sec</property>
+          <property>uncertainty/damping-scale</property>
           <table>
             <independentVar lookup="row">aero/alpha-rad</independentVar>
             <independentVar lookup="column">velocities/mach</independentVar>
@@ -806,6 +869,7 @@
           <property>aero/qbar-area</property>
           <property>metrics/cbarw-ft</property>
           <property>fcs/rcf-pos-rad</property>
+          <property>uncertainty/rcf-effectiveness</property>
           <table>
             <independentVar lookup="row">aero/alpha-rad</independentVar>
             <independentVar lookup="column">velocities/mach</independentVar>
@@ -838,6 +902,7 @@
           <property>aero/qbar-area</property>
           <property>metrics/cbarw-ft</property>
           <property>fcs/lcf-pos-rad</property>
+          <property>uncertainty/lcf-effectiveness</property>
           <table>
             <independentVar lookup="row">aero/alpha-rad</independentVar>
             <independentVar lookup="column">velocities/mach</independentVar>
@@ -905,6 +970,7 @@
           <property>metrics/bw-ft</property>
           <property>aero/bi2vel</property>
           <property>velocities/p-aero-rad_sec</property>
+          <property>uncertainty/damping-scale</property>
           <table>
             <independentVar lookup="row">aero/alpha-rad</independentVar>
             <independentVar lookup="column">velocities/mach</independentVar>
@@ -938,6 +1004,7 @@
           <property>metrics/bw-ft</property>
           <property>aero/bi2vel</property>
           <property>velocities/r-aero-rad_sec</property>
+          <property>uncertainty/damping-scale</property>
           <table>
             <independentVar lookup="row">aero/alpha-rad</independentVar>
             <independentVar lookup="column">velocities/mach</independentVar>
@@ -970,6 +1037,7 @@
           <property>aero/qbar-area</property>
           <property>metrics/bw-ft</property>
           <property>fcs/rcf-pos-rad</property>
+          <property>uncertainty/rcf-effectiveness</property>
           <table>
             <independentVar lookup="row">aero/alpha-rad</independentVar>
             <independentVar lookup="column">velocities/mach</independentVar>
@@ -1002,6 +1070,7 @@
           <property>aero/qbar-area</property>
           <property>metrics/bw-ft</property>
           <property>fcs/lcf-pos-rad</property>
+          <property>uncertainty/lcf-effectiveness</property>
           <table>
             <independentVar lookup="row">aero/alpha-rad</independentVar>
             <independentVar lookup="column">velocities/mach</independentVar>

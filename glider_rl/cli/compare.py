@@ -11,7 +11,7 @@ from pathlib import Path
 
 from glider_rl.cli.runner import airframe, airframe_arguments, argument_parser, check_folder_and_backend, command, fail
 from glider_rl.common.termination import stopped_by
-from glider_rl.controllers.variants import VARIANTS
+from glider_rl.controllers.variants import BASELINES, VARIANTS
 from glider_rl.envs.observations import OBSERVATIONS
 from glider_rl.sim.assets import AircraftNotFoundError
 from glider_rl.sim.launch import (
@@ -39,7 +39,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argument_parser("glider-compare", main.__doc__)
     parser.add_argument("--list", action="store_true", help="list the launches, conditions and controllers, and exit")
     controllers = parser.add_argument_group("controllers", "what flies (a learned --policy and the baselines)")
-    controllers.add_argument("--controllers", nargs="+", default=list(VARIANTS),
+    controllers.add_argument("--controllers", nargs="+", default=list(BASELINES),
                              help=f"any of {', '.join(scenarios.CONTROLLERS)} ('learned' or 'ddpg' is the --policy)")
     controllers.add_argument("--policy", default=None,
                              help="the learned controller: a glider-train checkpoint (.pt), a Stable-Baselines3 model "
@@ -62,6 +62,10 @@ def main(argv: list[str] | None = None) -> int:
                                  help="calm, wind, random-wind (0-30 kt drawn per run), turbulence, gusts or a + mix")
     scenarios_group.add_argument("--runs", type=int, default=5,
                                  help=f"dispersed runs per launch and condition (at most {scenarios.MAX_RUNS})")
+    scenarios_group.add_argument("--uncertainty", nargs="+", default=["none"], metavar="LEVEL",
+                                 help="what the controllers do not know, drawn per run: none, light, moderate or "
+                                      "severe "
+                                      "(model error, actuators, sensors; the same runs at every level)")
     scenarios_group.add_argument("--seed", type=int, default=0, help="base seed of the scenarios (non-negative)")
     scenarios_group.add_argument("--no-dispersion", action="store_true", help="fly every run from the nominal launch")
     scenarios_group.add_argument("--max-flight-time-s", type=float, default=None,
@@ -130,9 +134,13 @@ def _listing() -> str:
     launches = "\n".join(f"  {lc.name:<6} {lc.altitude_ft:.0f} ft, Mach {lc.mach:g}, alpha {lc.alpha_deg:g} deg"
                          for lc in LAUNCH_CONDITIONS.values())
     conditions = ", ".join(PRESETS) + " (combine with +, e.g. wind+turbulence)"
-    controllers = ", ".join(VARIANTS) + "; learned (alias ddpg): the --policy"
+    from glider_rl.controllers.variants import ORACLES
+    from glider_rl.sim.uncertainty import LEVELS
+
+    controllers = ", ".join(VARIANTS) + f"; learned (alias ddpg): the --policy ({', '.join(ORACLES)} is told the " \
+        "true launch and wind: for analysis, not a baseline)"
     return f"launches:\n{launches}\nconditions: {conditions}\ncontrollers: {controllers}\n" + \
-        f"limits: {', '.join(scenarios.LIMITS)}"
+        f"uncertainty: {', '.join(LEVELS)}\nlimits: {', '.join(scenarios.LIMITS)}"
 
 
 def _check_compare_args(args: argparse.Namespace) -> tuple[str, object] | None:
@@ -142,7 +150,8 @@ def _check_compare_args(args: argparse.Namespace) -> tuple[str, object] | None:
     from glider_rl.evaluation import scenarios
     from glider_rl.parallel.workers import available_cores
 
-    scenarios.check_inputs(args.controllers, args.launch, args.condition, args.runs, args.policy, args.limit)
+    scenarios.check_inputs(args.controllers, args.launch, args.condition, args.runs, args.policy, args.limit,
+                           args.uncertainty)
     if not (math.isfinite(args.course_tolerance_km) and args.course_tolerance_km > 0):
         raise scenarios.CompareError(f"--course-tolerance-km must be a positive number, got {args.course_tolerance_km}")
     args.env_kwargs = airframe(args)
@@ -230,7 +239,7 @@ def _run_comparison(args: argparse.Namespace, argv: list[str] | None, learner) -
 
         torch.set_num_threads(1)  # as in every pool worker: --jobs 1 and --jobs N fly the same numbers
     launches = [a.upper() for a in args.launch]
-    todo = scenarios.grid(args.controllers, launches, args.condition, args.runs, args.seed)
+    todo = scenarios.grid(args.controllers, launches, args.condition, args.runs, args.seed, args.uncertainty)
     runs_dir = args.out / "runs"
     done, damaged = _kept_rows(todo, runs_dir)
     remaining = [s for s in todo if s.name not in done]
@@ -262,6 +271,8 @@ def _run_comparison(args: argparse.Namespace, argv: list[str] | None, learner) -
     if args.acmi:
         _write_acmi(todo, args.out / "trajectories")
     drawn = _compare_figures(args, summary, args.out, plots)
+    if len(args.uncertainty) > 1:
+        plots.robustness(stats, args.out / "figures" / "robustness.png")
     print(reports.text_table(stats), end="")
     print(f"glider-compare: wrote {args.out}/: summary.csv, stats.csv, summary.md, trajectories/"
           f"{' (with .acmi)' if args.acmi else ''}{f', figures/ ({drawn} cells)' if drawn else ''}")
@@ -293,7 +304,8 @@ def _said_errors(summary) -> int:
     return 1
 
 
-_IDENTITY = ("controllers", "launch", "condition", "runs", "seed", "policy", "vecnormalize", "observation",
+_IDENTITY = ("controllers", "launch", "condition", "uncertainty", "runs", "seed", "policy", "vecnormalize",
+             "observation",
              "control_hz", "no_dispersion", "max_flight_time_s", "limit", "root", "aircraft")
 
 
@@ -348,7 +360,7 @@ def _write_acmi(todo, folder: Path) -> None:
     from glider_rl.viz.acmi import cell_acmi, to_acmi
 
     controllers = list(dict.fromkeys(s.controller for s in todo))  # in --controllers order: one id, one colour each
-    cells: dict[tuple[str, str, int], dict[str, pd.DataFrame]] = {}
+    cells: dict[tuple[str, str, int, str], dict[str, pd.DataFrame]] = {}
     for scenario in todo:
         csv = folder / f"{scenario.name}.csv"
         if csv.is_file():
@@ -356,25 +368,28 @@ def _write_acmi(todo, folder: Path) -> None:
             write_text(csv.with_suffix(".acmi"), to_acmi(trajectory, get_launch(scenario.launch), scenario.controller,
                                                          title=scenario.name,
                                                          index=controllers.index(scenario.controller)))
-            cells.setdefault((scenario.launch, scenario.condition, scenario.run), {})[scenario.controller] = trajectory
-    for (launch, condition, run), flown in cells.items():
-        stem = cell_name(launch, condition, run)
+            key = (scenario.launch, scenario.condition, scenario.run, scenario.uncertainty)
+            cells.setdefault(key, {})[scenario.controller] = trajectory
+    for (launch, condition, run, level), flown in cells.items():
+        stem = cell_name(launch, condition, run, level)
         ordered = {c: flown[c] for c in controllers if c in flown}
         write_text(folder / f"cell_{stem}.acmi", cell_acmi(ordered, get_launch(launch), title=f"cell {stem}",
                                                           indices={c: controllers.index(c) for c in ordered}))
 
 
 def _compare_figures(args: argparse.Namespace, summary, out: Path, plots) -> int:
-    """The figures of each --figures cell in figures/<launch>_<condition>/; the number of cells drawn."""
+    """The figures of each --figures cell in figures/<launch>_<condition>/ (at the first --uncertainty level); the
+    number of cells drawn."""
     import pandas as pd
 
     from glider_rl.evaluation import scenarios
     progress = [Path(args.policy).parent / "progress.csv"] if args.policy and args.policy.endswith(".pt") else []
-    drawn = 0
+    drawn, level = 0, args.uncertainty[0]
+    summary = summary[(summary.uncertainty == level) | (summary.run == scenarios.NOMINAL_RUN)]
     for launch, condition in args.cells:
         trajectories = {}
         for controller in args.controllers:
-            name = scenarios.Scenario(controller, launch, condition, args.figure_run, seed=0).name
+            name = scenarios.Scenario(controller, launch, condition, args.figure_run, seed=0, uncertainty=level).name
             path = out / "trajectories" / f"{name}.csv"
             if path.is_file():
                 trajectories[controller] = pd.read_csv(path)

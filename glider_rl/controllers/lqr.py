@@ -352,8 +352,10 @@ def variant_config(name: str, config: LQRConfig | None = None) -> LQRConfig:
     if name not in VARIANTS:
         raise UnknownControllerError(f"unknown controller {name!r}; valid: {', '.join(VARIANTS)}")
     cfg = config or LQRConfig()
-    set_point = {"lqr-glide": "best-glide", "lqr-optimal": "optimal"}.get(name, cfg.set_point)
-    integral = name in ("lqr-integral", "lqr-glide", "lqr-optimal") or (cfg.crossrange_integral and name == "lqr")
+    set_point = {"lqr-glide": "best-glide", "lqr-optimal": "optimal", "lqr-optimal-oracle": "optimal"}.get(
+        name, cfg.set_point)
+    integral = name in ("lqr-integral", "lqr-glide", "lqr-optimal", "lqr-optimal-oracle") or (
+        cfg.crossrange_integral and name == "lqr")
     return replace(cfg, course_hold=name != "lqr-decoupled", crossrange_integral=integral, set_point=set_point)
 
 

@@ -277,6 +277,24 @@ _TERMS: tuple[tuple[str, str, str, tuple[str, ...]], ...] = (
     ("YAW", "Cn_lcf", "Yaw due to LCF", ("fcs/lcf-pos-rad",)),
 )
 _AXIS_LENGTH = {"ROLL": "metrics/bw-ft", "PITCH": "metrics/cbarw-ft", "YAW": "metrics/bw-ft"}
+# Model-error scale factors (Systems/vtail_glider_uncertainty.xml declares them, 1 by default, and
+# glider_rl.sim.uncertainty draws them): each term is multiplied by the one its key names.
+_DAMPING = ("CYp", "CYr", "CLq", "Clp", "Clr", "Cmq", "Cnp", "Cnr")
+
+
+def scale_property(key: str) -> str | None:
+    """The model-error factor that multiplies a term: drag, lift, static pitch, damping or one fin's effectiveness.
+
+    The lateral static terms (CYb, Clb, Cnb) have none. A fin's drag (CD_rcf2) scales with the drag.
+    """
+    if key.startswith("CD"):
+        return "uncertainty/cd-scale"
+    if key in _DAMPING:
+        return "uncertainty/damping-scale"
+    for fin in ("rcf", "lcf"):
+        if key.endswith(f"_{fin}"):
+            return f"uncertainty/{fin}-effectiveness"
+    return {"CL": "uncertainty/cl-scale", "Cm": "uncertainty/cm-scale"}.get(key)
 
 
 def _table_xml(values: np.ndarray, tables: AeroTables, indent: str) -> list[str]:
@@ -313,6 +331,8 @@ def aerodynamics_xml(tables: AeroTables) -> str:
             if axis in _AXIS_LENGTH:
                 lines.append(f"        <property>{_AXIS_LENGTH[axis]}</property>")
             lines.extend(f"        <property>{p}</property>" for p in props)
+            if (scale := scale_property(key)) is not None:
+                lines.append(f"        <property>{scale}</property>")
             lines.extend(_table_xml(tables.coefficients[key], tables, "        "))
             lines.append("      </product>")
             lines.append("    </function>")

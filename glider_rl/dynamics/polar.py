@@ -48,6 +48,7 @@ from glider_rl.sim.assets import aircraft_digest
 from glider_rl.sim.envelope import Envelope
 from glider_rl.sim.launch import LAUNCH_CONDITIONS, LaunchCondition
 from glider_rl.sim.simulator import GliderSim, launch_ic
+from glider_rl.sim.uncertainty import ModelError
 
 POLAR_FORMAT = 2  # bump when what is stored changes: old cache files are then never read (2: computed on a private
 # calm sim; format 1 files may hold a polar read on a sim that had flown in turbulence)
@@ -179,8 +180,10 @@ class Polar:
 
 
 # ---------------------------------------------------------------------------- computing it from JSBSim
-def cache_key(sim: GliderSim, config: PolarConfig) -> str:
+def cache_key(sim: GliderSim, config: PolarConfig, model: ModelError | None = None) -> str:
     text = f"{POLAR_FORMAT}|{aircraft_digest(sim.root, sim.aircraft)}|{sim.aircraft}|{asdict(config)}"
+    if model is not None and not model.nominal:  # the nominal aircraft keeps the key it always had
+        text += f"|{sorted(model.as_dict().items())}"
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
@@ -223,7 +226,7 @@ def compute_polar(sim: GliderSim, config: PolarConfig | None = None) -> Polar:
     heights = np.arange(cfg.atmosphere_bottom_ft, cfg.atmosphere_top_ft + 1e-9, cfg.atmosphere_step_ft)
     air = np.array([_air(sim, float(h), cfg.latitude_deg) for h in heights])
     return Polar(alphas, machs, cl, cd, fin, heights, air[:, 0], air[:, 1], air[:, 2],
-                 sim.get(prop.MASS_SLUGS), sim.get(prop.WING_AREA_SQFT), cache_key(sim, cfg))
+                 sim.get(prop.MASS_SLUGS), sim.get(prop.WING_AREA_SQFT), cache_key(sim, cfg, sim.model))
 
 
 def _air(sim: GliderSim, altitude_ft: float, latitude_deg: float) -> tuple[float, float, float]:
@@ -270,11 +273,13 @@ def _grid_point(polar: Polar, i: int, j: int) -> str:
     return f"alpha {polar.alpha_deg[i]:g} deg, Mach {polar.mach[j]:g}"
 
 
-def load_polar(sim: GliderSim | None = None, config: PolarConfig | None = None, cache: Path | None = None) -> Polar:
-    """The polar of ``sim``'s aircraft (its root and name; its state is never read) from the cache, computed on a
-    private calm sim, checked and stored there when missing, stale or unreadable."""
+def load_polar(sim: GliderSim | None = None, config: PolarConfig | None = None, cache: Path | None = None,
+               model: ModelError | None = None) -> Polar:
+    """The polar of ``sim``'s aircraft (its root and name; its state is never read) as ``model`` makes it (default:
+    the nominal aircraft; ``glider_rl.sim.uncertainty``) from the cache, computed on a private calm sim, checked and
+    stored there when missing, stale or unreadable."""
     sim, cfg = sim or GliderSim(), config or PolarConfig()
-    key = cache_key(sim, cfg)
+    key = cache_key(sim, cfg, model)
     root = cache or cache_dir()
     path = root / f"polar-{sim.aircraft}-{key}.npz"
     if (kept := remembered(path)) is not None:
@@ -288,8 +293,8 @@ def load_polar(sim: GliderSim | None = None, config: PolarConfig | None = None, 
                          key=key)
         except (OSError, ValueError, KeyError, TypeError):
             pass  # an unreadable cache file is recomputed and replaced
-    private = GliderSim(sim.root, sim.aircraft)
-    polar = check_polar(compute_polar(private, cfg), GliderSim(sim.root, sim.aircraft))
+    private = GliderSim(sim.root, sim.aircraft, model=model)
+    polar = check_polar(compute_polar(private, cfg), GliderSim(sim.root, sim.aircraft, model=model))
 
     def save(f) -> None:
         buffer = io.BytesIO()

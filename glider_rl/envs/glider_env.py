@@ -15,12 +15,14 @@ import numpy as np
 from glider_rl.common.units import FT_TO_M, KT_TO_FPS, RAD_TO_DEG, to_course_frame, wrap_pi
 from glider_rl.envs.observations import POSITION, bounds, check_observation
 from glider_rl.envs.reward import Flight, Reward, make_reward
+from glider_rl.envs.sensors import Sensors
 from glider_rl.sim import properties as prop
 from glider_rl.sim.assets import AIRCRAFT_NAME, flightgear_directive
 from glider_rl.sim.conditions import Conditions, get_conditions
 from glider_rl.sim.envelope import Envelope
 from glider_rl.sim.launch import LaunchCondition, check_launch, get_launch
 from glider_rl.sim.simulator import SIM_RATE_HZ, GliderSim
+from glider_rl.sim.uncertainty import Draw, Level, draw, get_level
 
 __all__ = ["Dispersion", "EnvConfig", "Envelope", "GliderEnv"]
 
@@ -58,6 +60,7 @@ class EnvConfig:
     root: str | None = None  # a JSBSim root with aircraft/<aircraft>/<aircraft>.xml; None: the bundled one
     aircraft: str = AIRCRAFT_NAME  # needs the fcs/rcf-cmd-norm and fcs/lcf-cmd-norm inputs (properties.py)
     flightgear_port: int | None = None  # stream JSBSim's FlightGear packets to UDP localhost:port (60 Hz)
+    uncertainty: str | Level = "none"  # what the controller does not know (glider_rl.sim.uncertainty.LEVELS)
 
 
 class GliderEnv(gym.Env):
@@ -209,6 +212,7 @@ class GliderEnv(gym.Env):
         self.conditions = get_conditions(cfg.condition)
         self.reward_fn = make_reward(cfg.reward)
         check_observation(cfg.observation)
+        self.uncertainty = get_level(cfg.uncertainty)
         self.substeps = _substeps(cfg.control_hz)
         self.dt_s = self.substeps / SIM_RATE_HZ
 
@@ -240,6 +244,9 @@ class GliderEnv(gym.Env):
         self._action = (0.0, 0.0)
         self._crossrange_integral_ft_s = 0.0
         self._gust_pending = False
+        self._sensors = Sensors(self.dt_s)
+        self._seen: Flight | None = None  # the flight as the sensors see it
+        self.active_uncertainty: Draw | None = None
 
     # ----------------------------------------------------------------- Gymnasium API
     def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None
@@ -248,8 +255,9 @@ class GliderEnv(gym.Env):
         options = dict(options or {})
         launch = check_launch(_launch(options.pop("launch", self.launch)), self.config.envelope)
         conditions = get_conditions(options.pop("condition", self.conditions))
+        level = get_level(options.pop("uncertainty", self.uncertainty))
         if options:
-            raise ValueError(f"unknown reset options {sorted(options)}; valid: launch, condition")
+            raise ValueError(f"unknown reset options {sorted(options)}; valid: launch, condition, uncertainty")
         course_deg = launch.heading_deg if self.config.course_deg is None else self.config.course_deg
         self._course = math.radians(course_deg)
         jsbsim_seed = int(self.np_random.integers(0, 2**31 - 1))
@@ -257,7 +265,8 @@ class GliderEnv(gym.Env):
             launch = self._disperse(launch, self.config.dispersion)
         conditions = conditions.drawn(self.np_random)  # after the draws above: other scenarios stay as they were
         self.active_launch, self.active_conditions = launch, conditions
-        self.sim.reset_models(jsbsim_seed)
+        self.active_uncertainty = drawn = draw(level, jsbsim_seed)  # its own stream: the draws above stay as they were
+        self.sim.reset_models(jsbsim_seed, drawn.model)
         self._bind_nodes()
         conditions.set_turbulence(self.sim)
         self.sim.apply_launch(launch, self.config.initial_fins)
@@ -266,17 +275,24 @@ class GliderEnv(gym.Env):
         self._action = tuple(float(a) for a in self.config.initial_fins)
         self._crossrange_integral_ft_s = 0.0
         self._gust_pending = conditions.gust is not None
+        self._failure_pending = drawn.failure is not None
         x = self.sim.state_values()
         self._flight = self._read_flight(x)
+        self._sensors.start(drawn.sensor_scale, drawn.sensor_seed)
+        seen_x, self._seen = self._sense(x, self._flight)
         info = self._info(x, self._flight, None, 0.0, {})
         info["jsbsim_seed"] = jsbsim_seed
+        info["uncertainty"] = {"level": drawn.level, **drawn.columns()}
+        info["sensed_launch"] = {  # the launch plus each sensor's error: what a planner knows of it
+            "altitude_ft": launch.altitude_ft + (seen_x[9] - x[9]),
+            "mach": launch.mach + (self._seen.mach - self._flight.mach)}
         wind = conditions.wind
         info["wind_kt"], info["wind_from_deg"] = (wind.speed_fps / KT_TO_FPS, wind.from_deg) if wind else (0.0, 0.0)
         self._ended = None
         if self._picture is not None:
             self._picture.clear()
         self._remember(info, self._flight)
-        return self._observe(x, self._flight), info
+        return self._observe(seen_x, self._seen), info
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         if self._flight is None:
@@ -291,6 +307,9 @@ class GliderEnv(gym.Env):
         if self._gust_pending and time_s >= self.active_conditions.gust.start_s:
             self.active_conditions.start_gust(self.sim, self._course)
             self._gust_pending = False
+        if self._failure_pending and time_s >= self.active_uncertainty.failure.time_s:
+            self.active_uncertainty.failure.apply(self.sim, self.active_uncertainty.model)
+            self._failure_pending = False
         x = self.sim.state_values()
         flight = self._read_flight(x)
         termination, value = self._termination(x, flight, airborne)
@@ -298,14 +317,15 @@ class GliderEnv(gym.Env):
         if termination in ("nonfinite", "state_bounds"):  # no NaN or runaway state reaches a learner or a summary:
             flight = self._flight  # the last flight inside the bounds, and the end's penalty
         reward, terms = self.reward_fn(self._flight, flight, self._action, termination)
-        self._crossrange_integral_ft_s += self._flight.crossrange_ft * self.dt_s  # over the steps before this one
+        self._crossrange_integral_ft_s += self._seen.crossrange_ft * self.dt_s  # over the steps before this one
         self._flight = flight
+        seen_x, self._seen = self._sense(x, flight)
         truncated = termination is None and time_s >= self.config.max_flight_time_s
         if termination is not None or truncated:
             self._ended = termination or "truncated"
         info = self._info(x, flight, termination, value, terms)
         self._remember(info, flight)
-        return self._observe(x, flight), float(reward), termination is not None, truncated, info
+        return self._observe(seen_x, self._seen), float(reward), termination is not None, truncated, info
 
     def render(self) -> np.ndarray | None:
         """``render_mode="rgb_array"``: the frame of ``glider_rl.envs.render`` (attitude and fins, ground track,
@@ -337,10 +357,23 @@ class GliderEnv(gym.Env):
             self._mach.get_double_value(),
         )
 
+    def _sense(self, x: list[float], flight: Flight) -> tuple[list[float], Flight]:
+        """The state and flight as the sensors read them (``glider_rl.envs.sensors``); the truth with perfect ones."""
+        if self._sensors.perfect:
+            return x, flight
+        truth = [*x, flight.alpha_rad, flight.beta_rad, flight.mach, self._v_north.get_double_value(),
+                 self._v_east.get_double_value()]
+        seen = self._sensors.read(np.array(truth))
+        seen_x = seen[:12].tolist()
+        downrange_ft, crossrange_ft = to_course_frame(seen_x[10], seen_x[11], self._course)
+        course_error = wrap_pi(math.atan2(seen[16], seen[15]) - self._course)
+        return seen_x, Flight(seen_x[6], seen_x[7], seen_x[8], seen_x[9], downrange_ft, crossrange_ft, course_error,
+                              flight.vt_fps, float(seen[12]), float(seen[13]), float(seen[14]))
+
     def _observe(self, x: list[float], flight: Flight) -> np.ndarray:
         """Clipped into the bounds; a NaN (a ``nonfinite`` end) keeps the previous observation's value."""
         if self.config.observation != "state":
-            x = [*x, flight.alpha_rad, flight.beta_rad, self._mach.get_double_value(),
+            x = [*x, flight.alpha_rad, flight.beta_rad, flight.mach,
                  flight.crossrange_ft, flight.course_error_rad, *self._action]
         if self.config.observation == "navigation":
             x.append(self._crossrange_integral_ft_s)

@@ -21,9 +21,19 @@ _TABLE = (  # (header, stats column, format); None: the range's "mean ± std" ce
 )
 
 
-def _cells(r: Any) -> list[str]:
+_LEVEL = ("uncertainty", "uncertainty", "{}")
+
+
+def _layout(stats: pd.DataFrame) -> tuple[tuple[str, str | None, str | None], ...]:
+    """The table's columns: the uncertainty level's only where a level other than ``none`` was flown."""
+    if "uncertainty" in stats and (stats.uncertainty != "none").any():
+        return (*_TABLE[:3], _LEVEL, *_TABLE[3:])
+    return _TABLE
+
+
+def _cells(r: Any, layout: tuple = _TABLE) -> list[str]:
     cells = []
-    for _, column, fmt in _TABLE:
+    for _, column, fmt in layout:
         if column is None:
             std = f"{r.range_std_km:.1f}" if math.isfinite(r.range_std_km) else "n/a"
             cells.append(f"{r.range_mean_km:.1f} ± {std}" if math.isfinite(r.range_mean_km) else "n/a")
@@ -38,12 +48,14 @@ def _cells(r: Any) -> list[str]:
 
 def markdown(stats: pd.DataFrame) -> str:
     """stats.csv as the Markdown table summary.md and the README show (n/a where a statistic needs two runs)."""
-    header = [h.replace("|", "\\|") for h, _, _ in _TABLE]  # tabulate leaves a cell's pipe as it is
-    return tabulate([_cells(r) for r in stats.itertuples()], headers=header, tablefmt="github",
+    layout = _layout(stats)
+    header = [h.replace("|", "\\|") for h, _, _ in layout]  # tabulate leaves a cell's pipe as it is
+    return tabulate([_cells(r, layout) for r in stats.itertuples()], headers=header, tablefmt="github",
                     disable_numparse=True) + "\n"
 
 
 def text_table(stats: pd.DataFrame) -> str:
     """stats.csv as a plain-text table for the terminal: aligned columns, no Markdown escapes."""
-    return tabulate([_cells(r) for r in stats.itertuples()], headers=[h for h, _, _ in _TABLE], tablefmt="simple",
-                    disable_numparse=True) + "\n"
+    layout = _layout(stats)
+    return tabulate([_cells(r, layout) for r in stats.itertuples()], headers=[h for h, _, _ in layout],
+                    tablefmt="simple", disable_numparse=True) + "\n"

@@ -43,6 +43,7 @@ from glider_rl.sim.assets import aircraft_digest
 from glider_rl.sim.conditions import Conditions
 from glider_rl.sim.launch import LaunchCondition, get_launch
 from glider_rl.sim.simulator import GliderSim
+from glider_rl.sim.uncertainty import ModelError
 
 _FLIGHT_COLUMNS = SUMMARY_COLUMNS[5:15]  # from rollout.Summary
 
@@ -67,6 +68,8 @@ class UnnormalisedPolicyWarning(UserWarning):
 
 
 _CACHE: dict[tuple, Any] = {}  # per worker process
+ORACLE = "lqr-optimal-oracle"
+PLANNED = ("lqr-optimal", ORACLE)  # planned per run from its launch
 
 
 def _lqr(controller: str, launch: str, sim: GliderSim) -> Policy:
@@ -87,13 +90,29 @@ def _learned(source: PolicySource, launch: str) -> Learned:
     return _CACHE[key]
 
 
-def _planned_from_launch(env: GliderEnv, scenario: Scenario) -> Policy:
-    """``lqr-optimal`` tracks the optimal glide from the launch state it finds itself in, as a guidance system would.
+def planned_from_sensors(sensed_launch: dict[str, float], launch: str, sim: GliderSim) -> Policy:
+    """``lqr-optimal`` tracks the optimal glide from the launch state its sensors report, in calm air, as a guidance
+    system that is told neither the dispersion nor the wind would.
 
-    The env is reset with the scenario's seed to learn the dispersed launch (``fly`` resets it again
-    with the same seed, so the glide is the same); the plan is the cached limit of that launch.
+    ``sensed_launch`` is the env's ``reset`` info of that name (the launch plus each sensor's error);
+    nothing of the true launch, aircraft or wind reaches the plan. The plan is the cached limit of the
+    nominal aircraft from that state.
     """
-    env.reset(seed=scenario.seed)
+    nominal = get_launch(launch)
+    sensed = replace(nominal, altitude_ft=sensed_launch["altitude_ft"], mach=sensed_launch["mach"])
+    return make_lqr("lqr-optimal", sensed, sim=sim, course_deg=nominal.heading_deg)
+
+
+def _planned(env: GliderEnv, scenario: Scenario) -> Policy:
+    """The planned tracker of a run: ``lqr-optimal`` from what it senses, ``lqr-optimal-oracle`` from the truth.
+
+    The env is reset with the scenario's seed to learn the launch (``fly`` resets it again with the same
+    seed, so the glide is the same). The oracle, for analysis only, plans from the true dispersed launch
+    in the condition's true steady wind.
+    """
+    _, info = env.reset(seed=scenario.seed)
+    if scenario.controller != ORACLE:
+        return planned_from_sensors(info["sensed_launch"], scenario.launch, env.sim)
     nominal = get_launch(scenario.launch)
     launched = replace(env.active_launch, heading_deg=nominal.heading_deg, alpha_deg=nominal.alpha_deg)
     return make_lqr("lqr-optimal", launched, sim=env.sim, course_deg=nominal.heading_deg,
@@ -101,11 +120,11 @@ def _planned_from_launch(env: GliderEnv, scenario: Scenario) -> Policy:
 
 
 def range_limit(launch: LaunchCondition, condition: str | Conditions,
-                sim: GliderSim | None = None) -> OptimalGlide | None:
-    """The cached maximum-range glide of ``sim``'s aircraft (default: the bundled one) from a launch state
-    in a condition's steady wind; None if IPOPT fails."""
+                sim: GliderSim | None = None, model: ModelError | None = None) -> OptimalGlide | None:
+    """The cached maximum-range glide of ``sim``'s aircraft (default: the bundled one), as ``model`` makes it
+    (default nominal), from a launch state in a condition's steady wind; None if IPOPT fails."""
     try:
-        return limit(launch, SteadyWind.of(condition), load_polar(sim))
+        return limit(launch, SteadyWind.of(condition), load_polar(sim, model=model))
     except OptimalControlError:
         return None
 
@@ -128,13 +147,13 @@ def fly_scenario(args: tuple[Scenario, Learner, str | None, bool, dict[str, Any]
     pause_point("compare.fly")
     try:
         learned = _learned(learner[1], scenario.launch) if learner and scenario.controller == learner[0] else None
-        env = GliderEnv(launch=scenario.launch, condition=scenario.condition,
+        env = GliderEnv(launch=scenario.launch, condition=scenario.condition, uncertainty=scenario.uncertainty,
                         dispersion=Dispersion() if disperse and not nominal else None,
                         **env_kwargs, **(learned.env if learned else {}))
         if learned is not None:
             policy = learned.policy
-        elif scenario.controller == "lqr-optimal":
-            policy = _planned_from_launch(env, scenario)
+        elif scenario.controller in PLANNED:
+            policy = _planned(env, scenario)
         else:
             policy = _lqr(scenario.controller, scenario.launch, env.sim)
         episode = fly(env, policy, seed=scenario.seed)
@@ -157,9 +176,10 @@ def fly_scenario(args: tuple[Scenario, Learner, str | None, bool, dict[str, Any]
     row.update(wind_kt=wind.speed_fps / KT_TO_FPS if wind else 0.0, wind_from_deg=wind.from_deg if wind else 0.0)
     row.update(launch_h_ft=launched.altitude_ft, launch_mach=launched.mach, limit_km=math.nan,
                range_pct_of_limit=math.nan, termination=summary["termination"])
-    if limit_mode != "none":
+    row.update(env.active_uncertainty.columns())
+    if limit_mode != "none":  # what the run's true aircraft could have done, in the run's true steady wind
         optimum = range_limit(launched if limit_mode == "run" else get_launch(scenario.launch),
-                              env.active_conditions, env.sim)
+                              env.active_conditions, env.sim, env.sim.model)
         if optimum is not None:  # only a glide that reached the ground is a range: the others keep their limit only
             row.update(limit_km=optimum.range_km)
             if reached_ground(summary["termination"]):

@@ -1,4 +1,4 @@
-"""A comparison's statistics: each run judged, then per controller x launch x condition.
+"""A comparison's statistics: each run judged, then per controller x launch x condition x uncertainty level.
 
 A run succeeds when it reaches the ground inside the envelope, on course
 (:func:`glider_rl.evaluation.rollout.succeeded`). CEP50 is measured about the runs' mean impact
@@ -14,6 +14,7 @@ import pandas as pd
 
 from glider_rl.evaluation.rollout import COURSE_TOLERANCE_KM, on_course, reached_ground, succeeded
 from glider_rl.evaluation.scenarios import NOMINAL_RUN
+from glider_rl.sim.uncertainty import LEVELS
 
 
 def cep50(points: np.ndarray, center: np.ndarray | None = None) -> float:
@@ -45,7 +46,8 @@ def failure_counts(group: pd.DataFrame) -> str:
 
 
 def per_cell(summary: pd.DataFrame, course_tolerance_km: float = COURSE_TOLERANCE_KM) -> pd.DataFrame:
-    """Per controller x launch x condition: success (and its parts), failures, range, cross-track, CEP50, time.
+    """Per controller x launch x condition x uncertainty level: success (and its parts), failures, range,
+    cross-track, CEP50, time.
 
     Spreads are sample statistics (std with ddof=1, CEP50 about the mean) and NaN for a single run.
     """
@@ -53,13 +55,19 @@ def per_cell(summary: pd.DataFrame, course_tolerance_km: float = COURSE_TOLERANC
         summary = judge(summary, course_tolerance_km)
     rows = []
     runs = summary[summary.run != NOMINAL_RUN]
-    for (controller, launch, condition), group in runs.groupby(["controller", "launch", "condition"], sort=True):
+    if "uncertainty" not in runs:
+        runs = runs.assign(uncertainty="none")
+    level_order = {name: i for i, name in enumerate(LEVELS)}
+    keys = ["controller", "launch", "condition", "uncertainty"]
+    for (controller, launch, condition, level), group in sorted(runs.groupby(keys, sort=False),
+                                                                 key=lambda kv: (*kv[0][:3], level_order[kv[0][3]])):
         nominal = summary[(summary.controller == controller) & (summary.launch == launch)
                           & (summary.run == NOMINAL_RUN)]
         impacts = group[["impact_north_km", "impact_east_km"]].dropna().to_numpy()
         center = nominal[["impact_north_km", "impact_east_km"]].dropna().to_numpy()
         rows.append({
-            "controller": controller, "launch": launch, "condition": condition, "runs": len(group),
+            "controller": controller, "launch": launch, "condition": condition, "uncertainty": level,
+            "runs": len(group),
             "success_rate": float(group.success.mean()),
             "reached_ground_rate": float(group.reached_ground.mean()),
             "on_course_rate": float(group.on_course.mean()),

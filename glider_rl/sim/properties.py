@@ -46,6 +46,10 @@ REQUIRED_INPUTS = (RCF_CMD_NORM, LCF_CMD_NORM)  # what an aircraft must define f
 PITCH_CMD_NORM = "fcs/pitch-cmd-norm"
 YAW_CMD_NORM = "fcs/yaw-cmd-norm"
 RCF_POS_RAD = "fcs/rcf-pos-rad"
+FIN_LAG_PER_SEC = "fcs/fin-lag-per-sec"  # the fin actuators' first-order lag, 1/s (1 / time constant)
+FIN_RATE_LIMIT_RAD_SEC = "fcs/fin-rate-limit-rad_sec"
+RCF_BIAS_RAD = "fcs/rcf-bias-rad"  # a fin's zero offset, added to its demand
+LCF_BIAS_RAD = "fcs/lcf-bias-rad"
 LCF_POS_RAD = "fcs/lcf-pos-rad"
 
 # Aerodynamic and derived quantities
@@ -76,6 +80,16 @@ WDOT_FT_SEC2 = "accelerations/wdot-ft_sec2"
 PDOT_RAD_SEC2 = "accelerations/pdot-rad_sec2"
 QDOT_RAD_SEC2 = "accelerations/qdot-rad_sec2"
 RDOT_RAD_SEC2 = "accelerations/rdot-rad_sec2"
+
+# Model error (Systems/vtail_glider_uncertainty.xml): factors on the generated aerodynamics, 1 nominal
+CL_SCALE = "uncertainty/cl-scale"
+CD_SCALE = "uncertainty/cd-scale"
+CM_SCALE = "uncertainty/cm-scale"
+DAMPING_SCALE = "uncertainty/damping-scale"
+RCF_EFFECTIVENESS = "uncertainty/rcf-effectiveness"
+LCF_EFFECTIVENESS = "uncertainty/lcf-effectiveness"
+POINTMASS_WEIGHT_FMT = "inertia/pointmass-weight-lbs[{}]"  # vtail_glider.xml's seven, weight 0 nominal
+EMPTY_WEIGHT_LBS = "inertia/empty-weight-lbs"
 
 # Mass properties (read back to check the aircraft file against Table 1)
 MASS_SLUGS = "inertia/mass-slugs"

@@ -13,6 +13,7 @@ from glider_rl.common.units import ft_per_rad
 from glider_rl.sim import properties as prop
 from glider_rl.sim.assets import AIRCRAFT_NAME, AircraftNotFoundError, aircraft_xml, jsbsim_root, stock_scripts
 from glider_rl.sim.launch import LaunchCondition, get_launch
+from glider_rl.sim.uncertainty import ModelError
 
 SIM_RATE_HZ = 120.0  # Sec. 2.1 leaves it open; JSBSim's customary rate
 NEAR_GROUND_FT = 30.0  # below this, contacts are watched every frame (wing tips are within 1 ft of the cg)
@@ -28,17 +29,21 @@ class GliderSim:
     The 12-state vector of eq. (2) is ``[U, V, W, phi, theta, psi, P, Q, R, h, P_N, P_E]`` in
     ft/s, rad, rad/s and ft; P_N and P_E are ft north and east of the launch point. Fin
     commands are the normalised ``fcs/rcf-cmd-norm`` and ``fcs/lcf-cmd-norm`` in [-1, 1].
-    Per-step reads and writes go through property nodes, not string look-ups.
+    Per-step reads and writes go through property nodes, not string look-ups. ``model`` is the
+    aircraft it flies (``glider_rl.sim.uncertainty``; default the nominal one), set again after
+    every load of the models.
     """
 
     def __init__(self, root: str | Path | None = None, aircraft: str = AIRCRAFT_NAME,
-                 rate_hz: float = SIM_RATE_HZ, output_directive: str | Path | None = None) -> None:
+                 rate_hz: float = SIM_RATE_HZ, output_directive: str | Path | None = None,
+                 model: ModelError | None = None) -> None:
         root_path = Path(root) if root is not None else jsbsim_root()
         aircraft_xml(root_path, aircraft)  # raises AircraftNotFoundError naming the path
         jsbsim.FGJSBBase().debug_lvl = 0
         self.rate_hz = rate_hz
         self.root, self.aircraft = root_path, aircraft
         self.output_directive = output_directive  # a JSBSim <output> file (FlightGear, sockets), kept over reloads
+        self.model = model or ModelError()
         self._load()
         self._origin = (0.0, 0.0)
         self._ft_per_rad = (1.0, 1.0)
@@ -73,6 +78,7 @@ class GliderSim:
         self._h_agl = self._node(prop.H_AGL_FT)
         units = int(self.get(prop.CONTACT_UNITS))
         self._wow = [self._node(prop.CONTACT_WOW_FMT.format(i)) for i in range(units)]
+        self.model.apply(self)
 
     # ----------------------------------------------------------------- properties
     def get(self, name: str) -> float:
@@ -88,14 +94,17 @@ class GliderSim:
         return self._node(name)
 
     # ----------------------------------------------------------------- initialisation
-    def reset_models(self, seed: int) -> None:
+    def reset_models(self, seed: int, model: ModelError | None = None) -> None:
         """Rebuild every JSBSim model from the aircraft files and seed JSBSim's random generator.
 
         ``reset_to_initial_conditions`` is not enough: a reused ``FGFDMExec`` keeps some memory
         of its previous flights (the same launch flown 5 s after another differs by 1e-10 ft),
         so a seed would not replay bit for bit. A rebuild costs about 7 ms. Property nodes
         taken with :meth:`node` before the reset belong to the old models: take them again.
+        ``model`` (if given) is the aircraft flown from now on.
         """
+        if model is not None:
+            self.model = model
         self._load()
         self.set(prop.RANDOM_SEED, seed)
 

@@ -218,6 +218,38 @@ def optimal_glide(schedule: pd.DataFrame, png: Path, label: str) -> Path:
     return png
 
 
+def robustness(stats: pd.DataFrame, png: Path) -> Path:
+    """Each controller's success and mean % of limit against the uncertainty level: a column per launch x condition.
+
+    The level axis is ``glider_rl.sim.uncertainty.LEVELS`` in order; % of limit is over the runs that reached
+    the ground (each against its own true aircraft's limit).
+    """
+    from glider_rl.sim.uncertainty import LEVELS
+
+    order = [lv for lv in LEVELS if lv in set(stats.uncertainty)]
+    cells = list(dict.fromkeys(zip(stats.launch, stats.condition, strict=True)))
+    look = styles(list(dict.fromkeys(stats.controller)))
+    fig, axes = plt.subplots(2, len(cells), figsize=(4.2 * len(cells), 6.4), squeeze=False, sharex=True)
+    for j, (launch, condition) in enumerate(cells):
+        cell = stats[(stats.launch == launch) & (stats.condition == condition)]
+        for controller, rows in cell.groupby("controller", sort=False):
+            rows = rows.set_index("uncertainty").reindex(order)
+            x = np.arange(len(order))
+            axes[0, j].plot(x, 100.0 * rows.success_rate, marker="o", label=controller, **look[controller])
+            axes[1, j].plot(x, rows.range_pct_of_limit_mean, marker="o", label=controller, **look[controller])
+        axes[0, j].set_title(f"{launch} {condition}")
+        axes[0, j].set_ylim(-5, 105)
+        axes[1, j].set_xticks(range(len(order)), order)
+        axes[1, j].set_xlabel("uncertainty level")
+        for ax in axes[:, j]:
+            ax.grid(True, alpha=0.3)
+    axes[0, 0].set_ylabel("success %")
+    axes[1, 0].set_ylabel("mean % of range limit")
+    axes[0, -1].legend(fontsize=8)
+    _save(fig, png)
+    return png
+
+
 def plot_learning_curve(progress_csv: Path, png: Path) -> None:
     """Episode return against episode (the analogue of the paper's Fig. 8), evaluations marked."""
     rows = pd.read_csv(progress_csv)
