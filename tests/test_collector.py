@@ -49,3 +49,22 @@ def test_the_step_budget_ends_the_episode_on_its_step() -> None:
     steps, _, end = fly(CONFIG, episode=0, env_steps=9_990)
     assert len(steps) == 10 and steps[-1].truncated and not steps[-1].terminated
     assert end.info["time_s"] == pytest.approx(1.0)
+
+
+def test_privileged_labels_read_the_truth_the_student_reads_its_sensors() -> None:
+    """Under moderate sensors the student's features come from the sensed observation, the labels from the true
+    state: the demonstrator's action at ``info["state"]``, not at the observation."""
+    config = TrainConfig(launch="LC2", reward="range", steps=10_000, exploration_steps=10_000, exploration="lqr",
+                         demonstrator="lqr-glide", uncertainty="moderate", privileged_labels=True,
+                         max_flight_time_s=2.0)
+    steps, _, _ = fly(config, episode=1, env_steps=0)
+    env = GliderEnv(launch="LC2", reward="range", max_flight_time_s=2.0, uncertainty="moderate")
+    obs, info = env.reset(seed=episode_seed(config.seed, 1))
+    teacher, naive = make_lqr("lqr-glide", "LC2"), make_lqr("lqr-glide", "LC2")
+    gaps = []
+    for step in steps:
+        np.testing.assert_array_equal(step.obs, features(obs, 0.0))
+        np.testing.assert_allclose(step.advice, np.clip(teacher(np.asarray(info["state"])), -1.0, 1.0), atol=1e-6)
+        gaps.append(np.abs(step.advice - np.clip(naive(obs), -1.0, 1.0)).max())
+        obs, _, _, _, info = env.step(step.action)
+    assert max(gaps) > 1e-3  # the observation is not the truth: labels from it would differ

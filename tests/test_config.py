@@ -28,6 +28,8 @@ BASE = TrainConfig(launch="LC2", reward="range", episodes=2, exploration_steps=4
     ("pretrain_lr", -1.0, "pretrain_lr must be positive"),
     ("demo_flare_clearance_ft", -5.0, "demo_flare_clearance_ft must be >= 0, got -5.0"),
     ("demonstrator_labels", True, "demonstrator_labels needs exploration 'lqr'"),
+    ("privileged_labels", True, "privileged_labels needs exploration 'lqr'"),
+    ("uncertainty", "extreme", "unknown uncertainty 'extreme'; valid: none, light, moderate, severe"),
     ("handover_share", 1.0, r"handover_share must be in \[0, 1\), got 1.0"),
     ("handover_share", 0.5, "handover_share needs exploration 'lqr'"),
     ("handover_energy_ft", [9.0, 3.0], "handover_energy_ft must be .low, high. with 0 <= low <= high"),

@@ -302,7 +302,7 @@ class LQRController:
         """Clear the cross-range integral (the only state the controller keeps)."""
         self._y_int = 0.0
 
-    def _segment(self, value: float) -> tuple[int, float]:
+    def segment(self, value: float) -> tuple[int, float]:
         h = self._h
         if len(h) == 1 or value <= h[0]:
             return 0, 0.0
@@ -311,10 +311,11 @@ class LQRController:
 
     def gains(self, value: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """K, z0, u0 interpolated linearly at the schedule variable (held beyond the end points)."""
-        i, f = self._segment(value)
+        i, f = self.segment(value)
         return self._K[i] + f * self._dK[i], self._z0[i] + f * self._dz0[i], self._u0[i] + f * self._du0[i]
 
-    def __call__(self, obs: np.ndarray) -> np.ndarray:
+    def regulated(self, obs: np.ndarray) -> tuple[list[float], float]:
+        """The regulated states ``z`` of an observation and the schedule variable; advances the cross-range integral."""
         x = obs.tolist() if isinstance(obs, np.ndarray) else list(obs)
         _, y = to_course_frame(x[_P_N], x[_P_E], self._course)
         full = [*x[:5], wrap_pi(x[_PSI] - self._course), *x[6:10], y, self._y_int]
@@ -323,6 +324,10 @@ class LQRController:
             self._y_int += y * self._dt
         # per step: the scalar form of observations.energy_height_of (a NumPy call costs 4 of this call's 19 us)
         value = energy_height_ft(x[_H], math.sqrt(x[0] ** 2 + x[1] ** 2 + x[2] ** 2)) if self._energy else x[_H]
+        return z, value
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        z, value = self.regulated(obs)
         K, z0, u0 = self.gains(value)
         rcf, lcf = (u0 - K @ (np.array(z) - z0)).tolist()
         return np.array([min(max(rcf, -1.0), 1.0), min(max(lcf, -1.0), 1.0)], dtype=np.float32)

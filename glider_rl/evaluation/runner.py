@@ -24,6 +24,7 @@ from glider_rl.common.pause import pause_point
 from glider_rl.common.records import write_text
 from glider_rl.common.units import KT_TO_FPS
 from glider_rl.controllers.learned import Learned, PolicySource, SB3Policy, check_label, load, source_digests
+from glider_rl.controllers.lqg import make_controller
 from glider_rl.controllers.lqr import VARIANTS, make_lqr
 from glider_rl.controllers.policy import Policy
 from glider_rl.dynamics.optimal import OptimalControlError, OptimalGlide, SteadyWind, limit
@@ -69,17 +70,17 @@ class UnnormalisedPolicyWarning(UserWarning):
 
 _CACHE: dict[tuple, Any] = {}  # per worker process
 ORACLE = "lqr-optimal-oracle"
-PLANNED = ("lqr-optimal", ORACLE)  # planned per run from its launch
+PLANNED = ("lqr-optimal", "lqg-optimal", ORACLE)  # planned per run from its launch
 
 
 def _lqr(controller: str, launch: str, sim: GliderSim) -> Policy:
-    """An LQR variant for a launch, designed on ``sim``'s aircraft (a fresh calm copy of it: ``lqr.design``).
+    """An LQR (or LQG) variant for a launch, designed on ``sim``'s aircraft (a fresh calm copy of it: ``lqr.design``).
 
     Memoised per worker by everything the design depends on, the aircraft files' content included.
     """
     key = (controller, launch, str(sim.root), sim.aircraft, aircraft_digest(sim.root, sim.aircraft))
     if key not in _CACHE:
-        _CACHE[key] = make_lqr(controller, launch, sim=sim)
+        _CACHE[key] = make_controller(controller, launch, sim=sim)
     return _CACHE[key]
 
 
@@ -90,7 +91,8 @@ def _learned(source: PolicySource, launch: str) -> Learned:
     return _CACHE[key]
 
 
-def planned_from_sensors(sensed_launch: dict[str, float], launch: str, sim: GliderSim) -> Policy:
+def planned_from_sensors(sensed_launch: dict[str, float], launch: str, sim: GliderSim,
+                         controller: str = "lqr-optimal") -> Policy:
     """``lqr-optimal`` tracks the optimal glide from the launch state its sensors report, in calm air, as a guidance
     system that is told neither the dispersion nor the wind would.
 
@@ -100,11 +102,12 @@ def planned_from_sensors(sensed_launch: dict[str, float], launch: str, sim: Glid
     """
     nominal = get_launch(launch)
     sensed = replace(nominal, altitude_ft=sensed_launch["altitude_ft"], mach=sensed_launch["mach"])
-    return make_lqr("lqr-optimal", sensed, sim=sim, course_deg=nominal.heading_deg)
+    return make_controller(controller, sensed, sim=sim, course_deg=nominal.heading_deg)
 
 
 def _planned(env: GliderEnv, scenario: Scenario) -> Policy:
-    """The planned tracker of a run: ``lqr-optimal`` from what it senses, ``lqr-optimal-oracle`` from the truth.
+    """The planned tracker of a run: ``lqr-optimal`` (``lqg-optimal``) from what it senses, ``lqr-optimal-oracle``
+    from the truth.
 
     The env is reset with the scenario's seed to learn the launch (``fly`` resets it again with the same
     seed, so the glide is the same). The oracle, for analysis only, plans from the true dispersed launch
@@ -112,7 +115,7 @@ def _planned(env: GliderEnv, scenario: Scenario) -> Policy:
     """
     _, info = env.reset(seed=scenario.seed)
     if scenario.controller != ORACLE:
-        return planned_from_sensors(info["sensed_launch"], scenario.launch, env.sim)
+        return planned_from_sensors(info["sensed_launch"], scenario.launch, env.sim, scenario.controller)
     nominal = get_launch(scenario.launch)
     launched = replace(env.active_launch, heading_deg=nominal.heading_deg, alpha_deg=nominal.alpha_deg)
     return make_lqr("lqr-optimal", launched, sim=env.sim, course_deg=nominal.heading_deg,

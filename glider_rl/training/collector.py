@@ -37,7 +37,8 @@ def make_env(config: TrainConfig, launch: str, dispersion: bool | None = None) -
     """A training (``dispersion=None``: the config's dispersions) or evaluation env of a run."""
     disperse = config.dispersion if dispersion is None else dispersion
     return GliderEnv(launch=launch, condition=config.condition, reward=config.reward, observation=config.observation,
-                     max_flight_time_s=config.max_flight_time_s, dispersion=Dispersion() if disperse else None)
+                     max_flight_time_s=config.max_flight_time_s, dispersion=Dispersion() if disperse else None,
+                     uncertainty=config.uncertainty)
 
 
 def episode_seed(seed: int, episode: int) -> int:
@@ -77,7 +78,8 @@ class Collector:
         while not ended:
             check()
             exploring = env_steps < cfg.exploration_steps
-            advice = self._demonstrate(episode, obs) if exploring or cfg.demonstrator_labels else None
+            advice = self._demonstrate(episode, self._teacher_input(obs, info)) \
+                if exploring or cfg.demonstrator_labels else None
             if exploring:
                 pause_point("train.explore")
             action = act(x, advice, exploring)
@@ -104,10 +106,16 @@ class Collector:
         while energy_height_of(obs) > handover_ft:
             check()
             pause_point("train.handover")
-            obs, _, terminated, truncated, info = env.step(self._demonstrate(episode, obs) * self.action_scale)
+            teacher = self._teacher_input(obs, info)
+            obs, _, terminated, truncated, info = env.step(self._demonstrate(episode, teacher) * self.action_scale)
             if terminated or truncated:
                 return obs, info, True
         return obs, info, False
+
+    def _teacher_input(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
+        """What the demonstrator reads: the true state with ``privileged_labels`` (the LQR reads eq. 2's 12 states
+        only), else the student's observation."""
+        return np.asarray(info["state"]) if self.config.privileged_labels else obs
 
     def _demonstrate(self, episode: int, obs: np.ndarray) -> np.ndarray | None:
         """The demonstrator's noise-free action at ``obs`` in the actor's units (None with random exploration)."""

@@ -17,6 +17,7 @@ from glider_rl.envs.observations import OBSERVATIONS, feature_names
 from glider_rl.rl.buffer import ReplayBuffer
 from glider_rl.rl.ddpg import DDPGConfig, config_from_dict
 from glider_rl.sim.launch import get_launch
+from glider_rl.sim.uncertainty import LEVELS
 
 EXPLORATIONS = ("random", "lqr")
 # LQR variants that demonstrate; "lqr-optimal" tracks the range limit of the nominal launch in calm air (one plan
@@ -66,6 +67,12 @@ class TrainConfig:
     checkpoint_interval: int = 10  # episodes between last.pt writes
     max_flight_time_s: float = 1500.0
     dispersion: bool = False  # launch dispersions (env.Dispersion) in training episodes
+    # option: the uncertainty level drawn per training and evaluation episode (glider_rl.sim.uncertainty.LEVELS):
+    # model error, actuators and the sensors the policy reads through
+    uncertainty: str = "none"
+    # option: the demonstrator labels from the true state, the student learns from what its sensors read (privileged
+    # learning, "learning by cheating"); False: the demonstrator reads the student's own observation
+    privileged_labels: bool = False
     torch_threads: int = 1  # 2 make an update ~18 % faster on 2 cores but leave none for a second run
     agent: DDPGConfig = field(default_factory=DDPGConfig)
 
@@ -87,7 +94,8 @@ class TrainConfig:
 
     def _check_choices(self) -> None:
         for name, valid in (("best_metric", ("return", "range_km")), ("exploration", EXPLORATIONS),
-                            ("observation", OBSERVATIONS), ("demonstrator", DEMONSTRATORS)):
+                            ("observation", OBSERVATIONS), ("demonstrator", DEMONSTRATORS),
+                            ("uncertainty", tuple(LEVELS))):
             if getattr(self, name) not in valid:
                 raise ValueError(f"unknown {name} {getattr(self, name)!r}; valid: {', '.join(valid)}")
         headings = {get_launch(name).heading_deg for name in self.training_launches()}
@@ -121,6 +129,8 @@ class TrainConfig:
         """The options that only mean something with a demonstrator."""
         if self.demonstrator_labels and self.exploration != "lqr":
             raise ValueError("demonstrator_labels needs exploration 'lqr' (the demonstrator it names)")
+        if self.privileged_labels and self.exploration != "lqr":
+            raise ValueError("privileged_labels needs exploration 'lqr' (the demonstrator that labels)")
         if self.handover_share > 0.0 and self.exploration != "lqr":
             raise ValueError("handover_share needs exploration 'lqr' (the demonstrator that flies the handover)")
 
