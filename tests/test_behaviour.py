@@ -14,7 +14,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from glider_rl.controllers.lqr import VARIANTS, design, variant_config
+from glider_rl.controllers.lqr import design, variant_config
+from glider_rl.controllers.variants import LQR_VARIANTS
 from glider_rl.training.config import TrainConfig
 from glider_rl.training.trainer import Trainer
 
@@ -26,8 +27,8 @@ RETURN_RTOL = 1e-4  # a few torch updates, then short glides: rounding grows, bu
 @pytest.mark.parametrize("launch", ["LC1", "LC2"])
 def test_the_lqr_gains_are_the_recorded_ones(launch: str) -> None:
     recorded = json.loads((GOLDEN / "lqr_gains.json").read_text())[launch]
-    assert sorted(recorded) == sorted(VARIANTS)
-    for name in VARIANTS:
+    assert sorted(recorded) == sorted(LQR_VARIANTS)
+    for name in LQR_VARIANTS:
         gains = [point.K for point in design(launch, variant_config(name))]
         assert len(gains) == len(recorded[name]), name
         for i, (now, then) in enumerate(zip(gains, recorded[name], strict=True)):

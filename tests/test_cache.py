@@ -14,7 +14,8 @@ import pytest
 
 from glider_rl.common import cache
 from glider_rl.common.cache import CacheWarning
-from glider_rl.controllers.lqr import VARIANTS, make_lqr
+from glider_rl.controllers.lqr import make_lqr
+from glider_rl.controllers.variants import LQR_VARIANTS
 from glider_rl.dynamics.optimal import OptimalConfig, SteadyWind, limit
 from glider_rl.dynamics.polar import load_polar
 from glider_rl.envs.glider_env import GliderEnv
@@ -40,7 +41,7 @@ def _models(sim: GliderSim | None, folder: Path, monkeypatch: pytest.MonkeyPatch
     monkeypatch.setenv(cache.CACHE_ENV, str(folder))
     polar = load_polar(sim)
     glide = limit("LC2", SteadyWind(), load_polar(sim))
-    gains = {name: np.stack([p.K for p in make_lqr(name, "LC2", sim=sim).points]) for name in VARIANTS}
+    gains = {name: np.stack([p.K for p in make_lqr(name, "LC2", sim=sim).points]) for name in LQR_VARIANTS}
     return polar, glide, gains
 
 
@@ -51,7 +52,7 @@ def test_polar_limit_and_gains_through_a_flown_sim_equal_a_fresh_sims(flown, tmp
         np.testing.assert_array_equal(getattr(polar, name), getattr(fresh_polar, name), err_msg=name)
     assert glide.range_km == fresh_glide.range_km
     pd.testing.assert_frame_equal(glide.schedule, fresh_glide.schedule, check_exact=True)
-    for name in VARIANTS:
+    for name in LQR_VARIANTS:
         np.testing.assert_array_equal(gains[name], fresh_gains[name], err_msg=name)
 
 

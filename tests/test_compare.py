@@ -347,6 +347,10 @@ def test_uncertainty_axis_same_runs_and_draws_for_every_controller(tmp_path):
     stats = pd.read_csv(out / "stats.csv")
     assert list(stats.uncertainty) == ["none", "light", "none", "light"]
     assert (out / "figures" / "robustness.png").is_file()
+    degradation = markdown_rows(out / "robustness.md")
+    assert degradation[0] == ["controller", "uncertainty", "LC2 turbulence"]
+    assert [row[:2] for row in degradation[1:]] == [["lqr", "none"], ["lqr", "light"], ["lqr-glide", "none"],
+                                                    ["lqr-glide", "light"]]
     assert "uncertainty" in (out / "summary.md").read_text().splitlines()[0]
     assert (out / "trajectories" / "lqr_LC2_turbulence_light_0.csv").is_file()
 

@@ -78,7 +78,7 @@ def test_decoupled_drifts_from_an_initial_heading_error() -> None:
 
 def test_unknown_controller_lists_variants() -> None:
     valid = "valid: lqr, lqr-decoupled, lqr-integral, lqr-glide, lqr-optimal"
-    with pytest.raises(UnknownControllerError, match=f"unknown controller 'pid'; {valid}"):
+    with pytest.raises(UnknownControllerError, match=f"unknown LQR 'pid'; {valid}"):
         make_lqr("pid", "LC1")
 
 

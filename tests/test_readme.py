@@ -100,6 +100,23 @@ def test_the_matrix_bullets_are_read_off_matrix_stats_csv() -> None:
     assert f"({min(ddpg):.1f}–{max(ddpg):.1f} % against\n  {min(optimal):.1f}–{max(optimal):.1f} %)" in README
 
 
+def test_the_degradation_table_is_robustness_md() -> None:
+    written = (REPO / "results" / "robustness" / "robustness.md").read_text().splitlines()[2:]
+    rows = [[cell.strip() for cell in re.split(r"(?<!\\)\|", line.strip())[1:-1]] for line in written]
+    assert table_after("**Degradation**") == rows
+
+
+def test_the_robust_seed_table_is_seeds_csv() -> None:
+    seeds = pd.read_csv(REPO / "results" / "robustness" / "seeds.csv").set_index("seed")
+    shown = table_after("Four seeds of the recipe on the matrix above")
+    assert [int(row[0]) for row in shown] == list(seeds.index)
+    for row in shown:
+        s = seeds.loc[int(row[0])]
+        levels = ("none", "light", "moderate", "severe")
+        assert row[1:5] == [f"{s[f'success_{lv}']:.0%} · {s[f'pct_of_limit_{lv}']:.1f}" for lv in levels]
+        assert row[5] == f"{s.wall_min:.1f}"
+
+
 def python_blocks() -> list[str]:
     """The README's ```python blocks, in order, dedented (one is inside a bullet)."""
     blocks = re.findall(r"^( *)```python\n(.*?)^\1```", README, flags=re.M | re.S)

@@ -272,6 +272,7 @@ def _run_comparison(args: argparse.Namespace, argv: list[str] | None, learner) -
         _write_acmi(todo, args.out / "trajectories")
     drawn = _compare_figures(args, summary, args.out, plots)
     if len(args.uncertainty) > 1:
+        write_text(args.out / "robustness.md", reports.degradation(stats))
         plots.robustness(stats, args.out / "figures" / "robustness.png")
     print(reports.text_table(stats), end="")
     print(f"glider-compare: wrote {args.out}/: summary.csv, stats.csv, summary.md, trajectories/"

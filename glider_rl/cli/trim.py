@@ -6,7 +6,7 @@ import dataclasses
 import json
 
 from glider_rl.cli.runner import airframe_arguments, argument_parser, command, fail
-from glider_rl.controllers.variants import VARIANTS
+from glider_rl.controllers.variants import LQR_VARIANTS
 from glider_rl.sim.assets import AircraftNotFoundError
 from glider_rl.sim.launch import (
     LAUNCH_CONDITIONS,
@@ -28,7 +28,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--altitude-ft", type=float, default=None, help="trim altitude (default: the launch's)")
     parser.add_argument("--mach", type=float, default=None, help="trim Mach number (default: the launch's)")
     parser.add_argument("--json", action="store_true", help="print one JSON object instead of tables")
-    parser.add_argument("--lqr", nargs="?", const="lqr", choices=VARIANTS, default=None,
+    parser.add_argument("--lqr", nargs="?", const="lqr", choices=LQR_VARIANTS, default=None,
                         help="also design the LQR (default variant: lqr) and print eigenvalues, gains, margins")
     airframe_arguments(parser)
     args = parser.parse_args(argv)

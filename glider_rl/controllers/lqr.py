@@ -41,7 +41,7 @@ import control
 import numpy as np
 
 from glider_rl.common.units import DEG_TO_RAD, energy_height_ft, to_course_frame, wrap_pi
-from glider_rl.controllers.variants import SET_POINTS, VARIANTS
+from glider_rl.controllers.variants import LQR_VARIANTS, ORACLES, SET_POINTS
 from glider_rl.dynamics.linearise import LinearModel, linearise, linearise_at
 from glider_rl.dynamics.optimal import OptimalGlide, SteadyWind, limit, reference_body_states
 from glider_rl.dynamics.polar import load_polar
@@ -62,7 +62,7 @@ _Z_INDEX = {**_STATE_INDEX, "y": 10, "y_int": 11}
 
 
 class UnknownControllerError(ValueError):
-    """A controller name that is not one of VARIANTS."""
+    """A controller name that is not one of the LQR variants."""
 
 
 @dataclass(frozen=True)
@@ -336,7 +336,7 @@ class LQRController:
 def make_lqr(name: str, launch: str | LaunchCondition, config: LQRConfig | None = None,
              sim: GliderSim | None = None, course_deg: float | None = None,
              wind: SteadyWind | None = None) -> LQRController:
-    """A named variant (VARIANTS) designed for ``launch``.
+    """A named LQR variant (``variants.LQR_VARIANTS`` or the oracle) designed for ``launch``.
 
     ``config.alpha_deg`` designs ``lqr`` to hold another angle of attack than the launch's trim;
     ``wind`` is the steady wind ``lqr-optimal``'s reference glide is optimised for (default calm).
@@ -354,8 +354,9 @@ def variant_config(name: str, config: LQRConfig | None = None) -> LQRConfig:
     paper's), ``lqr-integral`` (plus the cross-range integral), ``lqr-glide`` (the integral design
     at the speed for best glide) and ``lqr-optimal`` (the integral design tracking the optimal glide).
     """
-    if name not in VARIANTS:
-        raise UnknownControllerError(f"unknown controller {name!r}; valid: {', '.join(VARIANTS)}")
+    if name not in (*LQR_VARIANTS, *ORACLES):
+        raise UnknownControllerError(f"unknown LQR {name!r}; valid: {', '.join((*LQR_VARIANTS, *ORACLES))} (an LQG: "
+                                     "controllers.lqg.make_controller)")
     cfg = config or LQRConfig()
     set_point = {"lqr-glide": "best-glide", "lqr-optimal": "optimal", "lqr-optimal-oracle": "optimal"}.get(
         name, cfg.set_point)

@@ -170,6 +170,19 @@ class GliderEnv(gym.Env):
     ``downrange_m``, ``crossrange_m``, ``h_ft``, ``alpha_deg``, ``beta_deg``, ``mach`` and the
     fin positions ``rcf_deg``, ``lcf_deg``.
 
+    ## Uncertainty
+
+    ``uncertainty=`` (or ``reset(options={"uncertainty": ...})``) names a level of
+    ``glider_rl.sim.uncertainty.LEVELS``: ``none`` (default: the nominal aircraft, the true state),
+    ``light``, ``moderate`` or ``severe``. Each episode then flies an aircraft drawn from its seed
+    (aerodynamic scale factors, mass, inertia, cg, slower actuators, fin biases; at ``severe`` one
+    fin loses part of its effectiveness mid-glide), and the observation passes through the
+    sensor model of ``glider_rl.envs.sensors`` (bias, lag, noise, quantum per channel; the
+    derived channels, cross-range and course error, from the sensed position and ground
+    velocity). Rewards, terminations and ``info``'s flight values stay the truth. ``reset``'s
+    info adds ``uncertainty`` (the level and the drawn factors) and ``sensed_launch`` (the launch's
+    altitude and Mach as the sensors read them: what a planner may know).
+
     ## Rendering
 
     ``render_mode="rgb_array"``: ``render()`` returns a 360 x 960 RGB frame (``glider_rl.envs.render``):
@@ -189,8 +202,8 @@ class GliderEnv(gym.Env):
     ``aircraft`` (a JSBSim root and aircraft name: your own airframe, with the two fin command
     inputs of ``properties.py``), ``flightgear_port`` (JSBSim streams FlightGear's native-fdm
     packets there; watch with ``fgfs --fdm=null --native-fdm=socket,in,60,,PORT,udp``).
-    ``reset(seed=...)`` also seeds JSBSim's turbulence, and rebuilds JSBSim's models, so a seed
-    replays bit for bit whatever was flown before.
+    ``uncertainty`` (see above). ``reset(seed=...)`` also seeds JSBSim's turbulence, the drawn aircraft and the
+    sensors, and rebuilds JSBSim's models, so a seed replays bit for bit whatever was flown before.
 
     ## Version History
 

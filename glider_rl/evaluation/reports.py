@@ -59,3 +59,46 @@ def text_table(stats: pd.DataFrame) -> str:
     layout = _layout(stats)
     return tabulate([_cells(r, layout) for r in stats.itertuples()], headers=[h for h, _, _ in layout],
                     tablefmt="simple", disable_numparse=True) + "\n"
+
+
+def degradation(stats: pd.DataFrame) -> str:
+    """The degradation table (``robustness.md``): a row per controller and uncertainty level, a column per launch x
+    condition, each cell ``success · mean % of limit``."""
+    from glider_rl.sim.uncertainty import LEVELS
+
+    cells = list(dict.fromkeys(zip(stats.launch, stats.condition, strict=True)))
+    order = {name: i for i, name in enumerate(LEVELS)}
+    rows = []
+    keys = sorted(dict.fromkeys(zip(stats.controller, stats.uncertainty, strict=True)),
+                  key=lambda k: (list(dict.fromkeys(stats.controller)).index(k[0]), order[k[1]]))
+    for controller, level in keys:
+        row = [controller, level]
+        for launch, condition in cells:
+            cell = stats[(stats.controller == controller) & (stats.uncertainty == level) & (stats.launch == launch)
+                         & (stats.condition == condition)]
+            if not len(cell):
+                row.append("")
+                continue
+            r = cell.iloc[0]
+            pct = f"{r.range_pct_of_limit_mean:.1f}" if math.isfinite(r.range_pct_of_limit_mean) else "n/a"
+            row.append(f"{r.success_rate:.0%} · {pct}")
+        rows.append(row)
+    header = ["controller", "uncertainty", *(f"{launch} {condition}" for launch, condition in cells)]
+    return tabulate(rows, headers=header, tablefmt="github", disable_numparse=True) + "\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m glider_rl.evaluation.reports STATS.csv...``: the degradation table of comparisons flown on the same
+    scenarios (the same ``--seed``, ``--runs``, launches, conditions and levels), each adding its controllers."""
+    import sys
+
+    paths = sys.argv[1:] if argv is None else argv
+    if not paths:
+        print("usage: python -m glider_rl.evaluation.reports STATS.csv [STATS.csv ...]", file=sys.stderr)
+        return 2
+    print(degradation(pd.concat([pd.read_csv(p) for p in paths], ignore_index=True)), end="")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -25,8 +25,9 @@ from glider_rl.common.records import write_text
 from glider_rl.common.units import KT_TO_FPS
 from glider_rl.controllers.learned import Learned, PolicySource, SB3Policy, check_label, load, source_digests
 from glider_rl.controllers.lqg import make_controller
-from glider_rl.controllers.lqr import VARIANTS, make_lqr
+from glider_rl.controllers.lqr import make_lqr
 from glider_rl.controllers.policy import Policy
+from glider_rl.controllers.variants import VARIANTS
 from glider_rl.dynamics.optimal import OptimalControlError, OptimalGlide, SteadyWind, limit
 from glider_rl.dynamics.polar import load_polar
 from glider_rl.envs.glider_env import Dispersion, GliderEnv
