@@ -83,8 +83,8 @@ class LQGController:
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         z, value = self.lqr.regulated(obs)
-        K, z0, u0 = self.lqr.gains(value)
-        i, f = self.lqr.segment(value)  # the LQR's own interpolation of its schedule
+        i, f = self.lqr.segment(value)  # the LQR's own interpolation of its schedule, for its gains and the filter's
+        K, z0, u0 = self.lqr.gains_at(i, f)
         Ad, Bd, M = (t[i] + f * d[i] for t, d in zip(self._tables, self._deltas, strict=True))
         measured = np.array(z) - z0
         if self._estimate is None:

@@ -311,7 +311,10 @@ class LQRController:
 
     def gains(self, value: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """K, z0, u0 interpolated linearly at the schedule variable (held beyond the end points)."""
-        i, f = self.segment(value)
+        return self.gains_at(*self.segment(value))
+
+    def gains_at(self, i: int, f: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """K, z0, u0 at fraction ``f`` of segment ``i`` (:meth:`segment`)."""
         return self._K[i] + f * self._dK[i], self._z0[i] + f * self._dz0[i], self._u0[i] + f * self._du0[i]
 
     def regulated(self, obs: np.ndarray) -> tuple[list[float], float]:

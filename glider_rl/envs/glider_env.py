@@ -257,6 +257,7 @@ class GliderEnv(gym.Env):
         self._action = (0.0, 0.0)
         self._crossrange_integral_ft_s = 0.0
         self._gust_pending = False
+        self._failure_pending = False
         self._sensors = Sensors(self.dt_s)
         self._seen: Flight | None = None  # the flight as the sensors see it
         self.active_uncertainty: Draw | None = None
@@ -362,12 +363,18 @@ class GliderEnv(gym.Env):
         self._h_dot = node(prop.H_DOT_FPS)  # the frame's flight-path angle
 
     def _read_flight(self, x: list[float]) -> Flight:
+        return self._flight_of(x, self._v_north.get_double_value(), self._v_east.get_double_value(),
+                               self._vt.get_double_value(), self._alpha.get_double_value(),
+                               self._beta.get_double_value(), self._mach.get_double_value())
+
+    def _flight_of(self, x: list[float], v_north_fps: float, v_east_fps: float, vt_fps: float, alpha_rad: float,
+                   beta_rad: float, mach: float) -> Flight:
+        """The flight of a state and its air data: the course frame from P_N, P_E, the course error from the track."""
         downrange_ft, crossrange_ft = to_course_frame(x[10], x[11], self._course)
-        track = math.atan2(self._v_east.get_double_value(), self._v_north.get_double_value())
+        track = math.atan2(v_east_fps, v_north_fps)
         return Flight(  # positional: this runs every step
-            x[6], x[7], x[8], x[9], downrange_ft, crossrange_ft, wrap_pi(track - self._course),
-            self._vt.get_double_value(), self._alpha.get_double_value(), self._beta.get_double_value(),
-            self._mach.get_double_value(),
+            x[6], x[7], x[8], x[9], downrange_ft, crossrange_ft, wrap_pi(track - self._course), vt_fps, alpha_rad,
+            beta_rad, mach,
         )
 
     def _sense(self, x: list[float], flight: Flight) -> tuple[list[float], Flight]:
@@ -376,12 +383,9 @@ class GliderEnv(gym.Env):
             return x, flight
         truth = [*x, flight.alpha_rad, flight.beta_rad, flight.mach, self._v_north.get_double_value(),
                  self._v_east.get_double_value()]
-        seen = self._sensors.read(np.array(truth))
-        seen_x = seen[:12].tolist()
-        downrange_ft, crossrange_ft = to_course_frame(seen_x[10], seen_x[11], self._course)
-        course_error = wrap_pi(math.atan2(seen[16], seen[15]) - self._course)
-        return seen_x, Flight(seen_x[6], seen_x[7], seen_x[8], seen_x[9], downrange_ft, crossrange_ft, course_error,
-                              flight.vt_fps, float(seen[12]), float(seen[13]), float(seen[14]))
+        seen = self._sensors.read(np.array(truth)).tolist()
+        seen_x = seen[:12]
+        return seen_x, self._flight_of(seen_x, seen[15], seen[16], flight.vt_fps, *seen[12:15])
 
     def _observe(self, x: list[float], flight: Flight) -> np.ndarray:
         """Clipped into the bounds; a NaN (a ``nonfinite`` end) keeps the previous observation's value."""

@@ -67,10 +67,11 @@ def degradation(stats: pd.DataFrame) -> str:
     from glider_rl.sim.uncertainty import LEVELS
 
     cells = list(dict.fromkeys(zip(stats.launch, stats.condition, strict=True)))
-    order = {name: i for i, name in enumerate(LEVELS)}
+    controllers = {name: i for i, name in enumerate(dict.fromkeys(stats.controller))}  # in the stats' order
+    levels = {name: i for i, name in enumerate(LEVELS)}
     rows = []
     keys = sorted(dict.fromkeys(zip(stats.controller, stats.uncertainty, strict=True)),
-                  key=lambda k: (list(dict.fromkeys(stats.controller)).index(k[0]), order[k[1]]))
+                  key=lambda k: (controllers[k[0]], levels[k[1]]))
     for controller, level in keys:
         row = [controller, level]
         for launch, condition in cells:
