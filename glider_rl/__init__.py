@@ -27,10 +27,12 @@ except PackageNotFoundError:  # a source tree that was never installed
 
 ENV_ID = "glider_rl/VTailGlider-v0"
 register(id=ENV_ID, entry_point="glider_rl.envs.glider_env:GliderEnv")
+TARGET_ENV_ID = "glider_rl/VTailGlider-Target-v0"
+register(id=TARGET_ENV_ID, entry_point="glider_rl.envs.target:TargetEnv")
 
 _PUBLIC = {"GliderEnv": "glider_rl.envs.glider_env", "make_lqr": "glider_rl.controllers.lqr",
            "fly": "glider_rl.evaluation.rollout"}
-__all__ = ["ENV_ID", "__version__", *_PUBLIC]
+__all__ = ["ENV_ID", "TARGET_ENV_ID", "__version__", *_PUBLIC]
 
 
 def __getattr__(name: str) -> Any:

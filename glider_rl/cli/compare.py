@@ -11,7 +11,7 @@ from pathlib import Path
 
 from glider_rl.cli.runner import airframe, airframe_arguments, argument_parser, check_folder_and_backend, command, fail
 from glider_rl.common.termination import stopped_by
-from glider_rl.controllers.variants import BASELINES, VARIANTS
+from glider_rl.controllers.variants import BASELINES, GUIDANCE, VARIANTS
 from glider_rl.envs.observations import OBSERVATIONS
 from glider_rl.sim.assets import AircraftNotFoundError
 from glider_rl.sim.launch import (
@@ -39,8 +39,9 @@ def main(argv: list[str] | None = None) -> int:
     parser = argument_parser("glider-compare", main.__doc__)
     parser.add_argument("--list", action="store_true", help="list the launches, conditions and controllers, and exit")
     controllers = parser.add_argument_group("controllers", "what flies (a learned --policy and the baselines)")
-    controllers.add_argument("--controllers", nargs="+", default=list(BASELINES),
-                             help=f"any of {', '.join(scenarios.CONTROLLERS)} ('learned' or 'ddpg' is the --policy)")
+    controllers.add_argument("--controllers", nargs="+", default=None,
+                             help=f"any of {', '.join(scenarios.CONTROLLERS)} ('learned' or 'ddpg' is the --policy); "
+                                  f"--task target: {', '.join(GUIDANCE)} (default: all the baselines of the task)")
     controllers.add_argument("--policy", default=None,
                              help="the learned controller: a glider-train checkpoint (.pt), a Stable-Baselines3 model "
                                   "(.zip: TD3, SAC, DDPG, PPO or A2C trained on a GliderEnv observation), or "
@@ -57,6 +58,13 @@ def main(argv: list[str] | None = None) -> int:
     controllers.add_argument("--control-hz", type=float, default=None,
                              help="the control rate the model was trained at (default: from a .pt checkpoint, else 10)")
     scenarios_group = parser.add_argument_group("scenarios", "the scenarios every controller flies")
+    scenarios_group.add_argument("--task", default="glide", choices=("glide", "target"),
+                                 help="glide: the maximum-range glide along the course; target: glide to an aim point "
+                                      "drawn per run over 15-90 %% of the footprint (the miss, CEP50 about the aim)")
+    scenarios_group.add_argument("--footprint-bearings", type=int, default=36,
+                                 help="--task target: the bearings of the footprint aim points are drawn in")
+    scenarios_group.add_argument("--footprint-nodes", type=int, default=80,
+                                 help="--task target: the footprint's collocation intervals per bearing")
     scenarios_group.add_argument("--launch", nargs="+", default=["LC1", "LC2"], help="launch conditions")
     scenarios_group.add_argument("--condition", nargs="+", default=["calm"],
                                  help="calm, wind, random-wind (0-30 kt drawn per run), turbulence, gusts or a + mix")
@@ -150,11 +158,18 @@ def _check_compare_args(args: argparse.Namespace) -> tuple[str, object] | None:
     from glider_rl.evaluation import scenarios
     from glider_rl.parallel.workers import available_cores
 
+    _check_task(args)
     scenarios.check_inputs(args.controllers, args.launch, args.condition, args.runs, args.policy, args.limit,
-                           args.uncertainty)
+                           args.uncertainty, GUIDANCE if args.task == "target" else scenarios.CONTROLLERS)
     if not (math.isfinite(args.course_tolerance_km) and args.course_tolerance_km > 0):
         raise scenarios.CompareError(f"--course-tolerance-km must be a positive number, got {args.course_tolerance_km}")
     args.env_kwargs = airframe(args)
+    if args.task == "target":
+        from glider_rl.dynamics.footprint import FootprintConfig
+        from glider_rl.envs.target import TargetConfig
+
+        args.env_kwargs["target"] = TargetConfig(footprint=FootprintConfig(bearings=args.footprint_bearings,
+                                                                           nodes=args.footprint_nodes))
     if args.max_flight_time_s is not None:
         args.env_kwargs["max_flight_time_s"] = args.max_flight_time_s
     args.cells = _figure_cells(args.figures, [a.upper() for a in args.launch], args.condition)
@@ -166,6 +181,21 @@ def _check_compare_args(args: argparse.Namespace) -> tuple[str, object] | None:
         print(f"glider-compare: --jobs {args.jobs} capped at the {cores} cores available", file=sys.stderr)
         args.jobs = cores
     return learner
+
+
+def _check_task(args: argparse.Namespace) -> None:
+    """The task's controllers (its baselines by default) and its options."""
+    from glider_rl.evaluation.scenarios import CompareError
+
+    if args.controllers is None:
+        args.controllers = list(GUIDANCE if args.task == "target" else BASELINES)
+    if args.task == "target":
+        if args.footprint_bearings < 4:
+            raise CompareError(f"--footprint-bearings must be at least 4, got {args.footprint_bearings}")
+        if args.footprint_nodes < 10:
+            raise CompareError(f"--footprint-nodes must be at least 10, got {args.footprint_nodes}")
+        if args.acmi:
+            raise CompareError("--acmi is not written for --task target yet")
 
 
 def _learner(args: argparse.Namespace) -> tuple[str, object] | None:
@@ -239,6 +269,8 @@ def _run_comparison(args: argparse.Namespace, argv: list[str] | None, learner) -
 
         torch.set_num_threads(1)  # as in every pool worker: --jobs 1 and --jobs N fly the same numbers
     launches = [a.upper() for a in args.launch]
+    if args.task == "target":
+        return _run_target(args, argv, launches)
     todo = scenarios.grid(args.controllers, launches, args.condition, args.runs, args.seed, args.uncertainty)
     runs_dir = args.out / "runs"
     done, damaged = _kept_rows(todo, runs_dir)
@@ -280,13 +312,76 @@ def _run_comparison(args: argparse.Namespace, argv: list[str] | None, learner) -
     return _said_errors(summary)
 
 
-def _kept_rows(todo: list, runs_dir: Path) -> tuple[dict[str, dict], int]:
+def _run_target(args: argparse.Namespace, argv: list[str] | None, launches: list[str]) -> int:
+    """``--task target``: the footprints solved once here, the runs flown (and resumed) as the glide's, the miss
+    tables and a figure per cell written."""
+    from tqdm import tqdm
+
+    from glider_rl.common.records import run_metadata, write_json, write_text
+    from glider_rl.dynamics.footprint import footprint
+    from glider_rl.evaluation import runner, scenarios, targeting
+    from glider_rl.viz import plots
+
+    config = args.env_kwargs["target"]
+    footprints = {launch: footprint(launch, config=config.footprint) for launch in launches}  # before the workers
+    todo = targeting.grid(args.controllers, launches, args.condition, args.runs, args.seed, args.uncertainty)
+    runs_dir = args.out / "runs"
+    done, damaged = _kept_rows(todo, runs_dir, targeting.TARGET_COLUMNS)
+    remaining = [s for s in todo if s.name not in done]
+    if done or damaged:
+        note = f" ({damaged} damaged run files flown again)" if damaged else ""
+        print(f"glider-compare: resuming: {len(done)} runs kept, {len(remaining)} to fly{note}", file=sys.stderr)
+
+    def keep(row: dict) -> None:
+        write_json(runs_dir / f"{scenarios.scenario_of(row).name}.json", row)
+
+    summary = runner.run_all(remaining, None, args.out / "trajectories", args.jobs, disperse=not args.no_dispersion,
+                             progress=lambda it: tqdm(it, total=len(remaining), unit="glide", disable=args.quiet,
+                                                      dynamic_ncols=True),
+                             env_kwargs=args.env_kwargs, on_row=keep, done=list(done.values()), backend=args.backend,
+                             address=args.address, task="target")
+    stats = targeting.per_cell(summary)
+    write_text(args.out / "summary.csv", summary.to_csv(index=False))
+    write_text(args.out / "stats.csv", stats.to_csv(index=False))
+    write_text(args.out / "summary.md", targeting.markdown(stats))
+    write_json(args.out / "config.json", {"argv": argv if argv is not None else sys.argv[1:], "task": "target",
+                                          "scenarios": len(todo), **run_metadata(args.seed)})
+    drawn = 0
+    for launch, condition in args.cells:
+        cell = summary[(summary.launch == launch) & (summary.condition == condition)
+                       & (summary.uncertainty == args.uncertainty[0])]
+        tracks = _target_tracks(args, cell)
+        stem = f"{launch}_{condition.replace('+', '-')}"
+        plots.target_cell(footprints[launch].boundary, cell, tracks, args.out / "figures" / f"{stem}.png",
+                          f"{launch} {condition}")
+        drawn += 1
+    print(targeting.markdown(stats), end="")
+    print(f"glider-compare: wrote {args.out}/: summary.csv, stats.csv, summary.md, trajectories/"
+          f"{f', figures/ ({drawn} cells)' if drawn else ''}")
+    return _said_errors(summary)
+
+
+def _target_tracks(args: argparse.Namespace, cell) -> dict:
+    """The ground tracks of a target cell's runs, by (controller, run), read back from the trajectory CSVs."""
+    import pandas as pd
+
+    from glider_rl.evaluation.scenarios import scenario_of
+
+    tracks = {}
+    for row in cell.to_dict("records"):
+        path = args.out / "trajectories" / f"{scenario_of(row).name}.csv"
+        if path.is_file():
+            tracks[(row["controller"], int(row["run"]))] = pd.read_csv(path, usecols=["downrange_m", "crossrange_m"])
+    return tracks
+
+
+def _kept_rows(todo: list, runs_dir: Path, columns: tuple[str, ...] | None = None) -> tuple[dict[str, dict], int]:
     """The rows an interrupted comparison left in ``runs/`` (by scenario name), and how many files were damaged."""
     done, damaged = {}, 0
     for scenario in todo:
         path = runs_dir / f"{scenario.name}.json"
         if path.is_file():
-            row = _kept_row(path, scenario)
+            row = _kept_row(path, scenario, columns)
             if row is None:
                 damaged += 1
             else:
@@ -305,7 +400,7 @@ def _said_errors(summary) -> int:
     return 1
 
 
-_IDENTITY = ("controllers", "launch", "condition", "uncertainty", "runs", "seed", "policy", "vecnormalize",
+_IDENTITY = ("task", "controllers", "launch", "condition", "uncertainty", "runs", "seed", "policy", "vecnormalize",
              "observation",
              "control_hz", "no_dispersion", "max_flight_time_s", "limit", "root", "aircraft")
 
@@ -337,14 +432,14 @@ def _check_same_comparison(record: Path, identity: dict) -> None:
                                    f"{', '.join(names.get(k, '--' + k.replace('_', '-')) for k in changed)})")
 
 
-def _kept_row(path: Path, scenario) -> dict | None:
+def _kept_row(path: Path, scenario, columns: tuple[str, ...] | None = None) -> dict | None:
     """A run file of an interrupted comparison, if it holds that scenario's whole row (else None: fly it again)."""
     from glider_rl.evaluation import scenarios
     try:
         row = json.loads(path.read_text())
     except (ValueError, OSError):
         return None
-    if not isinstance(row, dict) or set(row) != set(scenarios.SUMMARY_COLUMNS):
+    if not isinstance(row, dict) or set(row) != set(columns or scenarios.SUMMARY_COLUMNS):
         return None
     try:
         return row if scenarios.scenario_of(row) == scenario else None

@@ -287,8 +287,7 @@ class LQRController:
         self._K, self._dK = K, np.diff(K, axis=0, append=K[-1:])
         self._z0, self._dz0 = z0, np.diff(z0, axis=0, append=z0[-1:])
         self._u0, self._du0 = u0, np.diff(u0, axis=0, append=u0[-1:])
-        course = math.radians(course_deg)
-        self._course = course
+        self._course, self._origin, self._line = math.radians(course_deg), (0.0, 0.0), True
         self._order = [_Z_INDEX[s] for s in self.states]
         self._integrate, self._dt, self._y_int = "y_int" in self.states, control_dt_s, 0.0
 
@@ -301,6 +300,20 @@ class LQRController:
     def reset(self) -> None:
         """Clear the cross-range integral (the only state the controller keeps)."""
         self._y_int = 0.0
+
+    def steer(self, course_rad: float, through_ft: tuple[float, float] | None = None) -> None:
+        """Hold another course: along the line through ``through_ft`` (P_N, P_E), or, with None, the heading alone.
+
+        The design's course error becomes ``psi - course_rad``. On a line the cross-range is measured from it; in
+        heading mode it is held at 0 (and its integral cleared), so the law holds the heading and a guidance law
+        that re-aims every step corrects the drift. Guidance (``controllers.guidance``) steers the LQR this way.
+        """
+        self._course = course_rad
+        self._line = through_ft is not None
+        if self._line:
+            self._origin = through_ft
+        else:
+            self._y_int = 0.0
 
     def segment(self, value: float) -> tuple[int, float]:
         h = self._h
@@ -320,7 +333,9 @@ class LQRController:
     def regulated(self, obs: np.ndarray) -> tuple[list[float], float]:
         """The regulated states ``z`` of an observation and the schedule variable; advances the cross-range integral."""
         x = obs.tolist() if isinstance(obs, np.ndarray) else list(obs)
-        _, y = to_course_frame(x[_P_N], x[_P_E], self._course)
+        _, y = to_course_frame(x[_P_N] - self._origin[0], x[_P_E] - self._origin[1], self._course)
+        if not self._line:
+            y = 0.0
         full = [*x[:5], wrap_pi(x[_PSI] - self._course), *x[6:10], y, self._y_int]
         z = [full[i] for i in self._order]
         if self._integrate:

@@ -49,8 +49,8 @@ if TYPE_CHECKING:  # CasADi and the polar (SciPy) load with the first solve, not
 OPTIMAL_FORMAT = 3  # bump when the problem or the stored result changes: old cache files are then never read (3: on
 # format-2 polars, computed on a private calm sim; the schedule stored with every digit)
 SCHEDULE_COLUMNS = ("t_s", "downrange_m", "h_ft", "tas_fps", "mach", "alpha_deg", "gamma_deg")
-_SCALE = np.array([1.0e5, 1.0e4, 1.0e3, 1.0])  # x ft, h ft, V ft/s, gamma rad: decision variables are O(1)
-_DEGREE = 3
+SCALE = np.array([1.0e5, 1.0e4, 1.0e3, 1.0])  # x ft, h ft, V ft/s, gamma rad: decision variables are O(1)
+DEGREE = 3
 
 
 class OptimalControlError(RuntimeError):
@@ -112,7 +112,7 @@ class OptimalGlide:
 
 
 # ---------------------------------------------------------------------------- the model
-def _interpolants(polar: Polar) -> dict[str, ca.Function]:
+def interpolants(polar: Polar) -> dict[str, ca.Function]:
     import casadi as ca
 
     grid = [polar.alpha_deg.tolist(), polar.mach.tolist()]
@@ -127,9 +127,9 @@ def _dynamics(polar: Polar, wind: SteadyWind) -> ca.Function:
     """The scaled point-mass ODE: d(state/scale)/dt as a CasADi function of (state/scale, alpha_deg)."""
     import casadi as ca
 
-    f = _interpolants(polar)
+    f = interpolants(polar)
     xs, alpha = ca.MX.sym("xs", 4), ca.MX.sym("alpha_deg")
-    _, h, v, gamma = (xs[i] * _SCALE[i] for i in range(4))
+    _, h, v, gamma = (xs[i] * SCALE[i] for i in range(4))
     # Clamped into the tables (a B-spline is 0 outside them): IPOPT may step outside before it converges.
     table_h = ca.fmin(ca.fmax(h, polar.altitude_ft[0]), polar.altitude_ft[-1])
     rho, a, g = f["density_slugs_ft3"](table_h), f["sound_speed_fps"](table_h), f["gravity_eff_ft_s2"](table_h)
@@ -142,23 +142,23 @@ def _dynamics(polar: Polar, wind: SteadyWind) -> ca.Function:
     ground = ca.sqrt((v * ca.cos(gamma)) ** 2 - wind.cross_fps**2) + wind.along_fps
     rates = ca.vertcat(EARTH_RADIUS_FT / r * ground, v * ca.sin(gamma), -drag / polar.mass_slugs - g * ca.sin(gamma),
                        lift / (polar.mass_slugs * v) - (g / v - v / r) * ca.cos(gamma))
-    return ca.Function("glide", [xs, alpha], [rates / _SCALE, mach])
+    return ca.Function("glide", [xs, alpha], [rates / SCALE, mach])
 
 
-def _radau() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def radau() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Collocation coefficients C (derivatives), D (end values) of the degree-3 Radau points (CasADi's recipe)."""
     import casadi as ca
 
-    tau = np.append(0.0, ca.collocation_points(_DEGREE, "radau"))
-    C, D = np.zeros((_DEGREE + 1, _DEGREE + 1)), np.zeros(_DEGREE + 1)
-    for j in range(_DEGREE + 1):
+    tau = np.append(0.0, ca.collocation_points(DEGREE, "radau"))
+    C, D = np.zeros((DEGREE + 1, DEGREE + 1)), np.zeros(DEGREE + 1)
+    for j in range(DEGREE + 1):
         basis = np.poly1d([1.0])
-        for r in range(_DEGREE + 1):
+        for r in range(DEGREE + 1):
             if r != j:
                 basis *= np.poly1d([1.0, -tau[r]]) / (tau[j] - tau[r])
         D[j] = basis(1.0)
         derivative = np.polyder(basis)
-        for r in range(_DEGREE + 1):
+        for r in range(DEGREE + 1):
             C[j, r] = derivative(tau[r])
     return tau, C, D
 
@@ -179,29 +179,29 @@ def solve(launch: str | LaunchCondition, wind: SteadyWind | None = None, polar: 
     _, a0, _ = polar.atmosphere(lc.altitude_ft)
     v0 = lc.mach * a0
     ode = _dynamics(polar, wind)
-    tau, C, D = _radau()
+    tau, C, D = radau()
     n = cfg.nodes
 
     opti = ca.Opti()
     X = opti.variable(4, n + 1)  # scaled state at the interval ends
-    Xc = opti.variable(4, n * _DEGREE)  # scaled state at the collocation points
+    Xc = opti.variable(4, n * DEGREE)  # scaled state at the collocation points
     U = opti.variable(1, n)  # alpha, deg, per interval
     tf = opti.variable()  # flight time in 1000 s
     dt = tf * 1000.0 / n
     mach_low, mach_high = polar.mach[0], polar.mach[-1]
     for k in range(n):
-        points = [X[:, k]] + [Xc[:, k * _DEGREE + j] for j in range(_DEGREE)]
-        for j in range(1, _DEGREE + 1):
-            slope = sum(C[r, j] * points[r] for r in range(_DEGREE + 1))
+        points = [X[:, k]] + [Xc[:, k * DEGREE + j] for j in range(DEGREE)]
+        for j in range(1, DEGREE + 1):
+            slope = sum(C[r, j] * points[r] for r in range(DEGREE + 1))
             rates, mach = ode(points[j], U[k])
             opti.subject_to(slope == dt * rates)
             opti.subject_to(opti.bounded(mach_low, mach, mach_high))
             opti.subject_to(points[j][1] >= 0.0)
-        opti.subject_to(X[:, k + 1] == sum(D[r] * points[r] for r in range(_DEGREE + 1)))
+        opti.subject_to(X[:, k + 1] == sum(D[r] * points[r] for r in range(DEGREE + 1)))
     opti.subject_to(opti.bounded(polar.alpha_deg[0], U, polar.alpha_deg[-1]))
-    opti.subject_to(X[:, 0] == np.array([0.0, lc.altitude_ft, v0, math.radians(lc.gamma_deg)]) / _SCALE)
+    opti.subject_to(X[:, 0] == np.array([0.0, lc.altitude_ft, v0, math.radians(lc.gamma_deg)]) / SCALE)
     opti.subject_to(X[1, n] == 0.0)
-    opti.subject_to(X[2, :] * _SCALE[2] * ca.cos(X[3, :]) >= abs(wind.cross_fps) + 50.0)  # can hold the course
+    opti.subject_to(X[2, :] * SCALE[2] * ca.cos(X[3, :]) >= abs(wind.cross_fps) + 50.0)  # can hold the course
     opti.subject_to(opti.bounded(0.05, tf, 5.0))
     opti.minimize(-X[0, n])
     _initial_guess(opti, X, Xc, U, tf, lc, v0, tau, n)
@@ -230,7 +230,7 @@ def _initial_guess(opti: ca.Opti, X, Xc, U, tf, lc: LaunchCondition, v0: float, 
 
     def states(frac: np.ndarray) -> np.ndarray:
         return np.vstack([frac * 0.8 * v0 * math.cos(gamma) * t_f, lc.altitude_ft * (1.0 - frac),
-                          np.full_like(frac, 0.8 * v0), np.full_like(frac, gamma)]) / _SCALE[:, None]
+                          np.full_like(frac, 0.8 * v0), np.full_like(frac, gamma)]) / SCALE[:, None]
 
     opti.set_initial(X, states(s))
     opti.set_initial(Xc, states(sc))
@@ -240,7 +240,7 @@ def _initial_guess(opti: ca.Opti, X, Xc, U, tf, lc: LaunchCondition, v0: float, 
 
 def _result(lc: LaunchCondition, wind: SteadyWind, cfg: OptimalConfig, X: np.ndarray, U: np.ndarray, tf: float,
             polar: Polar, stats: dict, solve_s: float) -> OptimalGlide:
-    x, h, v, gamma = (X.T * _SCALE).T
+    x, h, v, gamma = (X.T * SCALE).T
     t = np.linspace(0.0, tf, cfg.nodes + 1)
     alpha = np.append(U, U[-1])  # each interval's alpha, the last repeated at touchdown
     sound = np.array([polar.atmosphere(float(hi))[1] for hi in h])

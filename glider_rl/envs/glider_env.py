@@ -217,7 +217,7 @@ class GliderEnv(gym.Env):
             raise ValueError(f"render_mode {render_mode!r} is not supported; valid: None, 'rgb_array'")
         self.render_mode = render_mode
         self.config = cfg = replace(config or EnvConfig(), **overrides)
-        self.launch = check_launch(_launch(cfg.launch), cfg.envelope)
+        self.launch = check_launch(as_launch(cfg.launch), cfg.envelope)
         if cfg.dispersion is not None and not isinstance(cfg.dispersion, Dispersion):
             raise ValueError(f"dispersion must be a Dispersion or None, got {cfg.dispersion!r}")
         if not (math.isfinite(cfg.max_flight_time_s) and cfg.max_flight_time_s > 0):
@@ -267,7 +267,7 @@ class GliderEnv(gym.Env):
               ) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
         options = dict(options or {})
-        launch = check_launch(_launch(options.pop("launch", self.launch)), self.config.envelope)
+        launch = check_launch(as_launch(options.pop("launch", self.launch)), self.config.envelope)
         conditions = get_conditions(options.pop("condition", self.conditions))
         level = get_level(options.pop("uncertainty", self.uncertainty))
         if options:
@@ -461,7 +461,8 @@ class GliderEnv(gym.Env):
                        alpha_deg=lc.alpha_deg + d.alpha_deg * n[2], heading_deg=lc.heading_deg + d.heading_deg * n[3])
 
 
-def _launch(launch: str | LaunchCondition | Mapping[str, float]) -> LaunchCondition:
+def as_launch(launch: str | LaunchCondition | Mapping[str, float]) -> LaunchCondition:
+    """A launch by name, as a LaunchCondition, or as a dict of its fields (named "custom")."""
     if isinstance(launch, Mapping):
         return LaunchCondition(**{"name": "custom", **launch})
     return get_launch(launch)

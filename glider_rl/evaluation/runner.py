@@ -196,7 +196,7 @@ def run_all(todo: Sequence[Scenario], learner: Learner, trajectory_dir: Path | N
             env_kwargs: dict[str, Any] | None = None, limit_mode: str = "run",
             on_row: Callable[[dict[str, Any]], None] = lambda row: None,
             done: Sequence[dict[str, Any]] = (), backend: str = "pool", address: str | None = None,
-            nodes: dict[str, int] | None = None) -> pd.DataFrame:
+            nodes: dict[str, int] | None = None, task: str = "glide") -> pd.DataFrame:
     """Fly every scenario on ``jobs`` processes (or as Ray tasks); rows sorted, so the table is independent of both.
 
     ``on_row`` sees each row as its glide lands (to stream it to disk); ``done`` are rows of an
@@ -204,20 +204,22 @@ def run_all(todo: Sequence[Scenario], learner: Learner, trajectory_dir: Path | N
     again alone; if it kills that worker too, it is recorded as an error and the comparison goes
     on. With ``backend="ray"`` Ray retries it (``cluster.MAX_RETRIES``), on any node, and the
     trajectories come back to this process to be written; ``nodes`` counts the runs per Ray node.
+    ``task="target"`` flies ``targeting.fly_target`` instead, with its columns.
     """
     where = str(trajectory_dir) if trajectory_dir else None
+    flown, columns, broken = _TASKS[task]()
 
-    def lost(task: tuple, error: Exception) -> dict[str, Any]:
-        return error_row(task[0], error)
+    def lost(work: tuple, error: Exception) -> dict[str, Any]:
+        return broken(work[0], error)
 
     if backend == "ray":
         from glider_rl.parallel import cluster
         work = [(s, learner, None, disperse, env_kwargs or {}, limit_mode, None, where is not None) for s in todo]
-        results = cluster.run_tasks(fly_scenario, work, lost, address, nodes)
+        results = cluster.run_tasks(flown, work, lost, address, nodes)
     else:
         parent = os.getpid()
         work = [(s, learner, where, disperse, env_kwargs or {}, limit_mode, parent, False) for s in todo]
-        results = run_tasks(fly_scenario, work, jobs, on_lost=lost)
+        results = run_tasks(flown, work, jobs, on_lost=lost)
     rows = list(done)
     try:
         for row in progress(results):
@@ -228,5 +230,18 @@ def run_all(todo: Sequence[Scenario], learner: Learner, trajectory_dir: Path | N
             rows.append(row)
     finally:
         results.close()  # on Ctrl-C too: the workers are stopped now, not at garbage collection
-    table = pd.DataFrame(rows, columns=SUMMARY_COLUMNS)
+    table = pd.DataFrame(rows, columns=columns)
     return table.sort_values(["controller", "launch", "condition", "run"], ignore_index=True)
+
+
+def _glide_task() -> tuple[Callable, tuple[str, ...], Callable]:
+    return fly_scenario, SUMMARY_COLUMNS, error_row
+
+
+def _target_task() -> tuple[Callable, tuple[str, ...], Callable]:
+    from glider_rl.evaluation import targeting
+
+    return targeting.fly_target, targeting.TARGET_COLUMNS, targeting.error_row
+
+
+_TASKS = {"glide": _glide_task, "target": _target_task}  # what a run flies, its row's columns, a lost run's row

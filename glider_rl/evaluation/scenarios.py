@@ -84,7 +84,8 @@ def grid(controllers: Sequence[str], launches: Sequence[str], conditions: Sequen
 
 
 def check_inputs(controllers: Sequence[str], launches: Sequence[str], conditions: Sequence[str], runs: int,
-                 policy: str | None, limit_mode: str = "run", uncertainties: Sequence[str] = ("none",)) -> None:
+                 policy: str | None, limit_mode: str = "run", uncertainties: Sequence[str] = ("none",),
+                 valid: Sequence[str] = CONTROLLERS) -> None:
     """Raise CompareError (or the name's own error) before any glide is flown; the policy is checked by
     :func:`learned_controller`."""
     if limit_mode not in LIMITS:
@@ -95,9 +96,9 @@ def check_inputs(controllers: Sequence[str], launches: Sequence[str], conditions
         if repeated:
             raise CompareError(f"{option} names {repeated[0]!r} twice; each value is one cell of the comparison "
                                "(more runs: --runs)")
-    unknown = [c for c in controllers if c not in CONTROLLERS]
+    unknown = [c for c in controllers if c not in valid]
     if unknown:
-        raise CompareError(f"unknown controller {unknown[0]!r}; valid: {', '.join(CONTROLLERS)}")
+        raise CompareError(f"unknown controller {unknown[0]!r}; valid: {', '.join(valid)}")
     unknown_levels = [u for u in uncertainties if u not in LEVELS]
     if unknown_levels:
         raise CompareError(f"unknown --uncertainty {unknown_levels[0]!r}; valid: {', '.join(LEVELS)}")

@@ -172,6 +172,14 @@ class GliderSim:
         x.append((self._lon.get_double_value() - self._origin[1]) * self._ft_per_rad[1])
         return x
 
+    def geodetic(self) -> tuple[float, float]:
+        """The vehicle's geodetic latitude and longitude (rad), as JSBSim has them."""
+        return self._lat.get_double_value(), self._lon.get_double_value()
+
+    def geodetic_of(self, north_ft: float, east_ft: float) -> tuple[float, float]:
+        """The latitude and longitude (rad) of a point at P_N, P_E: the inverse of :meth:`state_values`' map."""
+        return self._origin[0] + north_ft / self._ft_per_rad[0], self._origin[1] + east_ft / self._ft_per_rad[1]
+
     @property
     def h_agl_ft(self) -> float:
         return self._h_agl.get_double_value()

@@ -19,7 +19,7 @@ import numpy as np
 import pandas as pd
 
 from glider_rl.common.records import atomic_write
-from glider_rl.common.units import FT_TO_M
+from glider_rl.common.units import FT_TO_M, KT_TO_FPS
 from glider_rl.dynamics.optimal import reference_body_states
 
 Trajectories = Mapping[str, pd.DataFrame]
@@ -214,6 +214,74 @@ def optimal_glide(schedule: pd.DataFrame, png: Path, label: str) -> Path:
     _decorate(ax_a, "time [s]", "alpha [deg]", "", legend=False)
     ax_m.plot(schedule.t_s, schedule.mach, color="black")
     _decorate(ax_m, "time [s]", "Mach", "", legend=False)
+    _save(fig, png)
+    return png
+
+
+def _ring(boundary: pd.DataFrame) -> tuple[np.ndarray, np.ndarray]:
+    """A footprint's boundary in bearing order, km along and across the course."""
+    b = boundary.assign(a=np.radians(boundary.bearing_deg) % (2 * np.pi)).sort_values("a")
+    return b.downrange_m.to_numpy() / 1000.0, b.crossrange_m.to_numpy() / 1000.0
+
+
+def footprint(boundary: pd.DataFrame, png: Path, label: str, wind_along_fps: float = 0.0,
+              wind_cross_fps: float = 0.0, calm: pd.DataFrame | None = None) -> Path:
+    """The reachable footprint (``footprint.FOOTPRINT_COLUMNS``): its boundary, the course and the wind arrow.
+
+    Drawn in the course frame (km along the course, up; across it, positive right), from the launch at the origin;
+    ``calm``, where given, is the calm-air boundary, dashed.
+    """
+    x, y = _ring(boundary)
+    fig, ax = plt.subplots(figsize=(6.4, 6.4))
+    if calm is not None:
+        cx, cy = _ring(calm)
+        ax.plot(np.append(cy, cy[0]), np.append(cx, cx[0]), color="gray", ls="--", lw=1.0, label="calm air")
+    ax.fill(np.append(y, y[0]), np.append(x, x[0]), color="tab:blue", alpha=0.15, label="reachable")
+    ax.plot(np.append(y, y[0]), np.append(x, x[0]), color="tab:blue", marker=".", lw=1.2, label="boundary")
+    reach = float(np.max(np.hypot(x, y)))
+    ax.annotate("", xy=(0.0, 0.35 * reach), xytext=(0.0, 0.0), arrowprops={"arrowstyle": "->", "color": "black"})
+    ax.text(0.02 * reach, 0.3 * reach, "course", fontsize=8)
+    ax.plot([0.0], [0.0], "k^", label="launch")
+    speed = float(np.hypot(wind_along_fps, wind_cross_fps))
+    if speed > 0.0:  # toward where the wind blows, from the upwind edge
+        length = 0.25 * reach
+        dx, dy = wind_cross_fps / speed * length, wind_along_fps / speed * length
+        start = (-0.8 * reach * wind_cross_fps / speed, -0.8 * reach * wind_along_fps / speed)
+        ax.annotate("", xy=(start[0] + dx, start[1] + dy), xytext=start,
+                    arrowprops={"arrowstyle": "-|>", "color": "tab:red", "lw": 2})
+        ax.text(start[0], start[1], f"wind {speed / KT_TO_FPS:.0f} kt", color="tab:red", fontsize=8)
+    ax.set_aspect("equal")
+    _decorate(ax, "cross-range [km], positive right", "downrange [km]", f"Reachable footprint: {label}")
+    _save(fig, png)
+    return png
+
+
+def target_cell(boundary: pd.DataFrame, cell: pd.DataFrame, tracks: Mapping[tuple[str, int], pd.DataFrame],
+                png: Path, label: str) -> Path:
+    """A target cell: the calm footprint, each run's aim point (x, hollow where unreachable), the touchdowns (dots)
+    and the ground tracks, one colour per controller; km along (up) and across (right) the course."""
+    x, y = _ring(boundary)
+    fig, ax = plt.subplots(figsize=(7, 7))
+    ax.plot(np.append(y, y[0]), np.append(x, x[0]), color="gray", ls="--", lw=1.0, label="footprint (calm)")
+    controllers = list(dict.fromkeys(cell.controller))
+    look = styles(controllers)
+    aims = cell.drop_duplicates("run")
+    reachable = aims.aim_reachable.astype(bool)
+    ax.scatter(aims.aim_crossrange_m[reachable] / 1000, aims.aim_downrange_m[reachable] / 1000, marker="x",
+               color="black", s=40, label="aim point", zorder=3)
+    ax.scatter(aims.aim_crossrange_m[~reachable] / 1000, aims.aim_downrange_m[~reachable] / 1000, marker="x",
+               color="lightgray", s=40, label="aim point (unreachable)", zorder=3)
+    for controller in controllers:
+        colour = look[controller]["color"]
+        for (name, _), track in tracks.items():
+            if name == controller:
+                ax.plot(track.crossrange_m / 1000, track.downrange_m / 1000, color=colour, lw=0.6, alpha=0.6)
+        rows = cell[cell.controller == controller]
+        ax.scatter(rows.impact_crossrange_m / 1000, rows.impact_downrange_m / 1000, color=colour, s=12,
+                   label=f"{controller} touchdown", zorder=4)
+    ax.plot([0.0], [0.0], "k^", label="launch")
+    ax.set_aspect("equal")
+    _decorate(ax, "cross-range [km], positive right", "downrange [km]", f"Glides to aim points: {label}")
     _save(fig, png)
     return png
 

@@ -1,0 +1,196 @@
+"""Guidance to a ground point: where to point the glide, flown by the LQR's course hold.
+
+``energy``: the pilot's energy management. Point at the aim point; while the glide could
+reach further than the aim point, fly off the line of sight by the angle ``delta`` with
+
+    cos(delta) = clip((1 + kappa) d / R - kappa, 0, 1),
+
+``d`` the distance to the aim point and ``R`` the reach: how far the inner loop's straight
+glide would go from here (its design speed ``V_ref(h)`` on the nominal polar, tabulated in
+altitude: the distance ``D(h)`` and time ``T(h)`` to the ground), with the airspeed above that
+speed turned into distance at its L/D, and the wind along the track times the time aloft:
+
+    R = D(h) + L/D(h) (V^2 - V_ref(h)^2) / 2 g0 + w T(h),    w = v_ground - sqrt(V^2 - hdot^2),
+
+the wind estimated as autopilots do, ground speed (from GPS positions) less the air-data
+horizontal speed, low-pass filtered. ``d`` and ``R`` shrink at the rates ``V cos(delta)`` and
+``V``, so the ratio ``rho = d / R`` moves as
+
+    d rho / dt = V (rho - cos(delta)) / R = kappa V (1 - rho) / R:
+
+at ``kappa = 0`` it stays constant (a spiral that runs out of height over the aim point);
+with ``kappa > 0`` it rises to 1, where ``delta`` is 0: the spiral opens into a straight final
+approach with the height it needs. Below ``rho = kappa / (1 + kappa)`` the glide circles at
+a constant distance until it has burnt the surplus. Inside ``final_m`` the course is frozen
+onto the line through the aim point and the LQR holds that line (cross-range and its
+integral), so a crosswind cannot drift the touchdown.
+
+The inner loop is the LQR (``lqr-glide`` by default: best glide speed, course hold with the
+cross-range integral), steered through :meth:`LQRController.steer`: in heading mode while the
+guidance turns (the course command is rate-limited to ``turn_rate_dps``), on the line inside
+``final_m``. Everything the law reads is in the target task's observation (``envs.target``):
+position, height, body velocities, heading, Mach, course error and the three target channels;
+under ``uncertainty`` it reads what the sensors read, and its polar is the nominal aircraft's.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from glider_rl.common.units import G0_FT_S2, M_TO_FT, wrap_pi
+from glider_rl.controllers.lqr import LQRController
+from glider_rl.controllers.variants import GUIDANCE
+from glider_rl.dynamics.polar import load_polar
+from glider_rl.envs.observations import INDEX
+from glider_rl.sim.assets import AIRCRAFT_NAME
+from glider_rl.sim.launch import LaunchCondition
+from glider_rl.sim.simulator import GliderSim
+
+_P_N, _P_E, _H, _PSI, _MACH, _COURSE_ERROR = (INDEX[k] for k in ("P_N", "P_E", "h", "psi", "mach", "course_error"))
+_TABLE_STEP_FT = 250.0
+
+
+@dataclass(frozen=True)
+class EnergyGuidanceConfig:
+    """The pilot's energy management: how hard it turns, when it stops turning, how it estimates its glide."""
+
+    turn_rate_dps: float = 1.5
+    """Largest rate of the course command (about 25 deg of bank at 600 ft/s); the LQR was designed straight."""
+    ratio_bias: float = 3.0
+    """``kappa``: how fast the spiral opens into a straight final approach (3: circle below 3/4 of the reach).
+
+    Tuned on seven calm LC2 aim points (``tests/test_guidance.py`` flies others): 1 leaves the glide still
+    turning at the gate (median miss 160 m), 6 turns so hard early that the straight-glide reach misleads it
+    (570 m); 3 gives 59 m."""
+    final_m: float = 1500.0
+    """Inside this distance the course is frozen onto the line through the aim point."""
+    wind_filter_s: float = 10.0
+    """Time constant of the filter on the wind along the track."""
+
+
+def flown_table(inner: LQRController, launch: LaunchCondition, sim: GliderSim | None = None) -> dict[str, np.ndarray]:
+    """The inner loop's own straight glide: flown once in JSBSim (the nominal aircraft, calm air, from the nominal
+    launch), as a guidance engineer calibrates a reach table in simulation.
+
+    Tabulated in altitude (ascending, 250 ft apart): the ground distance ``distance_ft`` and time ``time_s`` still
+    to fly to touchdown from there, and the airspeed ``tas_fps`` flown there; ``sound_fps`` is the atmosphere's
+    speed of sound (for the airspeed from Mach).
+    """
+    from glider_rl.envs.glider_env import GliderEnv
+
+    env = GliderEnv(launch=launch, observation="extended", root=None if sim is None else str(sim.root),
+                    aircraft=AIRCRAFT_NAME if sim is None else sim.aircraft)
+    policy = copy.copy(inner)
+    policy.reset()
+    obs, info = env.reset(seed=0)
+    rows = [(info["h_ft"], info["downrange_m"] * M_TO_FT, 0.0, float(obs[_MACH]))]
+    while True:
+        obs, _, terminated, truncated, info = env.step(policy(obs))
+        rows.append((info["h_ft"], info["downrange_m"] * M_TO_FT, info["time_s"], float(obs[_MACH])))
+        if terminated or truncated:
+            break
+    h, x, t, mach = (np.array(column) for column in zip(*rows, strict=True))
+    grid = np.arange(0.0, float(h.max()), _TABLE_STEP_FT)
+    descending = np.maximum.accumulate(h[::-1])  # altitude seen from the ground up (a zoom is flown through)
+    polar = load_polar(sim)
+    sound = np.array([polar.atmosphere(float(hi))[1] for hi in grid])
+    left_x, left_t = x[-1] - x[::-1], t[-1] - t[::-1]
+    return {"h_ft": grid, "distance_ft": np.interp(grid, descending, left_x),
+            "time_s": np.interp(grid, descending, left_t),
+            "tas_fps": np.interp(grid, descending, mach[::-1]) * sound, "sound_fps": sound}
+
+
+class EnergyGuidance:
+    """Energy-management guidance over an LQR: a :class:`~glider_rl.controllers.policy.Policy` of the target task."""
+
+    def __init__(self, inner: LQRController, table: dict[str, np.ndarray], course_deg: float,
+                 config: EnergyGuidanceConfig | None = None, control_dt_s: float = 0.1) -> None:
+        self.config = config or EnergyGuidanceConfig()
+        self._inner = copy.copy(inner)  # steered per episode: the memoised design is shared
+        self._launch_course = math.radians(course_deg)
+        self._dt = control_dt_s
+        self._gain = control_dt_s / (self.config.wind_filter_s + control_dt_s)
+        self._table = table
+        self.reset()
+
+    def reset(self) -> None:
+        self._inner.reset()
+        self._inner.steer(self._launch_course, (0.0, 0.0))
+        self._previous: tuple[float, float, float] | None = None
+        self.wind_fps = 0.0  # along the track, ft/s (tailwind positive)
+        self._command: float | None = None  # the course command (ground track), rad
+        self._side = 0.0  # which way the spiral turns, fixed once it starts
+        self.final = False
+
+    def reach_ft(self, h_ft: float, airspeed_fps: float) -> float:
+        """How far the inner loop's straight glide goes from here, in the estimated wind (ft)."""
+        t = self._table
+        h = min(max(h_ft, 0.0), float(t["h_ft"][-1]))
+        distance, time_s, v_ref = (float(np.interp(h, t["h_ft"], t[k])) for k in ("distance_ft", "time_s", "tas_fps"))
+        slope = float(np.interp(h + _TABLE_STEP_FT, t["h_ft"], t["distance_ft"])) - distance  # ft per 250 ft
+        surplus = (airspeed_fps**2 - v_ref**2) / (2.0 * G0_FT_S2) * slope / _TABLE_STEP_FT
+        return max(distance + surplus + self.wind_fps * time_s, 0.0)
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        x = obs.tolist()
+        airspeed = x[_MACH] * float(np.interp(x[_H], self._table["h_ft"], self._table["sound_fps"]))
+        self._estimate(x, airspeed)
+        if not self.final:
+            self._guide(x, airspeed)
+        return self._inner(obs)
+
+    # ----------------------------------------------------------------- internals
+    def _estimate(self, x: list[float], airspeed_fps: float) -> None:
+        """The wind along the track: ground speed (successive positions) less the horizontal airspeed, filtered.
+
+        The difference is filtered, not its parts: a filtered speed lags a glide that slows, and the lag would
+        read as wind.
+        """
+        here = (x[_P_N], x[_P_E], x[_H])
+        if self._previous is not None:
+            ground = math.hypot(here[0] - self._previous[0], here[1] - self._previous[1]) / self._dt
+            climb = (here[2] - self._previous[2]) / self._dt
+            wind = ground - math.sqrt(max(airspeed_fps**2 - climb**2, 0.0))
+            self.wind_fps += self._gain * (wind - self.wind_fps)
+        self._previous = here
+
+    def _guide(self, x: list[float], airspeed_fps: float) -> None:
+        """Set the LQR's course for this step: off the line of sight while there is height to spare."""
+        distance_ft, off_track = x[-3], x[-2]
+        track = self._launch_course + x[_COURSE_ERROR]
+        sight = track + off_track  # the aim point's bearing, from north
+        if distance_ft < self.config.final_m * M_TO_FT:
+            north = x[_P_N] + distance_ft * math.cos(sight)
+            east = x[_P_E] + distance_ft * math.sin(sight)
+            self._inner.steer(sight, (north, east))  # the line through the aim point, held to the ground
+            self.final = True
+            return
+        reach_ft = self.reach_ft(x[_H], airspeed_fps)
+        ratio = distance_ft / reach_ft if reach_ft > 0.0 else math.inf
+        kappa = self.config.ratio_bias
+        delta = math.acos(min(max((1.0 + kappa) * ratio - kappa, 0.0), 1.0))
+        if delta > 0.0 and self._side == 0.0:
+            self._side = 1.0 if off_track >= 0.0 else -1.0  # spiral the way the aim point already lies
+        wanted = sight - self._side * delta
+        if self._command is None:
+            self._command = track
+        step = math.radians(self.config.turn_rate_dps) * self._dt
+        self._command += min(max(wrap_pi(wanted - self._command), -step), step)
+        crab = wrap_pi(track - x[_PSI])  # the heading that makes good the commanded track
+        self._inner.steer(self._command - crab)
+
+
+def make_guidance(name: str, launch: str, sim=None) -> EnergyGuidance:
+    """A named guidance law for a launch: ``energy`` (over ``lqr-glide``)."""
+    from glider_rl.controllers.lqr import make_lqr
+    from glider_rl.sim.launch import get_launch
+
+    if name not in GUIDANCE:
+        raise ValueError(f"unknown guidance {name!r}; valid: {', '.join(GUIDANCE)}")
+    lc = get_launch(launch)
+    inner = make_lqr("lqr-glide", lc, sim=sim)
+    return EnergyGuidance(inner, flown_table(inner, lc, sim), lc.heading_deg)
