@@ -10,10 +10,13 @@ glide would go from here (its design speed ``V_ref(h)`` on the nominal polar, ta
 altitude: the distance ``D(h)`` and time ``T(h)`` to the ground), with the airspeed above that
 speed turned into distance at its L/D, and the wind along the track times the time aloft:
 
-    R = D(h) + L/D(h) (V^2 - V_ref(h)^2) / 2 g0 + w T(h),    w = v_ground - sqrt(V^2 - hdot^2),
+    R = D(h) + L/D(h) (V^2 - V_ref(h)^2) / 2 g0 + w . los T(h),
 
-the wind estimated as autopilots do, ground speed (from GPS positions) less the air-data
-horizontal speed, low-pass filtered. ``d`` and ``R`` shrink at the rates ``V cos(delta)`` and
+``w . los`` the wind along the line of sight to the aim point (the final approach's), the
+wind estimated as autopilots estimate it: the ground velocity (the body velocities U, V, W,
+which JSBSim and a GNSS-aided INS give over the ground, rotated to north-east by the
+attitude) less the air velocity (the airspeed along alpha and beta, rotated the same way),
+low-pass filtered. ``d`` and ``R`` shrink at the rates ``V cos(delta)`` and
 ``V``, so the ratio ``rho = d / R`` moves as
 
     d rho / dt = V (rho - cos(delta)) / R = kappa V (1 - rho) / R:
@@ -50,7 +53,8 @@ from glider_rl.sim.assets import AIRCRAFT_NAME
 from glider_rl.sim.launch import LaunchCondition
 from glider_rl.sim.simulator import GliderSim
 
-_P_N, _P_E, _H, _PSI, _MACH, _COURSE_ERROR = (INDEX[k] for k in ("P_N", "P_E", "h", "psi", "mach", "course_error"))
+_P_N, _P_E, _H, _PSI = (INDEX[k] for k in ("P_N", "P_E", "h", "psi"))
+_ALPHA, _BETA, _MACH, _COURSE_ERROR = (INDEX[k] for k in ("alpha", "beta", "mach", "course_error"))
 _TABLE_STEP_FT = 250.0
 
 
@@ -69,14 +73,16 @@ class EnergyGuidanceConfig:
     final_m: float = 1500.0
     """Inside this distance the course is frozen onto the line through the aim point."""
     wind_filter_s: float = 10.0
-    """Time constant of the filter on the wind along the track."""
+    """Time constant of the filter on the wind estimate."""
+    max_heading_error_deg: float = 15.0
+    """The largest heading error handed to the LQR (its Bryson limit is 5 deg: more saturates the fins)."""
 
 
 def flown_table(inner: LQRController, launch: LaunchCondition, sim: GliderSim | None = None) -> dict[str, np.ndarray]:
     """The inner loop's own straight glide: flown once in JSBSim (the nominal aircraft, calm air, from the nominal
     launch), as a guidance engineer calibrates a reach table in simulation.
 
-    Tabulated in altitude (ascending, 250 ft apart): the ground distance ``distance_ft`` and time ``time_s`` still
+    Tabulated in altitude (ascending, 250 ft apart, up to the highest point flown): the ground distance ``distance_ft`` and time ``time_s`` still
     to fly to touchdown from there, and the airspeed ``tas_fps`` flown there; ``sound_fps`` is the atmosphere's
     speed of sound (for the airspeed from Mach).
     """
@@ -94,7 +100,7 @@ def flown_table(inner: LQRController, launch: LaunchCondition, sim: GliderSim | 
         if terminated or truncated:
             break
     h, x, t, mach = (np.array(column) for column in zip(*rows, strict=True))
-    grid = np.arange(0.0, float(h.max()), _TABLE_STEP_FT)
+    grid = np.append(np.arange(0.0, float(h.max()), _TABLE_STEP_FT), float(h.max()))
     descending = np.maximum.accumulate(h[::-1])  # altitude seen from the ground up (a zoom is flown through)
     polar = load_polar(sim)
     sound = np.array([polar.atmosphere(float(hi))[1] for hi in grid])
@@ -120,20 +126,20 @@ class EnergyGuidance:
     def reset(self) -> None:
         self._inner.reset()
         self._inner.steer(self._launch_course, (0.0, 0.0))
-        self._previous: tuple[float, float, float] | None = None
-        self.wind_fps = 0.0  # along the track, ft/s (tailwind positive)
+        self.wind_ne_fps = (0.0, 0.0)  # the estimated wind, toward north and east, ft/s
         self._command: float | None = None  # the course command (ground track), rad
         self._side = 0.0  # which way the spiral turns, fixed once it starts
         self.final = False
 
-    def reach_ft(self, h_ft: float, airspeed_fps: float) -> float:
-        """How far the inner loop's straight glide goes from here, in the estimated wind (ft)."""
+    def reach_ft(self, h_ft: float, airspeed_fps: float, bearing_rad: float = 0.0) -> float:
+        """How far the inner loop's straight glide goes from here toward ``bearing_rad``, in the estimated wind (ft)."""
         t = self._table
         h = min(max(h_ft, 0.0), float(t["h_ft"][-1]))
         distance, time_s, v_ref = (float(np.interp(h, t["h_ft"], t[k])) for k in ("distance_ft", "time_s", "tas_fps"))
         slope = float(np.interp(h + _TABLE_STEP_FT, t["h_ft"], t["distance_ft"])) - distance  # ft per 250 ft
         surplus = (airspeed_fps**2 - v_ref**2) / (2.0 * G0_FT_S2) * slope / _TABLE_STEP_FT
-        return max(distance + surplus + self.wind_fps * time_s, 0.0)
+        along = self.wind_ne_fps[0] * math.cos(bearing_rad) + self.wind_ne_fps[1] * math.sin(bearing_rad)
+        return max(distance + surplus + along * time_s, 0.0)
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         x = obs.tolist()
@@ -145,18 +151,19 @@ class EnergyGuidance:
 
     # ----------------------------------------------------------------- internals
     def _estimate(self, x: list[float], airspeed_fps: float) -> None:
-        """The wind along the track: ground speed (successive positions) less the horizontal airspeed, filtered.
-
-        The difference is filtered, not its parts: a filtered speed lags a glide that slows, and the lag would
-        read as wind.
-        """
-        here = (x[_P_N], x[_P_E], x[_H])
-        if self._previous is not None:
-            ground = math.hypot(here[0] - self._previous[0], here[1] - self._previous[1]) / self._dt
-            climb = (here[2] - self._previous[2]) / self._dt
-            wind = ground - math.sqrt(max(airspeed_fps**2 - climb**2, 0.0))
-            self.wind_fps += self._gain * (wind - self.wind_fps)
-        self._previous = here
+        """The wind (north, east): the ground velocity less the air velocity, both rotated from body axes."""
+        phi, theta, psi = x[3], x[4], x[5]
+        alpha, beta = x[_ALPHA], x[_BETA]
+        air = (airspeed_fps * math.cos(alpha) * math.cos(beta), airspeed_fps * math.sin(beta),
+               airspeed_fps * math.sin(alpha) * math.cos(beta))
+        relative = [g - a for g, a in zip(x[:3], air, strict=True)]  # body axes: the wind, negated
+        cf, sf, ct, st, cp, sp = (math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta), math.cos(psi),
+                                  math.sin(psi))
+        north = ct * cp * relative[0] + (sf * st * cp - cf * sp) * relative[1] + (cf * st * cp + sf * sp) * relative[2]
+        east = ct * sp * relative[0] + (sf * st * sp + cf * cp) * relative[1] + (cf * st * sp - sf * cp) * relative[2]
+        k = self._gain
+        self.wind_ne_fps = (self.wind_ne_fps[0] + k * (north - self.wind_ne_fps[0]),
+                            self.wind_ne_fps[1] + k * (east - self.wind_ne_fps[1]))
 
     def _guide(self, x: list[float], airspeed_fps: float) -> None:
         """Set the LQR's course for this step: off the line of sight while there is height to spare."""
@@ -169,7 +176,7 @@ class EnergyGuidance:
             self._inner.steer(sight, (north, east))  # the line through the aim point, held to the ground
             self.final = True
             return
-        reach_ft = self.reach_ft(x[_H], airspeed_fps)
+        reach_ft = self.reach_ft(x[_H], airspeed_fps, sight)
         ratio = distance_ft / reach_ft if reach_ft > 0.0 else math.inf
         kappa = self.config.ratio_bias
         delta = math.acos(min(max((1.0 + kappa) * ratio - kappa, 0.0), 1.0))
@@ -181,7 +188,9 @@ class EnergyGuidance:
         step = math.radians(self.config.turn_rate_dps) * self._dt
         self._command += min(max(wrap_pi(wanted - self._command), -step), step)
         crab = wrap_pi(track - x[_PSI])  # the heading that makes good the commanded track
-        self._inner.steer(self._command - crab)
+        error = wrap_pi(self._command - crab - x[_PSI])  # what the LQR sees: kept inside what it was designed for
+        limit = math.radians(self.config.max_heading_error_deg)
+        self._inner.steer(x[_PSI] + min(max(error, -limit), limit))
 
 
 def make_guidance(name: str, launch: str, sim=None) -> EnergyGuidance:

@@ -1,0 +1,72 @@
+"""Guidance to a ground point: the LQR steered onto a heading, the reach table, the energy law flown to aim points."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from glider_rl.controllers.guidance import EnergyGuidance, make_guidance
+from glider_rl.controllers.lqr import make_lqr
+from glider_rl.dynamics.footprint import FootprintConfig
+from glider_rl.envs.glider_env import GliderEnv
+from glider_rl.envs.target import TargetConfig, TargetEnv
+from glider_rl.evaluation.rollout import fly
+
+TARGET = TargetConfig(footprint=FootprintConfig(bearings=8, nodes=30))  # test_footprint's: one solve per session
+
+
+@pytest.fixture(scope="module")
+def env() -> TargetEnv:
+    return TargetEnv(launch="LC2", target=TARGET)
+
+
+@pytest.fixture(scope="module")
+def guidance(env) -> EnergyGuidance:
+    return make_guidance("energy", "LC2", env.sim)
+
+
+def test_a_steered_lqr_holds_a_new_heading_in_heading_mode() -> None:
+    env = GliderEnv(launch="LC2")
+    lqr = make_lqr("lqr-glide", "LC2", sim=env.sim)
+    lqr.steer(math.radians(30.0))  # heading mode: no cross-range from the launch line to fight
+    obs, _ = env.reset(seed=0)
+    for _ in range(900):
+        obs, _, terminated, _, info = env.step(lqr(obs))
+        assert not terminated
+    assert math.degrees(obs[5]) == pytest.approx(30.0, abs=1.0)
+    assert info["crossrange_m"] > 5_000.0  # it really turned away from the course (10 km in 90 s)
+    lqr.steer(0.0, (0.0, 0.0))  # back to the design: the course through the launch point
+
+
+def test_the_reach_table_is_the_inner_loops_own_glide(env, guidance) -> None:
+    table = guidance._table
+    glide = fly(GliderEnv(launch="LC2"), make_lqr("lqr-glide", "LC2"), seed=0)
+    assert table["distance_ft"][-1] * 0.3048 / 1000.0 == pytest.approx(glide.summary.range_km, rel=0.01)
+    assert np.all(np.diff(table["distance_ft"]) >= 0.0)  # higher is further
+    assert table["distance_ft"][0] == pytest.approx(0.0, abs=1.0)
+
+
+def test_unknown_guidance_is_refused() -> None:
+    with pytest.raises(ValueError, match="unknown guidance 'mpc'; valid: energy"):
+        make_guidance("mpc", "LC2")
+
+
+@pytest.mark.parametrize(("share", "bearing_deg", "tolerance_m"), [(0.6, 0.0, 150.0), (0.5, 135.0, 200.0)])
+def test_energy_guidance_lands_near_an_aim_point_inside_the_footprint(env, guidance, share, bearing_deg,
+                                                                      tolerance_m) -> None:
+    # 0.6 ahead was among the seven tuning points (59 m there); 135 deg behind to the right was not
+    reach = share * env.footprint_of().range_at(math.radians(bearing_deg))
+    aim = {"downrange_m": reach * math.cos(math.radians(bearing_deg)),
+           "crossrange_m": reach * math.sin(math.radians(bearing_deg))}
+    obs, _ = env.reset(seed=0, options={"aim": aim})
+    guidance.reset()
+    while True:
+        obs, _, terminated, truncated, info = env.step(guidance(obs))
+        if terminated or truncated:
+            break
+    assert info["termination"] == "ground"
+    assert info["miss_m"] < tolerance_m
+    assert guidance.final  # it ended on the straight final approach
+    assert math.hypot(*guidance.wind_ne_fps) < 2.0  # calm air, estimated as calm
