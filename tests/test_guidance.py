@@ -49,7 +49,7 @@ def test_the_reach_table_is_the_inner_loops_own_glide(env, guidance) -> None:
 
 
 def test_unknown_guidance_is_refused() -> None:
-    with pytest.raises(ValueError, match="unknown guidance 'mpc'; valid: energy"):
+    with pytest.raises(ValueError, match="unknown guidance 'mpc'; valid: energy, energy-lqg"):
         make_guidance("mpc", "LC2")
 
 

@@ -117,6 +117,27 @@ def test_the_robust_seed_table_is_seeds_csv() -> None:
         assert row[5] == f"{s.wall_min:.1f}"
 
 
+def test_the_footprint_table_is_the_footprint_reports_and_the_limits() -> None:
+    import json
+
+    from glider_rl.dynamics.optimal import limit, wind_for
+
+    rows = table_after("**Footprints**")
+    assert len(rows) == 4
+    for launch, air, along, limit_km, shortest, area, solve_s in rows:
+        report = json.loads((REPO / "results" / "footprint" / f"{launch}_{air}" / "report.json").read_text())
+        assert [along, shortest, area, solve_s] == [f"{report['along_course_km']:.3f}", f"{report['min_range_km']:.3f}",
+                                                    f"{report['area_km2']:.0f}", f"{report['solve_time_s']:.1f}"]
+        assert limit_km == f"{limit(launch, wind_for(air)).range_km:.3f}"
+        assert abs(float(along) / float(limit_km) - 1.0) < 2e-3  # issue 25: the along-course point is the limit
+
+
+def test_the_target_table_is_target_summary_md() -> None:
+    written = (REPO / "results" / "target" / "summary.md").read_text().splitlines()[2:]
+    rows = [[cell.strip() for cell in re.split(r"(?<!\\)\|", line.strip())[1:-1]] for line in written]
+    assert table_after("**Glides to aim points**") == rows
+
+
 def python_blocks() -> list[str]:
     """The README's ```python blocks, in order, dedented (one is inside a bullet)."""
     blocks = re.findall(r"^( *)```python\n(.*?)^\1```", README, flags=re.M | re.S)
@@ -129,7 +150,7 @@ def test_the_readme_code_samples_run_as_written(tmp_path: Path, monkeypatch) -> 
     top-level LQR glide and its trajectory CSV with units in the column names."""
     monkeypatch.chdir(tmp_path)
     blocks = python_blocks()
-    assert len(blocks) == 5, "a sample was added or removed: say here what it should do"
+    assert len(blocks) == 6, "a sample was added or removed: say here what it should do"
     namespace: dict = {"__name__": "readme"}  # the SB3 script's training is under its __main__ guard: see below
     for block in blocks:
         exec(compile(block, "README.md", "exec"), namespace)  # the README's own code
@@ -139,6 +160,9 @@ def test_the_readme_code_samples_run_as_written(tmp_path: Path, monkeypatch) -> 
     assert summary.termination == "ground" and summary.range_km > 80.0 and abs(summary.crosstrack_km) < 1.0
     written = pd.read_csv(tmp_path / "lqr_lc2.csv")
     assert {"t_s", "h_ft", "alpha_deg", "rcf_deg"} <= set(written.columns) and len(written) > 1000
+    # the target task's sample: the aim point 63 km away, reachable with a margin
+    assert float(namespace["distance_ft"]) * 0.3048 == pytest.approx(math.hypot(60_000.0, 20_000.0), rel=1e-3)
+    assert float(namespace["margin_ft"]) > 0.0 and namespace["aim_info"]["aim_reachable"] is True
 
 
 def test_the_readme_sb3_script_trains_as_a_script(tmp_path: Path) -> None:

@@ -39,8 +39,8 @@ def test_every_controller_of_a_run_flies_the_same_seed() -> None:
 
 def test_compare_target_writes_the_miss_table_and_a_figure_and_resumes(tmp_path, capsys) -> None:
     out = tmp_path / "target"
-    argv = ["--task", "target", "--launch", "LC2", "--runs", "2", "--seed", "100", *FOOTPRINT, "--out", str(out),
-            "--jobs", "1", "--quiet"]
+    argv = ["--task", "target", "--controllers", "energy", "--launch", "LC2", "--runs", "2", "--seed", "100",
+            *FOOTPRINT, "--out", str(out), "--jobs", "1", "--quiet"]
     assert compare_main(argv) == 0
     summary = pd.read_csv(out / "summary.csv")
     assert tuple(summary.columns) == TARGET_COLUMNS and len(summary) == 2
@@ -58,7 +58,7 @@ def test_compare_target_writes_the_miss_table_and_a_figure_and_resumes(tmp_path,
 
 
 @pytest.mark.parametrize(("extra", "message"), [
-    (["--controllers", "lqr"], "glider-compare: error: unknown controller 'lqr'; valid: energy"),
+    (["--controllers", "lqr"], "glider-compare: error: unknown controller 'lqr'; valid: energy, energy-lqg"),
     (["--footprint-bearings", "2"], "glider-compare: error: --footprint-bearings must be at least 4, got 2"),
 ])
 def test_compare_target_input_errors_are_one_line(tmp_path, capsys, extra, message) -> None:

@@ -10,14 +10,17 @@ glide would go from here (its design speed ``V_ref(h)`` on the nominal polar, ta
 altitude: the distance ``D(h)`` and time ``T(h)`` to the ground), with the airspeed above that
 speed turned into distance at its L/D, and the wind along the track times the time aloft:
 
-    R = D(h) + L/D(h) (V^2 - V_ref(h)^2) / 2 g0 + w . los T(h),
+    R = c (D(h) + L/D(h) (V^2 - V_ref(h)^2) / 2 g0 + w . los T(h)),
 
 ``w . los`` the wind along the line of sight to the aim point (the final approach's), the
 wind estimated as autopilots estimate it: the ground velocity (the body velocities U, V, W,
 which JSBSim and a GNSS-aided INS give over the ground, rotated to north-east by the
 attitude) less the air velocity (the airspeed along alpha and beta, rotated the same way),
-low-pass filtered. ``d`` and ``R`` shrink at the rates ``V cos(delta)`` and
-``V``, so the ratio ``rho = d / R`` moves as
+low-pass filtered. ``c`` calibrates the table in flight: the air distance flown on the straight
+legs of the last minute over the distance the table says the energy spent there buys (``1``
+until half a minute of straight flight is in; clipped to 0.7-1.3), so an airframe that glides worse
+than the nominal one, or a polar that is wrong, is found out on the way. ``d`` and ``R``
+shrink at the rates ``V cos(delta)`` and ``V``, so the ratio ``rho = d / R`` moves as
 
     d rho / dt = V (rho - cos(delta)) / R = kappa V (1 - rho) / R:
 
@@ -45,6 +48,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from glider_rl.common.units import G0_FT_S2, M_TO_FT, wrap_pi
+from glider_rl.controllers.lqg import LQGController
 from glider_rl.controllers.lqr import LQRController
 from glider_rl.controllers.variants import GUIDANCE
 from glider_rl.dynamics.polar import load_polar
@@ -74,23 +78,27 @@ class EnergyGuidanceConfig:
     """Inside this distance the course is frozen onto the line through the aim point."""
     wind_filter_s: float = 10.0
     """Time constant of the filter on the wind estimate."""
+    calibration_s: float = 60.0
+    """The memory of the in-flight glide calibration ``c`` (exponential forgetting)."""
     max_heading_error_deg: float = 15.0
     """The largest heading error handed to the LQR (its Bryson limit is 5 deg: more saturates the fins)."""
 
 
-def flown_table(inner: LQRController, launch: LaunchCondition, sim: GliderSim | None = None) -> dict[str, np.ndarray]:
+def flown_table(inner: LQRController | LQGController, launch: LaunchCondition,
+                sim: GliderSim | None = None) -> dict[str, np.ndarray]:
     """The inner loop's own straight glide: flown once in JSBSim (the nominal aircraft, calm air, from the nominal
     launch), as a guidance engineer calibrates a reach table in simulation.
 
-    Tabulated in altitude (ascending, 250 ft apart, up to the highest point flown): the ground distance ``distance_ft`` and time ``time_s`` still
-    to fly to touchdown from there, and the airspeed ``tas_fps`` flown there; ``sound_fps`` is the atmosphere's
-    speed of sound (for the airspeed from Mach).
+    Tabulated in altitude (ascending, 250 ft apart, up to the highest point flown): the ground distance
+    ``distance_ft`` and time ``time_s`` still to fly to touchdown from there, and the airspeed ``tas_fps`` flown
+    there; ``sound_fps`` is the atmosphere's speed of sound (for the airspeed from Mach); ``energy_ft`` the energy
+    height there.
     """
     from glider_rl.envs.glider_env import GliderEnv
 
     env = GliderEnv(launch=launch, observation="extended", root=None if sim is None else str(sim.root),
                     aircraft=AIRCRAFT_NAME if sim is None else sim.aircraft)
-    policy = copy.copy(inner)
+    policy = copy.deepcopy(inner)
     policy.reset()
     obs, info = env.reset(seed=0)
     rows = [(info["h_ft"], info["downrange_m"] * M_TO_FT, 0.0, float(obs[_MACH]))]
@@ -107,16 +115,17 @@ def flown_table(inner: LQRController, launch: LaunchCondition, sim: GliderSim | 
     left_x, left_t = x[-1] - x[::-1], t[-1] - t[::-1]
     return {"h_ft": grid, "distance_ft": np.interp(grid, descending, left_x),
             "time_s": np.interp(grid, descending, left_t),
-            "tas_fps": np.interp(grid, descending, mach[::-1]) * sound, "sound_fps": sound}
+            "tas_fps": (tas := np.interp(grid, descending, mach[::-1]) * sound), "sound_fps": sound,
+            "energy_ft": grid + tas**2 / (2.0 * G0_FT_S2)}
 
 
 class EnergyGuidance:
     """Energy-management guidance over an LQR: a :class:`~glider_rl.controllers.policy.Policy` of the target task."""
 
-    def __init__(self, inner: LQRController, table: dict[str, np.ndarray], course_deg: float,
+    def __init__(self, inner: LQRController | LQGController, table: dict[str, np.ndarray], course_deg: float,
                  config: EnergyGuidanceConfig | None = None, control_dt_s: float = 0.1) -> None:
         self.config = config or EnergyGuidanceConfig()
-        self._inner = copy.copy(inner)  # steered per episode: the memoised design is shared
+        self._inner = copy.deepcopy(inner)  # steered per episode: the memoised design is shared
         self._launch_course = math.radians(course_deg)
         self._dt = control_dt_s
         self._gain = control_dt_s / (self.config.wind_filter_s + control_dt_s)
@@ -127,9 +136,25 @@ class EnergyGuidance:
         self._inner.reset()
         self._inner.steer(self._launch_course, (0.0, 0.0))
         self.wind_ne_fps = (0.0, 0.0)  # the estimated wind, toward north and east, ft/s
+        self._energy_ft: float | None = None
+        self._flown_ft = self._predicted_ft = 0.0  # straight legs, with forgetting: air distance flown, the table's
         self._command: float | None = None  # the course command (ground track), rad
         self._side = 0.0  # which way the spiral turns, fixed once it starts
         self.final = False
+
+    def calibration(self) -> float:
+        """``c``: the air distance flown on the straight legs of the last minute, over what the table says the
+        energy spent there buys."""
+        if self._flown_ft < 0.5 * self.config.calibration_s * float(self._table["tas_fps"][0]) \
+                or self._predicted_ft <= 0.0:
+            return 1.0
+        return min(max(self._flown_ft / self._predicted_ft, 0.7), 1.3)
+
+    def _table_glide_ratio(self, h_ft: float) -> float:
+        """The table's air distance per foot of energy height at an altitude."""
+        t = self._table
+        i = min(max(int(np.searchsorted(t["h_ft"], h_ft)), 1), len(t["h_ft"]) - 1)
+        return float((t["distance_ft"][i] - t["distance_ft"][i - 1]) / (t["energy_ft"][i] - t["energy_ft"][i - 1]))
 
     def reach_ft(self, h_ft: float, airspeed_fps: float, bearing_rad: float = 0.0) -> float:
         """How far the inner loop's straight glide goes from here toward ``bearing_rad``, in the estimated wind (ft)."""
@@ -139,7 +164,7 @@ class EnergyGuidance:
         slope = float(np.interp(h + _TABLE_STEP_FT, t["h_ft"], t["distance_ft"])) - distance  # ft per 250 ft
         surplus = (airspeed_fps**2 - v_ref**2) / (2.0 * G0_FT_S2) * slope / _TABLE_STEP_FT
         along = self.wind_ne_fps[0] * math.cos(bearing_rad) + self.wind_ne_fps[1] * math.sin(bearing_rad)
-        return max(distance + surplus + along * time_s, 0.0)
+        return max(self.calibration() * (distance + surplus + along * time_s), 0.0)
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         x = obs.tolist()
@@ -164,6 +189,12 @@ class EnergyGuidance:
         k = self._gain
         self.wind_ne_fps = (self.wind_ne_fps[0] + k * (north - self.wind_ne_fps[0]),
                             self.wind_ne_fps[1] + k * (east - self.wind_ne_fps[1]))
+        energy = x[_H] + airspeed_fps * airspeed_fps / (2.0 * G0_FT_S2)
+        if self._energy_ft is not None and abs(phi) < math.radians(10.0):  # a turn's drag is not the table's
+            keep = 1.0 - self._dt / self.config.calibration_s
+            self._flown_ft = keep * self._flown_ft + airspeed_fps * self._dt
+            self._predicted_ft = keep * self._predicted_ft + (self._energy_ft - energy) * self._table_glide_ratio(x[_H])
+        self._energy_ft = energy
 
     def _guide(self, x: list[float], airspeed_fps: float) -> None:
         """Set the LQR's course for this step: off the line of sight while there is height to spare."""
@@ -193,13 +224,17 @@ class EnergyGuidance:
         self._inner.steer(x[_PSI] + min(max(error, -limit), limit))
 
 
+INNER_LOOPS = {"energy": "lqr-glide", "energy-lqg": "lqg-glide"}  # each guidance law's inner loop
+
+
 def make_guidance(name: str, launch: str, sim=None) -> EnergyGuidance:
-    """A named guidance law for a launch: ``energy`` (over ``lqr-glide``)."""
-    from glider_rl.controllers.lqr import make_lqr
+    """A named guidance law for a launch: ``energy`` (over ``lqr-glide``) or ``energy-lqg`` (over ``lqg-glide``,
+    the same LQR behind a Kalman filter: for flights that read their sensors)."""
+    from glider_rl.controllers.lqg import make_controller
     from glider_rl.sim.launch import get_launch
 
     if name not in GUIDANCE:
         raise ValueError(f"unknown guidance {name!r}; valid: {', '.join(GUIDANCE)}")
     lc = get_launch(launch)
-    inner = make_lqr("lqr-glide", lc, sim=sim)
+    inner = make_controller(INNER_LOOPS[name], lc, sim=sim)
     return EnergyGuidance(inner, flown_table(inner, lc, sim), lc.heading_deg)

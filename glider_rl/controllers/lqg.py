@@ -81,6 +81,10 @@ class LQGController:
         self._estimate: np.ndarray | None = None
         self._du = np.zeros(2)
 
+    def steer(self, course_rad: float, through_ft: tuple[float, float] | None = None) -> None:
+        """:meth:`LQRController.steer` of the LQR inside; the filter sees the new course error as a measurement."""
+        self.lqr.steer(course_rad, through_ft)
+
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         z, value = self.lqr.regulated(obs)
         i, f = self.lqr.segment(value)  # the LQR's own interpolation of its schedule, for its gains and the filter's

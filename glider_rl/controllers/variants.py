@@ -14,4 +14,4 @@ ORACLES = ("lqr-optimal-oracle",)
 BASELINES = (*LQR_VARIANTS, *LQG_VARIANTS)  # the default --controllers
 VARIANTS = (*BASELINES, *ORACLES)
 SET_POINTS = ("launch", "best-glide", "optimal")
-GUIDANCE = ("energy",)  # the target task's guidance laws (controllers.guidance), over an LQR
+GUIDANCE = ("energy", "energy-lqg")  # the target task's guidance laws (controllers.guidance), over lqr-/lqg-glide

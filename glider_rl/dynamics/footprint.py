@@ -122,6 +122,14 @@ class Footprint:
         return Footprint(self.launch, self.wind_along_fps + wind.along_fps, self.wind_cross_fps + wind.cross_fps,
                          self.nodes, moved.sort_values("bearing_deg", ignore_index=True))
 
+    def scaled(self, factor: float) -> Footprint:
+        """This footprint with every range and time aloft multiplied by ``factor``: another airframe's estimate from
+        the ratio of its range limit to this one's (what a drag or lift error does to every bearing alike)."""
+        b = self.boundary
+        moved = b.assign(range_m=b.range_m * factor, downrange_m=b.downrange_m * factor,
+                         crossrange_m=b.crossrange_m * factor, flight_time_s=b.flight_time_s * factor)
+        return Footprint(self.launch, self.wind_along_fps, self.wind_cross_fps, self.nodes, moved)
+
     def area_km2(self) -> float:
         """The footprint's area (shoelace formula over the boundary in bearing order)."""
         b = self.boundary.assign(a=np.radians(self.boundary.bearing_deg) % (2 * math.pi)).sort_values("a")

@@ -82,13 +82,27 @@ def fly_target(args: tuple[Scenario, Any, str | None, bool, dict[str, Any], str,
     last = episode.trajectory.iloc[-1]
     wind = env.active_conditions.wind
     row.update(aim_downrange_m=env.aim.downrange_m, aim_crossrange_m=env.aim.crossrange_m,
-               aim_range_share=env.aim_share, aim_reachable=env.aim_reachable,
+               aim_range_share=env.aim_share, aim_reachable=_reachable(env),
                impact_downrange_m=float(last.downrange_m), impact_crossrange_m=float(last.crossrange_m),
                miss_m=env.miss_m(), flight_time_s=float(last.t_s),
                impact_speed_mps=float(np.sqrt(last.U_fps**2 + last.V_fps**2 + last.W_fps**2)) * FT_TO_M,
                wind_kt=wind.speed_fps / KT_TO_FPS if wind else 0.0, wind_from_deg=wind.from_deg if wind else 0.0,
                termination=episode.summary.termination)
     return row
+
+
+def _reachable(env: TargetEnv) -> bool:
+    """Whether the run's aim point is inside its true airframe's footprint in its steady wind."""
+    if env.sim.model.nominal:
+        return bool(env.aim_reachable)
+    from glider_rl.dynamics.optimal import SteadyWind, limit
+    from glider_rl.dynamics.polar import load_polar
+
+    launched = env.active_launch
+    drawn = limit(launched, polar=load_polar(env.sim, model=env.sim.model)).range_km
+    factor = drawn / limit(launched, polar=load_polar(env.sim)).range_km
+    footprint = env.footprint_of(env.launch).scaled(factor).drifted(SteadyWind.of(env.active_conditions))
+    return bool(footprint.reachable(env.aim.downrange_m, env.aim.crossrange_m))
 
 
 def error_row(scenario: Scenario, error: Exception | str) -> dict[str, Any]:
