@@ -6,20 +6,22 @@ reach further than the aim point, fly off the line of sight by the angle ``delta
     cos(delta) = clip((1 + kappa) d / R - kappa, 0, 1),
 
 ``d`` the distance to the aim point and ``R`` the reach: how far the inner loop's straight
-glide would go from here (its design speed ``V_ref(h)`` on the nominal polar, tabulated in
-altitude: the distance ``D(h)`` and time ``T(h)`` to the ground), with the airspeed above that
-speed turned into distance at its L/D, and the wind along the track times the time aloft:
+glide goes from this height (:func:`flown_table`: that glide flown once in JSBSim, its
+distance ``D(h)`` and time ``T(h)`` still to go), plus the wind along the line of sight times
+the time aloft:
 
-    R = c (D(h) + L/D(h) (V^2 - V_ref(h)^2) / 2 g0 + w . los T(h)),
+    R = D(h) + w . los T(h).
+
+The table's glide holds the inner loop's speed schedule, so the speed it sheds on the way
+down is in ``D(h)``. Counting the airspeed above the schedule as more distance (at the
+glide's L/D) made it worse: median miss 91 m against 23 m on six calm drawn aim points, and
+no better in turbulence, where a turn's dive leaves speed that the drag takes.
 
 ``w . los`` the wind along the line of sight to the aim point (the final approach's), the
 wind estimated as autopilots estimate it: the ground velocity (the body velocities U, V, W,
 which JSBSim and a GNSS-aided INS give over the ground, rotated to north-east by the
 attitude) less the air velocity (the airspeed along alpha and beta, rotated the same way),
-low-pass filtered. ``c`` calibrates the table in flight: the air distance flown on the straight
-legs of the last minute over the distance the table says the energy spent there buys (``1``
-until half a minute of straight flight is in; clipped to 0.7-1.3), so an airframe that glides worse
-than the nominal one, or a polar that is wrong, is found out on the way. ``d`` and ``R``
+low-pass filtered. ``d`` and ``R``
 shrink at the rates ``V cos(delta)`` and ``V``, so the ratio ``rho = d / R`` moves as
 
     d rho / dt = V (rho - cos(delta)) / R = kappa V (1 - rho) / R:
@@ -47,7 +49,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from glider_rl.common.units import G0_FT_S2, M_TO_FT, wrap_pi
+from glider_rl.common.units import M_TO_FT, wrap_pi
 from glider_rl.controllers.lqg import LQGController
 from glider_rl.controllers.lqr import LQRController
 from glider_rl.controllers.variants import GUIDANCE
@@ -71,15 +73,13 @@ class EnergyGuidanceConfig:
     ratio_bias: float = 3.0
     """``kappa``: how fast the spiral opens into a straight final approach (3: circle below 3/4 of the reach).
 
-    Tuned on seven calm LC2 aim points (``tests/test_guidance.py`` flies others): 1 leaves the glide still
-    turning at the gate (median miss 160 m), 6 turns so hard early that the straight-glide reach misleads it
-    (570 m); 3 gives 59 m."""
+    Chosen on seven fixed calm LC2 aim points (shares 0.15-0.85 of the footprint, bearings all round), median
+    miss: 690 m at 1 (the glide is still turning at the gate), 140 m at 3, 260 m at 6 (it turns hard early,
+    where the straight glide's table does not hold)."""
     final_m: float = 1500.0
     """Inside this distance the course is frozen onto the line through the aim point."""
     wind_filter_s: float = 10.0
     """Time constant of the filter on the wind estimate."""
-    calibration_s: float = 60.0
-    """The memory of the in-flight glide calibration ``c`` (exponential forgetting)."""
     max_heading_error_deg: float = 15.0
     """The largest heading error handed to the LQR (its Bryson limit is 5 deg: more saturates the fins)."""
 
@@ -91,8 +91,7 @@ def flown_table(inner: LQRController | LQGController, launch: LaunchCondition,
 
     Tabulated in altitude (ascending, 250 ft apart, up to the highest point flown): the ground distance
     ``distance_ft`` and time ``time_s`` still to fly to touchdown from there, and the airspeed ``tas_fps`` flown
-    there; ``sound_fps`` is the atmosphere's speed of sound (for the airspeed from Mach); ``energy_ft`` the energy
-    height there.
+    there; ``sound_fps`` is the atmosphere's speed of sound (for the airspeed from Mach).
     """
     from glider_rl.envs.glider_env import GliderEnv
 
@@ -115,8 +114,7 @@ def flown_table(inner: LQRController | LQGController, launch: LaunchCondition,
     left_x, left_t = x[-1] - x[::-1], t[-1] - t[::-1]
     return {"h_ft": grid, "distance_ft": np.interp(grid, descending, left_x),
             "time_s": np.interp(grid, descending, left_t),
-            "tas_fps": (tas := np.interp(grid, descending, mach[::-1]) * sound), "sound_fps": sound,
-            "energy_ft": grid + tas**2 / (2.0 * G0_FT_S2)}
+            "tas_fps": np.interp(grid, descending, mach[::-1]) * sound, "sound_fps": sound}
 
 
 class EnergyGuidance:
@@ -136,35 +134,17 @@ class EnergyGuidance:
         self._inner.reset()
         self._inner.steer(self._launch_course, (0.0, 0.0))
         self.wind_ne_fps = (0.0, 0.0)  # the estimated wind, toward north and east, ft/s
-        self._energy_ft: float | None = None
-        self._flown_ft = self._predicted_ft = 0.0  # straight legs, with forgetting: air distance flown, the table's
         self._command: float | None = None  # the course command (ground track), rad
         self._side = 0.0  # which way the spiral turns, fixed once it starts
         self.final = False
 
-    def calibration(self) -> float:
-        """``c``: the air distance flown on the straight legs of the last minute, over what the table says the
-        energy spent there buys."""
-        if self._flown_ft < 0.5 * self.config.calibration_s * float(self._table["tas_fps"][0]) \
-                or self._predicted_ft <= 0.0:
-            return 1.0
-        return min(max(self._flown_ft / self._predicted_ft, 0.7), 1.3)
-
-    def _table_glide_ratio(self, h_ft: float) -> float:
-        """The table's air distance per foot of energy height at an altitude."""
-        t = self._table
-        i = min(max(int(np.searchsorted(t["h_ft"], h_ft)), 1), len(t["h_ft"]) - 1)
-        return float((t["distance_ft"][i] - t["distance_ft"][i - 1]) / (t["energy_ft"][i] - t["energy_ft"][i - 1]))
-
-    def reach_ft(self, h_ft: float, airspeed_fps: float, bearing_rad: float = 0.0) -> float:
+    def reach_ft(self, h_ft: float, bearing_rad: float = 0.0) -> float:
         """How far the inner loop's straight glide goes from here toward ``bearing_rad``, in the estimated wind (ft)."""
         t = self._table
         h = min(max(h_ft, 0.0), float(t["h_ft"][-1]))
-        distance, time_s, v_ref = (float(np.interp(h, t["h_ft"], t[k])) for k in ("distance_ft", "time_s", "tas_fps"))
-        slope = float(np.interp(h + _TABLE_STEP_FT, t["h_ft"], t["distance_ft"])) - distance  # ft per 250 ft
-        surplus = (airspeed_fps**2 - v_ref**2) / (2.0 * G0_FT_S2) * slope / _TABLE_STEP_FT
+        distance, time_s = (float(np.interp(h, t["h_ft"], t[k])) for k in ("distance_ft", "time_s"))
         along = self.wind_ne_fps[0] * math.cos(bearing_rad) + self.wind_ne_fps[1] * math.sin(bearing_rad)
-        return max(self.calibration() * (distance + surplus + along * time_s), 0.0)
+        return max(distance + along * time_s, 0.0)
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         x = obs.tolist()
@@ -189,12 +169,6 @@ class EnergyGuidance:
         k = self._gain
         self.wind_ne_fps = (self.wind_ne_fps[0] + k * (north - self.wind_ne_fps[0]),
                             self.wind_ne_fps[1] + k * (east - self.wind_ne_fps[1]))
-        energy = x[_H] + airspeed_fps * airspeed_fps / (2.0 * G0_FT_S2)
-        if self._energy_ft is not None and abs(phi) < math.radians(10.0):  # a turn's drag is not the table's
-            keep = 1.0 - self._dt / self.config.calibration_s
-            self._flown_ft = keep * self._flown_ft + airspeed_fps * self._dt
-            self._predicted_ft = keep * self._predicted_ft + (self._energy_ft - energy) * self._table_glide_ratio(x[_H])
-        self._energy_ft = energy
 
     def _guide(self, x: list[float], airspeed_fps: float) -> None:
         """Set the LQR's course for this step: off the line of sight while there is height to spare."""
@@ -207,7 +181,7 @@ class EnergyGuidance:
             self._inner.steer(sight, (north, east))  # the line through the aim point, held to the ground
             self.final = True
             return
-        reach_ft = self.reach_ft(x[_H], airspeed_fps, sight)
+        reach_ft = self.reach_ft(x[_H], sight)
         ratio = distance_ft / reach_ft if reach_ft > 0.0 else math.inf
         kappa = self.config.ratio_bias
         delta = math.acos(min(max((1.0 + kappa) * ratio - kappa, 0.0), 1.0))

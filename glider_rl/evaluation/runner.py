@@ -165,14 +165,8 @@ def fly_scenario(args: tuple[Scenario, Learner, str | None, bool, dict[str, Any]
         return error_row(scenario, f"the policy called sys.exit({error.code!r})" if isinstance(error, SystemExit)
                          else error)
     pause_point("compare.write")
-    if parent_pid is not None and not parent_alive(parent_pid):
+    if not keep_trajectory(row, scenario, episode, trajectory_dir, parent_pid, ship):
         return row
-    if trajectory_dir is not None or ship:
-        csv = episode.trajectory.to_csv(index=False, float_format="%.6g")
-        if trajectory_dir is not None:
-            write_text(Path(trajectory_dir) / f"{scenario.name}.csv", csv)
-        else:
-            row[_TRAJECTORY_KEY] = csv
     summary = episode.summary.as_dict()
     launched = env.active_launch
     row.update({c: summary[c] for c in _FLIGHT_COLUMNS})
@@ -189,6 +183,21 @@ def fly_scenario(args: tuple[Scenario, Learner, str | None, bool, dict[str, Any]
             if reached_ground(summary["termination"]):
                 row.update(range_pct_of_limit=100.0 * summary["range_km"] / optimum.range_km)
     return row
+
+
+def keep_trajectory(row: dict[str, Any], scenario: Scenario, episode, trajectory_dir: str | None,
+                    parent_pid: int | None, ship: bool) -> bool:
+    """Write a run's trajectory CSV into ``trajectory_dir``, or put it in ``row`` for the driver to write (``ship``,
+    Ray); False, writing nothing, once the comparison (process ``parent_pid``) is gone."""
+    if parent_pid is not None and not parent_alive(parent_pid):
+        return False
+    if trajectory_dir is not None or ship:
+        csv = episode.trajectory.to_csv(index=False, float_format="%.6g")
+        if trajectory_dir is not None:
+            write_text(Path(trajectory_dir) / f"{scenario.name}.csv", csv)
+        else:
+            row[_TRAJECTORY_KEY] = csv
+    return True
 
 
 def run_all(todo: Sequence[Scenario], learner: Learner, trajectory_dir: Path | None, jobs: int,

@@ -14,13 +14,11 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pandas as pd
 
-from glider_rl.common.records import write_text
 from glider_rl.common.units import FT_TO_M, KT_TO_FPS
 from glider_rl.controllers.guidance import make_guidance
 from glider_rl.controllers.variants import GUIDANCE
@@ -60,7 +58,7 @@ def fly_target(args: tuple[Scenario, Any, str | None, bool, dict[str, Any], str,
     Takes ``runner.fly_scenario``'s arguments, so ``runner.run_all`` dispatches it; the learner and the
     limit mode are not used.
     """
-    from glider_rl.parallel.workers import parent_alive
+    from glider_rl.evaluation.runner import keep_trajectory
 
     scenario, _, trajectory_dir, disperse, env_kwargs, _, parent_pid, ship = args
     row = scenario_row(scenario)
@@ -71,14 +69,8 @@ def fly_target(args: tuple[Scenario, Any, str | None, bool, dict[str, Any], str,
         episode = fly(env, policy, seed=scenario.seed)
     except Exception as error:  # a broken run is a result, not the end
         return error_row(scenario, error)
-    if parent_pid is not None and not parent_alive(parent_pid):
+    if not keep_trajectory(row, scenario, episode, trajectory_dir, parent_pid, ship):
         return row
-    if trajectory_dir is not None or ship:
-        csv = episode.trajectory.to_csv(index=False, float_format="%.6g")
-        if trajectory_dir is not None:
-            write_text(Path(trajectory_dir) / f"{scenario.name}.csv", csv)
-        else:
-            row["trajectory_csv"] = csv
     last = episode.trajectory.iloc[-1]
     wind = env.active_conditions.wind
     row.update(aim_downrange_m=env.aim.downrange_m, aim_crossrange_m=env.aim.crossrange_m,
