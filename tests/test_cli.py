@@ -151,6 +151,7 @@ def test_list_and_version(capsys) -> None:
     assert compare_main(["--list"]) == 0
     listing = capsys.readouterr().out
     assert "LC1    35500 ft, Mach 0.85" in listing and "wind+turbulence" in listing and "lqr-optimal" in listing
+    assert "--task target controllers: energy, energy-lqg" in listing
     assert glider_rl.__version__ == __import__("importlib.metadata").metadata.version("glider-rl")
 
 

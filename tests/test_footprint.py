@@ -24,7 +24,8 @@ def calm():
 
 @pytest.fixture(scope="module")
 def crosswind():
-    return footprint("LC2", SteadyWind.from_speed(TWENTY_KT, 90.0), config=CONFIG)  # from the right
+    # from the right; the four bearings 0, +-90 and 180 are all the tests below read
+    return footprint("LC2", SteadyWind.from_speed(TWENTY_KT, 90.0), config=FootprintConfig(bearings=4, nodes=NODES))
 
 
 def _at(fp, bearing_deg: float):

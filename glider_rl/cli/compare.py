@@ -148,6 +148,7 @@ def _listing() -> str:
     controllers = ", ".join(VARIANTS) + f"; learned (alias ddpg): the --policy ({', '.join(ORACLES)} is told the " \
         "true launch and wind: for analysis, not a baseline)"
     return f"launches:\n{launches}\nconditions: {conditions}\ncontrollers: {controllers}\n" + \
+        f"--task target controllers: {', '.join(GUIDANCE)}\n" + \
         f"uncertainty: {', '.join(LEVELS)}\nlimits: {', '.join(scenarios.LIMITS)}"
 
 

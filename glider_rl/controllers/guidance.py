@@ -38,7 +38,7 @@ cross-range integral), steered through :meth:`LQRController.steer`: in heading m
 guidance turns (the course command is rate-limited to ``turn_rate_dps``), on the line inside
 ``final_m``. Everything the law reads is in the target task's observation (``envs.target``):
 position, height, body velocities, heading, Mach, course error and the three target channels;
-under ``uncertainty`` it reads what the sensors read, and its polar is the nominal aircraft's.
+under ``uncertainty`` it reads what the sensors read, and its reach table is the nominal aircraft's.
 """
 
 from __future__ import annotations
@@ -90,8 +90,8 @@ def flown_table(inner: LQRController | LQGController, launch: LaunchCondition,
     launch), as a guidance engineer calibrates a reach table in simulation.
 
     Tabulated in altitude (ascending, 250 ft apart, up to the highest point flown): the ground distance
-    ``distance_ft`` and time ``time_s`` still to fly to touchdown from there, and the airspeed ``tas_fps`` flown
-    there; ``sound_fps`` is the atmosphere's speed of sound (for the airspeed from Mach).
+    ``distance_ft`` and time ``time_s`` still to fly to touchdown from there; ``sound_fps`` is the atmosphere's
+    speed of sound (the guidance's airspeed is Mach times it).
     """
     from glider_rl.envs.glider_env import GliderEnv
 
@@ -100,21 +100,20 @@ def flown_table(inner: LQRController | LQGController, launch: LaunchCondition,
     policy = copy.deepcopy(inner)
     policy.reset()
     obs, info = env.reset(seed=0)
-    rows = [(info["h_ft"], info["downrange_m"] * M_TO_FT, 0.0, float(obs[_MACH]))]
+    rows = [(info["h_ft"], info["downrange_m"] * M_TO_FT, 0.0)]
     while True:
         obs, _, terminated, truncated, info = env.step(policy(obs))
-        rows.append((info["h_ft"], info["downrange_m"] * M_TO_FT, info["time_s"], float(obs[_MACH])))
+        rows.append((info["h_ft"], info["downrange_m"] * M_TO_FT, info["time_s"]))
         if terminated or truncated:
             break
-    h, x, t, mach = (np.array(column) for column in zip(*rows, strict=True))
+    h, x, t = (np.array(column) for column in zip(*rows, strict=True))
     grid = np.append(np.arange(0.0, float(h.max()), _TABLE_STEP_FT), float(h.max()))
     descending = np.maximum.accumulate(h[::-1])  # altitude seen from the ground up (a zoom is flown through)
     polar = load_polar(sim)
     sound = np.array([polar.atmosphere(float(hi))[1] for hi in grid])
     left_x, left_t = x[-1] - x[::-1], t[-1] - t[::-1]
     return {"h_ft": grid, "distance_ft": np.interp(grid, descending, left_x),
-            "time_s": np.interp(grid, descending, left_t),
-            "tas_fps": np.interp(grid, descending, mach[::-1]) * sound, "sound_fps": sound}
+            "time_s": np.interp(grid, descending, left_t), "sound_fps": sound}
 
 
 class EnergyGuidance:
