@@ -24,8 +24,8 @@ def calm():
 
 @pytest.fixture(scope="module")
 def crosswind():
-    # from the right; the four bearings 0, +-90 and 180 are all the tests below read
-    return footprint("LC2", SteadyWind.from_speed(TWENTY_KT, 90.0), config=FootprintConfig(bearings=4, nodes=NODES))
+    # from the right; 45 deg apart, as the calm one (90 apart the -90 solve, warm-started from 0, finds another optimum)
+    return footprint("LC2", SteadyWind.from_speed(TWENTY_KT, 90.0), config=CONFIG)
 
 
 def _at(fp, bearing_deg: float):
