@@ -21,8 +21,8 @@ no better in turbulence, where a turn's dive leaves speed that the drag takes.
 wind estimated as autopilots estimate it: the ground velocity (the body velocities U, V, W,
 which JSBSim and a GNSS-aided INS give over the ground, rotated to north-east by the
 attitude) less the air velocity (the airspeed along alpha and beta, rotated the same way),
-low-pass filtered. ``d`` and ``R``
-shrink at the rates ``V cos(delta)`` and ``V``, so the ratio ``rho = d / R`` moves as
+low-pass filtered. ``d`` and ``R`` shrink at the rates ``V cos(delta)`` and ``V``, so the
+ratio ``rho = d / R`` moves as
 
     d rho / dt = V (rho - cos(delta)) / R = kappa V (1 - rho) / R:
 
@@ -33,12 +33,16 @@ a constant distance until it has burnt the surplus. Inside ``final_m`` the cours
 onto the line through the aim point and the LQR holds that line (cross-range and its
 integral), so a crosswind cannot drift the touchdown.
 
-The inner loop is the LQR (``lqr-glide`` by default: best glide speed, course hold with the
-cross-range integral), steered through :meth:`LQRController.steer`: in heading mode while the
+The inner loop is the LQR (``lqr-glide``: best glide speed, course hold with the cross-range
+integral; ``energy-lqg`` flies the same law over ``lqg-glide``, its Kalman-filtered twin, for
+flights that read their sensors), steered through :meth:`LQRController.steer`: in heading mode while the
 guidance turns (the course command is rate-limited to ``turn_rate_dps``), on the line inside
 ``final_m``. Everything the law reads is in the target task's observation (``envs.target``):
 position, height, body velocities, heading, Mach, course error and the three target channels;
-under ``uncertainty`` it reads what the sensors read, and its reach table is the nominal aircraft's.
+under ``uncertainty`` it reads what the sensors read, and its reach table is the nominal aircraft's
+(calibrating the table in flight, the air distance flown on straight legs over what the table says
+the energy or the height spent there buys, was tried: in turbulence the median miss on six drawn
+aim points was 4.8 km (energy) and 4.5 km (height), against 1.1 km without it).
 """
 
 from __future__ import annotations
