@@ -123,7 +123,11 @@ def _one_pool(fn: Callable[[Any], Any], queue: deque, jobs: int, on_broken: Call
         while queue or running:
             while queue and len(running) < jobs and not broken:
                 task = queue.popleft()
-                running[executor.submit(fn, task)] = task
+                try:
+                    running[executor.submit(fn, task)] = task
+                except BrokenProcessPool:  # a worker died since the last wait: this task never started
+                    queue.appendleft(task)  # so it goes to the next pool, not among the suspects
+                    broken = True
             if not running:
                 break
             finished, _ = wait(running, timeout=INTERRUPT_POLL_S, return_when=FIRST_COMPLETED)
