@@ -14,7 +14,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from glider_rl.common.units import FT_TO_M, M_TO_FT, wrap_pi
+from glider_rl.common.units import FT_TO_M, M_TO_FT, to_course_frame, wrap_pi
 from glider_rl.dynamics.footprint import Footprint, FootprintConfig, footprint
 from glider_rl.dynamics.optimal import SteadyWind
 from glider_rl.envs.glider_env import EnvConfig, GliderEnv, as_launch
@@ -136,7 +136,7 @@ class TargetEnv(GliderEnv):
         self.active_footprint = calm.drifted(SteadyWind.of(self.active_conditions))
         self.aim, share = self._place(given, calm)
         self._aim_ft = (self.aim.downrange_m * M_TO_FT, self.aim.crossrange_m * M_TO_FT)
-        north, east = self._north_east(*self._aim_ft)
+        north, east = to_course_frame(*self._aim_ft, -self._course)  # the course frame's inverse: north, east
         self._aim_geodetic = self.sim.geodetic_of(north, east)
         self._start_ft = max(self._distance_ft(self._flight), 1.0)
         self._launch_energy_ft = self._seen.energy_height_ft
@@ -170,10 +170,6 @@ class TargetEnv(GliderEnv):
         share = float(self.np_random.uniform(low, high))
         distance = share * calm.range_at(bearing)  # calm: a planner is not told the wind
         return Aim(distance * math.cos(bearing), distance * math.sin(bearing)), share
-
-    def _north_east(self, along_ft: float, across_ft: float) -> tuple[float, float]:
-        c, s = math.cos(self._course), math.sin(self._course)
-        return along_ft * c - across_ft * s, along_ft * s + across_ft * c
 
     def _distance_ft(self, flight: Flight) -> float:
         return math.hypot(self._aim_ft[0] - flight.downrange_ft, self._aim_ft[1] - flight.crossrange_ft)
