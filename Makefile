@@ -21,8 +21,10 @@ demo: $(STAMP)
 	$(BIN)/glider-jsbsim vtail_glider_lc2 --out results/demo > /dev/null
 	$(BIN)/python -m glider_rl.cli.script_summary results/demo/vtail_glider_lc2.csv
 
+# One worker per core, at most 4 (each holds JSBSim, torch and a polar); a test file stays on one worker, so its
+# module fixtures (the demo's comparison) are built once.
 test: $(STAMP)
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n auto --maxprocesses 4 --dist loadfile
 
 faults: $(STAMP)
 	$(BIN)/python -m pytest -m faults tests/test_faults.py

@@ -49,8 +49,8 @@ def test_the_reach_table_is_the_inner_loops_own_glide(env, guidance) -> None:
 
 
 def test_unknown_guidance_is_refused() -> None:
-    with pytest.raises(ValueError, match="unknown guidance 'mpc'; valid: energy, energy-lqg"):
-        make_guidance("mpc", "LC2")
+    with pytest.raises(ValueError, match="unknown guidance 'pid'; valid: energy, energy-lqg, mpc, mpc-lqg"):
+        make_guidance("pid", "LC2")
 
 
 @pytest.mark.parametrize(("share", "bearing_deg", "tolerance_m"), [(0.6, 0.0, 150.0), (0.5, 135.0, 200.0)])
@@ -70,3 +70,22 @@ def test_energy_guidance_lands_near_an_aim_point_inside_the_footprint(env, guida
     assert info["miss_m"] < tolerance_m
     assert guidance.final  # it ended on the straight final approach
     assert math.hypot(*guidance.wind_ne_fps) < 2.0  # calm air, estimated as calm
+
+
+def test_model_predictive_guidance_re_plans_warm_and_lands_near_its_aim_point(env) -> None:
+    mpc = make_guidance("mpc", "LC2", env.sim)
+    # 60 % of the footprint's range, 45 deg right: one of the three points its reserve was chosen on (59 m there)
+    reach = 0.6 * env.footprint_of().range_at(math.radians(45.0))
+    aim = {"downrange_m": reach * math.cos(math.radians(45.0)), "crossrange_m": reach * math.sin(math.radians(45.0))}
+    obs, _ = env.reset(seed=0, options={"aim": aim})
+    mpc.reset()
+    while True:
+        obs, _, terminated, truncated, info = env.step(mpc(obs))
+        if terminated or truncated:
+            break
+    assert info["termination"] == "ground"
+    assert info["miss_m"] < 250.0
+    assert mpc.final and mpc.failures == 0
+    warm = mpc.solve_times_s[1:]  # the first plan starts cold
+    assert len(warm) > 40  # every 10 s of a glide of about 570 s, to the final approach
+    assert np.median(warm) < 0.2 * mpc.config.replan_s  # well under the interval (0.2-0.5 s on this machine)

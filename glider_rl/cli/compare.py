@@ -11,7 +11,7 @@ from pathlib import Path
 
 from glider_rl.cli.runner import airframe, airframe_arguments, argument_parser, check_folder_and_backend, command, fail
 from glider_rl.common.termination import stopped_by
-from glider_rl.controllers.variants import BASELINES, GUIDANCE, VARIANTS
+from glider_rl.controllers.variants import BASELINES, GUIDANCE, GUIDANCE_BASELINES, VARIANTS
 from glider_rl.envs.observations import OBSERVATIONS
 from glider_rl.sim.assets import AircraftNotFoundError
 from glider_rl.sim.launch import (
@@ -41,7 +41,8 @@ def main(argv: list[str] | None = None) -> int:
     controllers = parser.add_argument_group("controllers", "what flies (a learned --policy and the baselines)")
     controllers.add_argument("--controllers", nargs="+", default=None,
                              help=f"any of {', '.join(scenarios.CONTROLLERS)} ('learned' or 'ddpg' is the --policy); "
-                                  f"--task target: {', '.join(GUIDANCE)} (default: all the baselines of the task)")
+                                  f"--task target: {', '.join(GUIDANCE)} (default: the baselines of the task, "
+                                  f"{' and '.join(GUIDANCE_BASELINES)})")
     controllers.add_argument("--policy", default=None,
                              help="the learned controller: a glider-train checkpoint (.pt), a Stable-Baselines3 model "
                                   "(.zip: TD3, SAC, DDPG, PPO or A2C trained on a GliderEnv observation), or "
@@ -189,7 +190,7 @@ def _check_task(args: argparse.Namespace) -> None:
     from glider_rl.evaluation.scenarios import CompareError
 
     if args.controllers is None:
-        args.controllers = list(GUIDANCE if args.task == "target" else BASELINES)
+        args.controllers = list(GUIDANCE_BASELINES if args.task == "target" else BASELINES)
     if args.task == "target":
         if args.footprint_bearings < 4:
             raise CompareError(f"--footprint-bearings must be at least 4, got {args.footprint_bearings}")

@@ -1,5 +1,9 @@
 """Guidance to a ground point: where to point the glide, flown by the LQR's course hold.
 
+``mpc`` (:class:`PredictiveGuidance`) re-plans the glide to the aim point in the footprint's point
+mass (``dynamics.glide_to_point``) every few seconds; ``energy`` (:class:`EnergyGuidance`), below,
+is the pilot's law.
+
 ``energy``: the pilot's energy management. Point at the aim point; while the glide could
 reach further than the aim point, fly off the line of sight by the angle ``delta`` with
 
@@ -49,14 +53,15 @@ from __future__ import annotations
 
 import copy
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
-from glider_rl.common.units import M_TO_FT, wrap_pi
+from glider_rl.common.units import M_TO_FT, to_course_frame, wrap_pi
 from glider_rl.controllers.lqg import LQGController
 from glider_rl.controllers.lqr import LQRController
 from glider_rl.controllers.variants import GUIDANCE
+from glider_rl.dynamics.glide_to_point import GlideToPoint, Plan, PlannerConfig, PlanningError
 from glider_rl.dynamics.polar import load_polar
 from glider_rl.envs.observations import INDEX
 from glider_rl.sim.assets import AIRCRAFT_NAME
@@ -120,6 +125,60 @@ def flown_table(inner: LQRController | LQGController, launch: LaunchCondition,
             "time_s": np.interp(grid, descending, left_t), "sound_fps": sound}
 
 
+class WindEstimator:
+    """The wind as autopilots estimate it: the ground velocity less the air velocity, low-pass filtered.
+
+    Both are rotated from body axes to north-east by the attitude: the ground velocity from the body
+    velocities U, V, W (which JSBSim and a GNSS-aided INS give over the ground), the air velocity from
+    the airspeed along alpha and beta.
+    """
+
+    def __init__(self, filter_s: float, control_dt_s: float) -> None:
+        self._gain = control_dt_s / (filter_s + control_dt_s)
+        self.reset()
+
+    def reset(self) -> None:
+        self.ne_fps = (0.0, 0.0)  # the estimated wind, toward north and east, ft/s
+
+    def update(self, x: list[float], airspeed_fps: float) -> None:
+        """Filter in one observation's wind (``x`` the target task's observation as a list)."""
+        north, east, _ = _to_ned(x, [g - a for g, a in zip(x[:3], _air_velocity(x, airspeed_fps), strict=True)])
+        k = self._gain
+        self.ne_fps = (self.ne_fps[0] + k * (north - self.ne_fps[0]), self.ne_fps[1] + k * (east - self.ne_fps[1]))
+
+
+def _air_velocity(x: list[float], airspeed_fps: float) -> tuple[float, float, float]:
+    """The air velocity in body axes, from the airspeed, alpha and beta."""
+    alpha, beta = x[_ALPHA], x[_BETA]
+    return (airspeed_fps * math.cos(alpha) * math.cos(beta), airspeed_fps * math.sin(beta),
+            airspeed_fps * math.sin(alpha) * math.cos(beta))
+
+
+def _to_ned(x: list[float], body: list[float]) -> tuple[float, float, float]:
+    """A body-axis vector in north, east, down, by the observation's Euler angles."""
+    phi, theta, psi = x[3], x[4], x[5]
+    cf, sf, ct, st, cp, sp = (math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta), math.cos(psi),
+                              math.sin(psi))
+    u, v, w = body
+    return (ct * cp * u + (sf * st * cp - cf * sp) * v + (cf * st * cp + sf * sp) * w,
+            ct * sp * u + (sf * st * sp + cf * cp) * v + (cf * st * sp - sf * cp) * w,
+            -st * u + sf * ct * v + cf * ct * w)
+
+
+def aim_ne_ft(x: list[float], launch_course_rad: float) -> tuple[float, float]:
+    """The aim point (P_N, P_E ft from the launch) from the target channels: its distance and bearing off the track."""
+    distance_ft, off_track = x[-3], x[-2]
+    sight = launch_course_rad + x[_COURSE_ERROR] + off_track  # the aim point's bearing, from north
+    return x[_P_N] + distance_ft * math.cos(sight), x[_P_E] + distance_ft * math.sin(sight)
+
+
+def steer_heading(inner: LQRController | LQGController, x: list[float], heading_rad: float, limit_deg: float) -> None:
+    """Hold ``heading_rad``, with the heading error the LQR sees kept inside what it was designed for."""
+    error = wrap_pi(heading_rad - x[_PSI])
+    limit = math.radians(limit_deg)
+    inner.steer(x[_PSI] + min(max(error, -limit), limit))
+
+
 class EnergyGuidance:
     """Energy-management guidance over an LQR: a :class:`~glider_rl.controllers.policy.Policy` of the target task."""
 
@@ -129,59 +188,48 @@ class EnergyGuidance:
         self._inner = copy.deepcopy(inner)  # steered per episode: the memoised design is shared
         self._launch_course = math.radians(course_deg)
         self._dt = control_dt_s
-        self._gain = control_dt_s / (self.config.wind_filter_s + control_dt_s)
+        self._wind = WindEstimator(self.config.wind_filter_s, control_dt_s)
         self._table = table
         self.reset()
 
     def reset(self) -> None:
         self._inner.reset()
         self._inner.steer(self._launch_course, (0.0, 0.0))
-        self.wind_ne_fps = (0.0, 0.0)  # the estimated wind, toward north and east, ft/s
+        self._wind.reset()
         self._command: float | None = None  # the course command (ground track), rad
         self._side = 0.0  # which way the spiral turns, fixed once it starts
         self.final = False
+
+    @property
+    def wind_ne_fps(self) -> tuple[float, float]:
+        """The estimated wind, toward north and east, ft/s."""
+        return self._wind.ne_fps
 
     def reach_ft(self, h_ft: float, bearing_rad: float = 0.0) -> float:
         """How far the inner loop's straight glide goes from here toward ``bearing_rad``, in the estimated wind (ft)."""
         t = self._table
         h = min(max(h_ft, 0.0), float(t["h_ft"][-1]))
         distance, time_s = (float(np.interp(h, t["h_ft"], t[k])) for k in ("distance_ft", "time_s"))
-        along = self.wind_ne_fps[0] * math.cos(bearing_rad) + self.wind_ne_fps[1] * math.sin(bearing_rad)
+        north, east = self._wind.ne_fps
+        along = north * math.cos(bearing_rad) + east * math.sin(bearing_rad)
         return max(distance + along * time_s, 0.0)
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         x = obs.tolist()
         airspeed = x[_MACH] * float(np.interp(x[_H], self._table["h_ft"], self._table["sound_fps"]))
-        self._estimate(x, airspeed)
+        self._wind.update(x, airspeed)
         if not self.final:
             self._guide(x, airspeed)
         return self._inner(obs)
 
     # ----------------------------------------------------------------- internals
-    def _estimate(self, x: list[float], airspeed_fps: float) -> None:
-        """The wind (north, east): the ground velocity less the air velocity, both rotated from body axes."""
-        phi, theta, psi = x[3], x[4], x[5]
-        alpha, beta = x[_ALPHA], x[_BETA]
-        air = (airspeed_fps * math.cos(alpha) * math.cos(beta), airspeed_fps * math.sin(beta),
-               airspeed_fps * math.sin(alpha) * math.cos(beta))
-        relative = [g - a for g, a in zip(x[:3], air, strict=True)]  # body axes: the wind, negated
-        cf, sf, ct, st, cp, sp = (math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta), math.cos(psi),
-                                  math.sin(psi))
-        north = ct * cp * relative[0] + (sf * st * cp - cf * sp) * relative[1] + (cf * st * cp + sf * sp) * relative[2]
-        east = ct * sp * relative[0] + (sf * st * sp + cf * cp) * relative[1] + (cf * st * sp - sf * cp) * relative[2]
-        k = self._gain
-        self.wind_ne_fps = (self.wind_ne_fps[0] + k * (north - self.wind_ne_fps[0]),
-                            self.wind_ne_fps[1] + k * (east - self.wind_ne_fps[1]))
-
     def _guide(self, x: list[float], airspeed_fps: float) -> None:
         """Set the LQR's course for this step: off the line of sight while there is height to spare."""
         distance_ft, off_track = x[-3], x[-2]
         track = self._launch_course + x[_COURSE_ERROR]
         sight = track + off_track  # the aim point's bearing, from north
         if distance_ft < self.config.final_m * M_TO_FT:
-            north = x[_P_N] + distance_ft * math.cos(sight)
-            east = x[_P_E] + distance_ft * math.sin(sight)
-            self._inner.steer(sight, (north, east))  # the line through the aim point, held to the ground
+            self._inner.steer(sight, aim_ne_ft(x, self._launch_course))  # the line through the aim point, to the ground
             self.final = True
             return
         reach_ft = self.reach_ft(x[_H], sight)
@@ -196,17 +244,117 @@ class EnergyGuidance:
         step = math.radians(self.config.turn_rate_dps) * self._dt
         self._command += min(max(wrap_pi(wanted - self._command), -step), step)
         crab = wrap_pi(track - x[_PSI])  # the heading that makes good the commanded track
-        error = wrap_pi(self._command - crab - x[_PSI])  # what the LQR sees: kept inside what it was designed for
-        limit = math.radians(self.config.max_heading_error_deg)
-        self._inner.steer(x[_PSI] + min(max(error, -limit), limit))
+        steer_heading(self._inner, x, self._command - crab, self.config.max_heading_error_deg)
 
 
-INNER_LOOPS = {"energy": "lqr-glide", "energy-lqg": "lqg-glide"}  # each guidance law's inner loop
+@dataclass(frozen=True)
+class PredictiveGuidanceConfig:
+    """Model-predictive guidance: how often it re-plans, how the plan is flown, when it stops planning."""
+
+    replan_s: float = 10.0
+    """Flight time between plans (each solve warm-starts from the last plan shifted by it)."""
+    lead_s: float = 7.0
+    """The plan's heading is commanded this far ahead of now: the LQR's course hold follows a ramp about this far
+    behind (10.5 deg behind a 1.5 deg/s ramp at LC2), so the aircraft flies the plan's heading of now."""
+    final_m: float = 1500.0
+    """Inside this distance the course is frozen onto the line through the aim point (as the energy guidance's)."""
+    wind_filter_s: float = 10.0
+    """Time constant of the filter on the wind estimate."""
+    max_heading_error_deg: float = 15.0
+    """The largest heading error handed to the LQR."""
+    planner: PlannerConfig = field(default_factory=PlannerConfig)
+    """The point-mass problem re-solved (``dynamics.glide_to_point``)."""
 
 
-def make_guidance(name: str, launch: str, sim=None) -> EnergyGuidance:
-    """A named guidance law for a launch: ``energy`` (over ``lqr-glide``) or ``energy-lqg`` (over ``lqg-glide``,
-    the same LQR behind a Kalman filter: for flights that read their sensors)."""
+class PredictiveGuidance:
+    """Model-predictive guidance over an LQR: the glide to the aim point re-planned from the sensed state.
+
+    Every ``replan_s`` it solves :class:`~glider_rl.dynamics.glide_to_point.GlideToPoint` from what
+    the observation says (position, height, airspeed from Mach, the air-mass path angle and heading
+    from the ground velocity less the estimated wind), to the aim point of the target channels, in
+    the estimated wind, warm-started from the previous plan. Between plans the LQR holds the plan's
+    heading ``lead_s`` ahead; inside ``final_m`` it holds the line through the aim point, as the
+    energy guidance does. A solve that fails keeps the previous plan (``failures`` counts them);
+    ``solve_times_s`` keeps every solve's wall time, for the re-plan timing.
+    """
+
+    def __init__(self, inner: LQRController | LQGController, planner: GlideToPoint, course_deg: float,
+                 config: PredictiveGuidanceConfig | None = None, control_dt_s: float = 0.1) -> None:
+        self.config = config or PredictiveGuidanceConfig()
+        self._inner = copy.deepcopy(inner)
+        self._planner = planner
+        self._course = math.radians(course_deg)
+        self._dt = control_dt_s
+        self._wind = WindEstimator(self.config.wind_filter_s, control_dt_s)
+        self.solve_times_s: list[float] = []
+        self.reset()
+
+    def reset(self) -> None:
+        self._inner.reset()
+        self._inner.steer(self._course, (0.0, 0.0))
+        self._wind.reset()
+        self.plan: Plan | None = None
+        self._t, self._planned_at, self._next_plan_s = 0.0, 0.0, 0.0
+        self.final, self.failures = False, 0
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        x = obs.tolist()
+        airspeed = x[_MACH] * self._planner.sound_speed_fps(x[_H])
+        self._wind.update(x, airspeed)
+        if not self.final:
+            self._guide(x, airspeed)
+        self._t += self._dt
+        return self._inner(obs)
+
+    # ----------------------------------------------------------------- internals
+    def _guide(self, x: list[float], airspeed_fps: float) -> None:
+        if x[-3] < self.config.final_m * M_TO_FT:
+            sight = self._course + x[_COURSE_ERROR] + x[-2]
+            self._inner.steer(sight, aim_ne_ft(x, self._course))
+            self.final = True
+            return
+        if self._t >= self._next_plan_s - 1e-9:
+            self._replan(x, airspeed_fps)
+        if self.plan is None:  # no plan yet: point at the aim point
+            heading = self._course + x[_COURSE_ERROR] + x[-2] - wrap_pi(self._course + x[_COURSE_ERROR] - x[_PSI])
+        else:
+            heading = self._course + float(np.interp(self._t - self._planned_at + self.config.lead_s,
+                                                     self.plan.t_s, self.plan.states[5]))
+        steer_heading(self._inner, x, heading, self.config.max_heading_error_deg)
+
+    def _replan(self, x: list[float], airspeed_fps: float) -> None:
+        self._next_plan_s = self._t + self.config.replan_s
+        state = self._state(x, airspeed_fps)
+        aim = to_course_frame(*aim_ne_ft(x, self._course), self._course)
+        wind = to_course_frame(*self._wind.ne_fps, self._course)
+        try:
+            plan = self._planner.solve(state, aim, wind, self.plan, self._t - self._planned_at)
+        except PlanningError:
+            self.failures += 1
+            return  # the last plan is flown on (with none, the aim point is pointed at)
+        self.plan, self._planned_at = plan, self._t
+        self.solve_times_s.append(plan.solve_time_s)
+
+    def _state(self, x: list[float], airspeed_fps: float) -> np.ndarray:
+        """The point mass's state in the course frame: the air-mass path angle and heading from the ground velocity
+        less the estimated wind (the heading unwrapped onto the last plan's, so the warm start is continuous)."""
+        north, east, down = _to_ned(x, x[:3])
+        air_n, air_e = north - self._wind.ne_fps[0], east - self._wind.ne_fps[1]
+        heading = math.atan2(air_e, air_n) - self._course
+        if self.plan is not None:
+            planned = float(np.interp(self._t - self._planned_at, self.plan.t_s, self.plan.states[5]))
+            heading = planned + wrap_pi(heading - planned)
+        gamma = math.asin(min(max(-down / max(airspeed_fps, 1.0), -1.0), 1.0))
+        along, across = to_course_frame(x[_P_N], x[_P_E], self._course)
+        return np.array([along, across, x[_H], airspeed_fps, gamma, heading])
+
+
+INNER_LOOPS = {"energy": "lqr-glide", "energy-lqg": "lqg-glide", "mpc": "lqr-glide", "mpc-lqg": "lqg-glide"}
+
+
+def make_guidance(name: str, launch: str, sim=None) -> EnergyGuidance | PredictiveGuidance:
+    """A named guidance law for a launch: ``energy`` or ``mpc`` over ``lqr-glide``; ``energy-lqg`` or ``mpc-lqg``
+    over ``lqg-glide`` (the same LQR behind a Kalman filter: for flights that read their sensors)."""
     from glider_rl.controllers.lqg import make_controller
     from glider_rl.sim.launch import get_launch
 
@@ -214,4 +362,6 @@ def make_guidance(name: str, launch: str, sim=None) -> EnergyGuidance:
         raise ValueError(f"unknown guidance {name!r}; valid: {', '.join(GUIDANCE)}")
     lc = get_launch(launch)
     inner = make_controller(INNER_LOOPS[name], lc, sim=sim)
+    if name.startswith("mpc"):
+        return PredictiveGuidance(inner, GlideToPoint(load_polar(sim)), lc.heading_deg)
     return EnergyGuidance(inner, flown_table(inner, lc, sim), lc.heading_deg)
