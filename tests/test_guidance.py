@@ -27,6 +27,19 @@ def guidance(env) -> EnergyGuidance:
     return make_guidance("energy", "LC2", env.sim)
 
 
+def _fly_to(env: TargetEnv, guidance, share: float, bearing_deg: float) -> dict:
+    """A calm glide to the aim point at ``share`` of the footprint's range at ``bearing_deg``: its last info."""
+    reach = share * env.footprint_of().range_at(math.radians(bearing_deg))
+    aim = {"downrange_m": reach * math.cos(math.radians(bearing_deg)),
+           "crossrange_m": reach * math.sin(math.radians(bearing_deg))}
+    obs, _ = env.reset(seed=0, options={"aim": aim})
+    guidance.reset()
+    while True:
+        obs, _, terminated, truncated, info = env.step(guidance(obs))
+        if terminated or truncated:
+            return info
+
+
 def test_a_steered_lqr_holds_a_new_heading_in_heading_mode() -> None:
     env = GliderEnv(launch="LC2")
     lqr = make_lqr("lqr-glide", "LC2", sim=env.sim)
@@ -57,15 +70,7 @@ def test_unknown_guidance_is_refused() -> None:
 def test_energy_guidance_lands_near_an_aim_point_inside_the_footprint(env, guidance, share, bearing_deg,
                                                                       tolerance_m) -> None:
     # 0.6 ahead was among the seven tuning points (59 m there); 135 deg behind to the right was not
-    reach = share * env.footprint_of().range_at(math.radians(bearing_deg))
-    aim = {"downrange_m": reach * math.cos(math.radians(bearing_deg)),
-           "crossrange_m": reach * math.sin(math.radians(bearing_deg))}
-    obs, _ = env.reset(seed=0, options={"aim": aim})
-    guidance.reset()
-    while True:
-        obs, _, terminated, truncated, info = env.step(guidance(obs))
-        if terminated or truncated:
-            break
+    info = _fly_to(env, guidance, share, bearing_deg)
     assert info["termination"] == "ground"
     assert info["miss_m"] < tolerance_m
     assert guidance.final  # it ended on the straight final approach
@@ -74,18 +79,10 @@ def test_energy_guidance_lands_near_an_aim_point_inside_the_footprint(env, guida
 
 def test_model_predictive_guidance_re_plans_warm_and_lands_near_its_aim_point(env) -> None:
     mpc = make_guidance("mpc", "LC2", env.sim)
-    # 60 % of the footprint's range, 45 deg right: one of the three points its reserve was chosen on (59 m there)
-    reach = 0.6 * env.footprint_of().range_at(math.radians(45.0))
-    aim = {"downrange_m": reach * math.cos(math.radians(45.0)), "crossrange_m": reach * math.sin(math.radians(45.0))}
-    obs, _ = env.reset(seed=0, options={"aim": aim})
-    mpc.reset()
-    while True:
-        obs, _, terminated, truncated, info = env.step(mpc(obs))
-        if terminated or truncated:
-            break
+    info = _fly_to(env, mpc, 0.6, 45.0)  # 60 % of the footprint's range, 45 deg right (not a drawn aim point)
     assert info["termination"] == "ground"
-    assert info["miss_m"] < 250.0
+    assert info["miss_m"] < 100.0
     assert mpc.final and mpc.failures == 0
     warm = mpc.solve_times_s[1:]  # the first plan starts cold
     assert len(warm) > 40  # every 10 s of a glide of about 570 s, to the final approach
-    assert np.median(warm) < 0.2 * mpc.config.replan_s  # well under the interval (0.2-0.5 s on this machine)
+    assert np.median(warm) < 0.2 * mpc.config.replan_s  # well under the interval (0.04-0.1 s on this machine)

@@ -132,10 +132,13 @@ def test_the_footprint_table_is_the_footprint_reports_and_the_limits() -> None:
         assert abs(float(along) / float(limit_km) - 1.0) < 2e-3  # issue 25: the along-course point is the limit
 
 
-def test_the_target_table_is_target_summary_md() -> None:
-    written = (REPO / "results" / "target" / "summary.md").read_text().splitlines()[2:]
+@pytest.mark.parametrize(("marker", "folder"), [("**Glides to aim points**", "target"),
+                                              ("**Model-predictive glides to aim points**", "target/mpc"),
+                                              ("**Model-predictive glides with sensors**", "target/mpc/lqg")])
+def test_the_target_tables_are_their_summary_md(marker: str, folder: str) -> None:
+    written = (REPO / "results" / folder / "summary.md").read_text().splitlines()[2:]
     rows = [[cell.strip() for cell in re.split(r"(?<!\\)\|", line.strip())[1:-1]] for line in written]
-    assert table_after("**Glides to aim points**") == rows
+    assert table_after(marker) == rows
 
 
 def python_blocks() -> list[str]:

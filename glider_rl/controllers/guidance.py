@@ -1,8 +1,8 @@
 """Guidance to a ground point: where to point the glide, flown by the LQR's course hold.
 
-``mpc`` (:class:`PredictiveGuidance`) re-plans the glide to the aim point in the footprint's point
-mass (``dynamics.glide_to_point``) every few seconds; ``energy`` (:class:`EnergyGuidance`), below,
-is the pilot's law.
+``mpc`` (:class:`PredictiveGuidance`) re-plans the glide to the aim point every 10 s on a model of
+the inner loop's own glide (``dynamics.glide_to_point``); ``energy`` (:class:`EnergyGuidance`),
+below, is the pilot's law.
 
 ``energy``: the pilot's energy management. Point at the aim point; while the glide could
 reach further than the aim point, fly off the line of sight by the angle ``delta`` with
@@ -53,15 +53,15 @@ from __future__ import annotations
 
 import copy
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
-from glider_rl.common.units import M_TO_FT, to_course_frame, wrap_pi
+from glider_rl.common.units import M_TO_FT, energy_height_ft, to_course_frame, wrap_pi
 from glider_rl.controllers.lqg import LQGController
 from glider_rl.controllers.lqr import LQRController
 from glider_rl.controllers.variants import GUIDANCE
-from glider_rl.dynamics.glide_to_point import GlideToPoint, Plan, PlannerConfig, PlanningError
+from glider_rl.dynamics.glide_to_point import GlideTables, GlideToPoint, Plan, PlannerConfig, PlanningError
 from glider_rl.dynamics.polar import load_polar
 from glider_rl.envs.observations import INDEX
 from glider_rl.sim.assets import AIRCRAFT_NAME
@@ -93,6 +93,40 @@ class EnergyGuidanceConfig:
     """The largest heading error handed to the LQR (its Bryson limit is 5 deg: more saturates the fins)."""
 
 
+def _fly(inner: LQRController | LQGController, launch: LaunchCondition, sim: GliderSim | None,
+         turn_rate_dps: float = 0.0, lead_s: float = 0.0) -> dict[str, np.ndarray]:
+    """The inner loop's glide from the nominal launch in calm air (the nominal aircraft), straight or in a steady turn
+    (heading mode, the command ``lead_s`` ahead of a ramp at ``turn_rate_dps``): time, altitude, the ground distance
+    flown (straight: along the course; turning: along the path), the energy height and the bank, per step."""
+    from glider_rl.envs.glider_env import GliderEnv
+
+    env = GliderEnv(launch=launch, observation="extended", root=None if sim is None else str(sim.root),
+                    aircraft=AIRCRAFT_NAME if sim is None else sim.aircraft)
+    policy = copy.deepcopy(inner)
+    policy.reset()
+    rate = math.radians(turn_rate_dps)
+    obs, info = env.reset(seed=0)
+    rows, path = [_record(obs, info, 0.0, info["downrange_m"] * M_TO_FT)], 0.0
+    while True:
+        x = obs.tolist()
+        if rate:
+            steer_heading(policy, x, math.radians(launch.heading_deg) + rate * (rows[-1][0] + lead_s), 15.0)
+        obs, _, terminated, truncated, info = env.step(policy(obs))
+        north, east, _ = _to_ned(x, x[:3])
+        path += math.hypot(north, east) / env.config.control_hz
+        rows.append(_record(obs, info, info["time_s"], path if rate else info["downrange_m"] * M_TO_FT))
+        if terminated or truncated:
+            break
+    return dict(zip(("time_s", "h_ft", "distance_ft", "energy_ft", "bank_rad"),
+                    (np.array(column) for column in zip(*rows, strict=True)), strict=True))
+
+
+def _record(obs: np.ndarray, info: dict, time_s: float, distance_ft: float) -> tuple[float, ...]:
+    x = obs.tolist()
+    speed = math.sqrt(x[0] ** 2 + x[1] ** 2 + x[2] ** 2)  # over the ground, which is the air's in calm air
+    return time_s, info["h_ft"], distance_ft, energy_height_ft(x[_H], speed), x[3]
+
+
 def flown_table(inner: LQRController | LQGController, launch: LaunchCondition,
                 sim: GliderSim | None = None) -> dict[str, np.ndarray]:
     """The inner loop's own straight glide: flown once in JSBSim (the nominal aircraft, calm air, from the nominal
@@ -102,28 +136,49 @@ def flown_table(inner: LQRController | LQGController, launch: LaunchCondition,
     ``distance_ft`` and time ``time_s`` still to fly to touchdown from there; ``sound_fps`` is the atmosphere's
     speed of sound (the guidance's airspeed is Mach times it).
     """
-    from glider_rl.envs.glider_env import GliderEnv
-
-    env = GliderEnv(launch=launch, observation="extended", root=None if sim is None else str(sim.root),
-                    aircraft=AIRCRAFT_NAME if sim is None else sim.aircraft)
-    policy = copy.deepcopy(inner)
-    policy.reset()
-    obs, info = env.reset(seed=0)
-    rows = [(info["h_ft"], info["downrange_m"] * M_TO_FT, 0.0)]
-    while True:
-        obs, _, terminated, truncated, info = env.step(policy(obs))
-        rows.append((info["h_ft"], info["downrange_m"] * M_TO_FT, info["time_s"]))
-        if terminated or truncated:
-            break
-    h, x, t = (np.array(column) for column in zip(*rows, strict=True))
+    glide = _fly(inner, launch, sim)
+    h, x, t = glide["h_ft"], glide["distance_ft"], glide["time_s"]
     grid = np.append(np.arange(0.0, float(h.max()), _TABLE_STEP_FT), float(h.max()))
     descending = np.maximum.accumulate(h[::-1])  # altitude seen from the ground up (a zoom is flown through)
-    polar = load_polar(sim)
-    sound = np.array([polar.atmosphere(float(hi))[1] for hi in grid])
     left_x, left_t = x[-1] - x[::-1], t[-1] - t[::-1]
     return {"h_ft": grid, "distance_ft": np.interp(grid, descending, left_x),
-            "time_s": np.interp(grid, descending, left_t), "sound_fps": sound}
+            "time_s": np.interp(grid, descending, left_t), "sound_fps": _sound_speeds(grid, sim)}
 
+
+def _sound_speeds(h_ft: np.ndarray, sim: GliderSim | None) -> np.ndarray:
+    polar = load_polar(sim)
+    return np.array([polar.atmosphere(float(h))[1] for h in h_ft])
+
+
+def flown_glide_tables(inner: LQRController | LQGController, launch: LaunchCondition, sim: GliderSim | None = None,
+                       turn_rate_dps: float = 1.5, lead_s: float = 7.0, step_ft: float = 250.0) -> GlideTables:
+    """The model-predictive guidance's glide (``dynamics.glide_to_point``): the inner loop flown twice in JSBSim.
+
+    Straight, for the horizontal speed and the energy rate against the energy height; and in a steady turn at
+    ``turn_rate_dps``, for the turn factor ``c = (s_turn / s_straight - 1) / tan^2 mu`` with ``tan mu = r v / g``.
+    Both are averaged over energy bands ``step_ft`` wide (250 ft against 1,000 ft: CEP50 49 m against 55 m at LC2 on
+    10 calm tuning runs). Measured at LC2 in 10,000 ft bands at 0.5, 1.0 and 1.5 deg/s, c changed little with the
+    turn rate (0.56-0.63 at 10,000-30,000 ft): the form holds across turn rates.
+    """
+    straight, turn = _fly(inner, launch, sim), _fly(inner, launch, sim, turn_rate_dps, lead_s)
+    top = min(straight["energy_ft"].max(), turn["energy_ft"].max())
+    edges = np.arange(max(straight["energy_ft"][-1], turn["energy_ft"][-1]), top, step_ft)
+    edges = np.append(edges, top) if top - edges[-1] > 0.5 * step_ft else np.append(edges[:-1], top)
+    speed, rate = _banded(straight, edges)
+    _, turning = _banded(turn, edges)
+    tan2 = (math.radians(turn_rate_dps) * speed / 32.174) ** 2
+    factor = np.clip((turning / rate - 1.0) / tan2, 0.0, None)
+    middle = 0.5 * (edges[1:] + edges[:-1])
+    return GlideTables(middle, speed, rate, factor, float(straight["energy_ft"][-1]))
+
+
+def _banded(glide: dict[str, np.ndarray], edges: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The mean horizontal speed and energy rate in each energy band (the time spent between its edges)."""
+    energy = np.minimum.accumulate(glide["energy_ft"])  # falling: a transient climb is flown through
+    t = np.interp(edges, energy[::-1], glide["time_s"][::-1])
+    x = np.interp(edges, energy[::-1], glide["distance_ft"][::-1])
+    spent = t[:-1] - t[1:]
+    return (x[:-1] - x[1:]) / spent, np.diff(edges) / spent
 
 class WindEstimator:
     """The wind as autopilots estimate it: the ground velocity less the air velocity, low-pass filtered.
@@ -262,27 +317,33 @@ class PredictiveGuidanceConfig:
     """Time constant of the filter on the wind estimate."""
     max_heading_error_deg: float = 15.0
     """The largest heading error handed to the LQR."""
-    planner: PlannerConfig = field(default_factory=PlannerConfig)
-    """The point-mass problem re-solved (``dynamics.glide_to_point``)."""
+    command_rate_dps: float = 3.0
+    """The heading command moves toward the plan's at most this fast: a re-plan starts from the sensed heading,
+    which turbulence moves by degrees, and a step in the command saturated the fins into a roll oscillation (bank
+    +-50 deg in 0.3 s, then a beta exit). Six tuning runs per launch in turbulence (seed 300): 11 of 12 reach the
+    ground at 2 or 3 deg/s, 4 of 12 without; calm, the largest LC2 miss is 1458 m at 2 and 608 m at 3."""
 
 
 class PredictiveGuidance:
     """Model-predictive guidance over an LQR: the glide to the aim point re-planned from the sensed state.
 
-    Every ``replan_s`` it solves :class:`~glider_rl.dynamics.glide_to_point.GlideToPoint` from what
-    the observation says (position, height, airspeed from Mach, the air-mass path angle and heading
-    from the ground velocity less the estimated wind), to the aim point of the target channels, in
-    the estimated wind, warm-started from the previous plan. Between plans the LQR holds the plan's
+    Every ``replan_s`` it solves :class:`~glider_rl.dynamics.glide_to_point.GlideToPoint` (the inner
+    loop's own glide, flown once straight and once turning: :func:`flown_glide_tables`) from what the
+    observation says (position, the energy height from the height and the airspeed, Mach times the
+    speed of sound, and the heading in the air mass from the ground velocity less the estimated wind),
+    to the aim point of the target channels, in the estimated wind, warm-started from the previous
+    plan. Between plans the LQR holds the plan's
     heading ``lead_s`` ahead; inside ``final_m`` it holds the line through the aim point, as the
     energy guidance does. A solve that fails keeps the previous plan (``failures`` counts them);
     ``solve_times_s`` keeps every solve's wall time, for the re-plan timing.
     """
 
-    def __init__(self, inner: LQRController | LQGController, planner: GlideToPoint, course_deg: float,
-                 config: PredictiveGuidanceConfig | None = None, control_dt_s: float = 0.1) -> None:
+    def __init__(self, inner: LQRController | LQGController, planner: GlideToPoint, sound: dict[str, np.ndarray],
+                 course_deg: float, config: PredictiveGuidanceConfig | None = None, control_dt_s: float = 0.1) -> None:
         self.config = config or PredictiveGuidanceConfig()
         self._inner = copy.deepcopy(inner)
         self._planner = planner
+        self._sound = (sound["h_ft"], sound["sound_fps"])
         self._course = math.radians(course_deg)
         self._dt = control_dt_s
         self._wind = WindEstimator(self.config.wind_filter_s, control_dt_s)
@@ -295,11 +356,12 @@ class PredictiveGuidance:
         self._wind.reset()
         self.plan: Plan | None = None
         self._t, self._planned_at, self._next_plan_s = 0.0, 0.0, 0.0
+        self._command: float | None = None  # the heading command, rad
         self.final, self.failures = False, 0
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         x = obs.tolist()
-        airspeed = x[_MACH] * self._planner.sound_speed_fps(x[_H])
+        airspeed = x[_MACH] * float(np.interp(x[_H], *self._sound))
         self._wind.update(x, airspeed)
         if not self.final:
             self._guide(x, airspeed)
@@ -316,11 +378,14 @@ class PredictiveGuidance:
         if self._t >= self._next_plan_s - 1e-9:
             self._replan(x, airspeed_fps)
         if self.plan is None:  # no plan yet: point at the aim point
-            heading = self._course + x[_COURSE_ERROR] + x[-2] - wrap_pi(self._course + x[_COURSE_ERROR] - x[_PSI])
+            wanted = self._course + x[_COURSE_ERROR] + x[-2] - wrap_pi(self._course + x[_COURSE_ERROR] - x[_PSI])
         else:
-            heading = self._course + float(np.interp(self._t - self._planned_at + self.config.lead_s,
-                                                     self.plan.t_s, self.plan.states[5]))
-        steer_heading(self._inner, x, heading, self.config.max_heading_error_deg)
+            wanted = self._course + self.plan.heading_at(self._t - self._planned_at + self.config.lead_s)
+        if self._command is None:
+            self._command = x[_PSI]
+        step = math.radians(self.config.command_rate_dps) * self._dt  # a re-plan's new start does not kick the fins
+        self._command += min(max(wrap_pi(wanted - self._command), -step), step)
+        steer_heading(self._inner, x, self._command, self.config.max_heading_error_deg)
 
     def _replan(self, x: list[float], airspeed_fps: float) -> None:
         self._next_plan_s = self._t + self.config.replan_s
@@ -336,17 +401,16 @@ class PredictiveGuidance:
         self.solve_times_s.append(plan.solve_time_s)
 
     def _state(self, x: list[float], airspeed_fps: float) -> np.ndarray:
-        """The point mass's state in the course frame: the air-mass path angle and heading from the ground velocity
-        less the estimated wind (the heading unwrapped onto the last plan's, so the warm start is continuous)."""
-        north, east, down = _to_ned(x, x[:3])
-        air_n, air_e = north - self._wind.ne_fps[0], east - self._wind.ne_fps[1]
-        heading = math.atan2(air_e, air_n) - self._course
+        """The plan's state in the course frame: position, the energy height from the airspeed, and the heading in the
+        air mass (the ground velocity less the estimated wind), unwrapped onto the last plan's so that the warm start
+        is continuous."""
+        north, east, _ = _to_ned(x, x[:3])
+        heading = math.atan2(east - self._wind.ne_fps[1], north - self._wind.ne_fps[0]) - self._course
         if self.plan is not None:
-            planned = float(np.interp(self._t - self._planned_at, self.plan.t_s, self.plan.states[5]))
+            planned = self.plan.heading_at(self._t - self._planned_at)
             heading = planned + wrap_pi(heading - planned)
-        gamma = math.asin(min(max(-down / max(airspeed_fps, 1.0), -1.0), 1.0))
         along, across = to_course_frame(x[_P_N], x[_P_E], self._course)
-        return np.array([along, across, x[_H], airspeed_fps, gamma, heading])
+        return np.array([along, across, energy_height_ft(x[_H], airspeed_fps), heading])
 
 
 INNER_LOOPS = {"energy": "lqr-glide", "energy-lqg": "lqg-glide", "mpc": "lqr-glide", "mpc-lqg": "lqg-glide"}
@@ -363,5 +427,9 @@ def make_guidance(name: str, launch: str, sim=None) -> EnergyGuidance | Predicti
     lc = get_launch(launch)
     inner = make_controller(INNER_LOOPS[name], lc, sim=sim)
     if name.startswith("mpc"):
-        return PredictiveGuidance(inner, GlideToPoint(load_polar(sim)), lc.heading_deg)
+        grid = np.arange(0.0, lc.altitude_ft + 5_000.0, _TABLE_STEP_FT)
+        sound = {"h_ft": grid, "sound_fps": _sound_speeds(grid, sim)}
+        plan = PlannerConfig()  # its turn factor flown at the plan's largest turn rate
+        tables = flown_glide_tables(inner, lc, sim, turn_rate_dps=plan.max_turn_rate_dps)
+        return PredictiveGuidance(inner, GlideToPoint(tables, plan), sound, lc.heading_deg)
     return EnergyGuidance(inner, flown_table(inner, lc, sim), lc.heading_deg)

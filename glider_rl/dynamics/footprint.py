@@ -49,7 +49,7 @@ if TYPE_CHECKING:
 FOOTPRINT_FORMAT = 1  # bump when the problem or the stored table changes
 FOOTPRINT_COLUMNS = ("bearing_deg", "range_m", "downrange_m", "crossrange_m", "flight_time_s", "final_heading_deg",
                      "max_bank_deg", "iterations", "solve_time_s")
-STATE_SCALE = np.array([1.0e5, 1.0e5, 1.0e4, 1.0e3, 1.0, 1.0])  # x, y ft, h ft, V ft/s, gamma, psi rad
+_SCALE = np.array([1.0e5, 1.0e5, 1.0e4, 1.0e3, 1.0, 1.0])  # x, y ft, h ft, V ft/s, gamma, psi rad
 
 
 @dataclass(frozen=True)
@@ -157,14 +157,13 @@ def bearings(count: int) -> list[float]:
 
 
 # ---------------------------------------------------------------------------- the model
-def turning_dynamics(polar: Polar) -> ca.Function:
-    """The scaled turning point mass: d(state/STATE_SCALE)/dt and Mach, as functions of (state/STATE_SCALE,
-    alpha_deg, mu, wind): the wind (along, across the course, ft/s) an input, so a planner may make it a parameter."""
+def _dynamics(polar: Polar, wind: SteadyWind) -> ca.Function:
+    """The scaled turning point mass: d(state/scale)/dt and Mach, as functions of (state/scale, alpha_deg, mu)."""
     import casadi as ca
 
     f = interpolants(polar)
-    xs, alpha, mu, wind = ca.MX.sym("xs", 6), ca.MX.sym("alpha_deg"), ca.MX.sym("mu"), ca.MX.sym("wind", 2)
-    _, _, h, v, gamma, psi = (xs[i] * STATE_SCALE[i] for i in range(6))
+    xs, alpha, mu = ca.MX.sym("xs", 6), ca.MX.sym("alpha_deg"), ca.MX.sym("mu")
+    _, _, h, v, gamma, psi = (xs[i] * _SCALE[i] for i in range(6))
     table_h = ca.fmin(ca.fmax(h, polar.altitude_ft[0]), polar.altitude_ft[-1])
     rho, a, g = f["density_slugs_ft3"](table_h), f["sound_speed_fps"](table_h), f["gravity_eff_ft_s2"](table_h)
     mach = v / a
@@ -175,14 +174,14 @@ def turning_dynamics(polar: Polar) -> ca.Function:
     r = EARTH_RADIUS_FT + h
     horizontal = v * ca.cos(gamma)
     rates = ca.vertcat(
-        EARTH_RADIUS_FT / r * (horizontal * ca.cos(psi) + wind[0]),
-        EARTH_RADIUS_FT / r * (horizontal * ca.sin(psi) + wind[1]),
+        EARTH_RADIUS_FT / r * (horizontal * ca.cos(psi) + wind.along_fps),
+        EARTH_RADIUS_FT / r * (horizontal * ca.sin(psi) + wind.cross_fps),
         v * ca.sin(gamma),
         -drag / polar.mass_slugs - g * ca.sin(gamma),
         lift * ca.cos(mu) / (polar.mass_slugs * v) - (g / v - v / r) * ca.cos(gamma),
         lift * ca.sin(mu) / (polar.mass_slugs * horizontal),
     )
-    return ca.Function("turning_glide", [xs, alpha, mu, wind], [rates / STATE_SCALE, mach])
+    return ca.Function("turning_glide", [xs, alpha, mu], [rates / _SCALE, mach])
 
 
 class _Problem:
@@ -194,7 +193,7 @@ class _Problem:
         self.lc, self.cfg, n = lc, cfg, cfg.nodes
         _, a0, _ = polar.atmosphere(lc.altitude_ft)
         self.v0 = lc.mach * a0
-        ode, air = turning_dynamics(polar), [wind.along_fps, wind.cross_fps]
+        ode = _dynamics(polar, wind)
         self.tau, C, D = radau()
         opti = self.opti = ca.Opti()
         X, Xc = opti.variable(6, n + 1), opti.variable(6, n * DEGREE)
@@ -205,7 +204,7 @@ class _Problem:
             points = [X[:, k]] + [Xc[:, k * DEGREE + j] for j in range(DEGREE)]
             for j in range(1, DEGREE + 1):
                 slope = sum(C[r, j] * points[r] for r in range(DEGREE + 1))
-                rates, mach = ode(points[j], U[k], M[k], air)
+                rates, mach = ode(points[j], U[k], M[k])
                 opti.subject_to(slope == dt * rates)
                 opti.subject_to(opti.bounded(polar.mach[0], mach, polar.mach[-1]))
                 opti.subject_to(points[j][2] >= 0.0)
@@ -214,7 +213,7 @@ class _Problem:
         bank = math.radians(cfg.max_bank_deg)
         opti.subject_to(opti.bounded(-bank, M, bank))
         opti.subject_to(X[:, 0] == np.array([0.0, 0.0, lc.altitude_ft, self.v0, math.radians(lc.gamma_deg), 0.0])
-                        / STATE_SCALE)
+                        / _SCALE)
         opti.subject_to(X[2, n] == 0.0)
         opti.subject_to(opti.bounded(0.05, tf, 5.0))
         cos_b, sin_b = ca.cos(self.bearing), ca.sin(self.bearing)
@@ -235,7 +234,7 @@ class _Problem:
             run = frac * v * math.cos(gamma) * t_f
             return np.vstack([run * math.cos(bearing_rad), run * math.sin(bearing_rad),
                               self.lc.altitude_ft * (1.0 - frac), np.full_like(frac, v), np.full_like(frac, gamma),
-                              np.full_like(frac, bearing_rad)]) / STATE_SCALE[:, None]
+                              np.full_like(frac, bearing_rad)]) / _SCALE[:, None]
 
         self.opti.set_initial(self.X, states(s))
         self.opti.set_initial(self.Xc, states(sc))
@@ -262,7 +261,7 @@ class _Problem:
                 f"({stats.get('return_status', 'unknown status')} after {stats.get('iter_count', '?')} iterations); "
                 "try more --nodes or a weaker wind") from None
         elapsed = time.perf_counter() - started
-        X = (sol.value(self.X).T * STATE_SCALE).T
+        X = (sol.value(self.X).T * _SCALE).T
         x_ft, y_ft = X[0, -1], X[1, -1]
         row = {"bearing_deg": bearing_deg, "range_m": math.hypot(x_ft, y_ft) * FT_TO_M, "downrange_m": x_ft * FT_TO_M,
                "crossrange_m": y_ft * FT_TO_M, "flight_time_s": sol.value(self.tf) * 1000.0,

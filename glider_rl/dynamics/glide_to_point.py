@@ -1,22 +1,33 @@
-"""The glide to a ground point: the footprint's turning point mass, from any state to an aim point.
+"""The glide to a ground point: the inner loop's own glide, turned, from any state to an aim point.
 
 Model-predictive guidance (``controllers.guidance``) re-solves this problem from the sensed state
-every few seconds. The model is the footprint's (:func:`~glider_rl.dynamics.footprint.turning_dynamics`:
-heading, bank as a second control, the turn's load factor on the polar), in the launch's course
-frame (x along the course, y right, psi off it), in a steady wind that is a parameter (the
-guidance's estimate). From the state ``x0`` it minimises
+every few seconds. Its model is the glide that the guidance's inner loop (``lqr-glide``) really
+flies, as tables flown once in JSBSim (:class:`GlideTables`): against the energy height
+``E = h + V^2 / 2g`` (the LQR holds its speed schedule, so ``E`` fixes the speed), the horizontal
+speed ``v(E)`` and the energy rate ``s(E)`` of its straight glide, and the factor ``c(E)`` by which
+a turn raises that rate:
 
-    J = |p(t_f) - p_aim|^2 / miss_scale^2
-        + (1/n) sum_k [ (mu_k / bank_scale)^2 + speed_weight ((V_k - V_bg(h_k)) / V_bg(h_k))^2
-                 + alpha_weight (alpha_k - alpha_bg(h_k))^2 ]
+    dx/dt   = v(E) cos psi + w_x        along the launch course (ft)
+    dy/dt   = v(E) sin psi + w_y        across it, positive right
+    dE/dt   = -s(E) (1 + c(E) tan^2 mu),   tan mu = r v(E) / g
+    dpsi/dt = r                         the turn rate, the control
 
-subject to h(t_f) = ``reserve_ft``, the polar's alpha and Mach spans, |mu| <= ``max_bank_deg`` and a turn rate
-of at most ``max_turn_rate_dps``. The miss is a cost, not a constraint, so an aim point out of
-reach still gives a plan (the nearest touchdown) rather than an infeasible problem. The speed
-term holds the plan near the speed for best glide ``V_bg(h)``, which the inner loop (``lqr-glide``)
-flies: the surplus energy is burnt by turning, which the LQR's course hold can follow, rather than
-by speed, which it does not command. Direct collocation (the limit's degree-3 Radau) on ``nodes``
-intervals; each solve warm-starts from the previous plan shifted to the new start time.
+(``psi`` the heading in the air mass off the course; ``w`` the steady wind). A coordinated point
+mass at its best L/D has ``c = 1/2`` (the induced drag grows with the load factor squared). The
+flown LQR's at LC2 (``controllers.guidance.flown_glide_tables``, 1.5 deg/s, 250 ft bands) is
+0.60-0.67 up to 29,000 ft of energy height and rises to 1.6 around 35,000 ft, where the glide is
+near Mach 0.8; in 10,000 ft bands at 0.5, 1.0 and 1.5 deg/s it changed little with the turn rate,
+so the form holds. From the state ``x0`` it minimises
+
+    J = |p(t_f) - p_aim|^2 / miss_scale^2 + (1/n) sum_k (1 + c_late (k/n)^2) (r_k / r_max)^2
+
+subject to ``E(t_f)`` = the straight glide's touchdown energy plus ``reserve_ft`` and
+``|r| <= max_turn_rate_dps``. The miss is a cost, not a constraint, so an aim point out of reach
+still gives a plan (the nearest touchdown) rather than an infeasible problem; the late-turn weight
+burns the surplus early and leaves a straight final approach, where a re-plan can still correct
+the model. Direct collocation (the range limit's degree-3 Radau) on ``nodes`` intervals with the
+turn rate constant over each; each solve warm-starts from the previous plan shifted to the new
+start time.
 """
 
 from __future__ import annotations
@@ -24,17 +35,28 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 
-from glider_rl.dynamics.footprint import STATE_SCALE, turning_dynamics
 from glider_rl.dynamics.optimal import DEGREE, radau
 
-if TYPE_CHECKING:
-    from glider_rl.dynamics.polar import Polar
+_SCALE = np.array([1.0e5, 1.0e5, 1.0e4, 1.0])  # x, y, E ft, psi rad: decision variables are O(1)
+_PLAN_VARIABLES = ("X", "Xc", "U", "tf")
+_G_FPS2 = 32.174
 
-_PLAN_VARIABLES = ("X", "Xc", "U", "M", "tf")
+
+@dataclass(frozen=True)
+class GlideTables:
+    """The inner loop's glide, flown: against the energy height ``energy_ft`` (ascending), the horizontal speed
+    ``speed_fps`` and the energy rate ``energy_rate_fps`` (positive: lost per second) of the straight glide, and the
+    turn factor ``turn_factor`` (see the module docstring). ``touchdown_energy_ft`` is the straight glide's at
+    the ground."""
+
+    energy_ft: np.ndarray
+    speed_fps: np.ndarray
+    energy_rate_fps: np.ndarray
+    turn_factor: np.ndarray
+    touchdown_energy_ft: float
 
 
 @dataclass(frozen=True)
@@ -43,28 +65,18 @@ class PlannerConfig:
 
     nodes: int = 40
     """Collocation intervals over the rest of the glide (fewer than the limit's 80: a plan lives a few seconds)."""
-    miss_scale_ft: float = 30.0
-    """A miss of this size costs as much as a whole glide at the bank scale."""
-    bank_scale_deg: float = 30.0
-    """The bank that costs 1 held over the whole glide."""
-    speed_weight: float = 1000.0
-    """The cost of flying 100 % off the best-glide speed (3 % off costs about a whole glide at the bank scale)."""
-    alpha_weight: float = 10.0
-    """The cost per deg^2 of alpha off the best glide's: the LQR holds its trim alpha, so the plan may not burn energy
-    in a dive and a pull-up that the inner loop would not fly."""
+    miss_scale_ft: float = 10.0
+    """A miss of this size costs as much as a whole glide at the largest turn rate."""
     late_turn_weight: float = 9.0
-    """A bank at the end of the plan costs ``1 + late_turn_weight`` times one at its start: the surplus is burnt
-    early and the final approach is straight, where the model is surest and a re-plan can still correct it."""
-    reserve_ft: float = 150.0
-    """The plan arrives this high over the aim point: the margin that the flown glide spends where the point mass
-    does not. The point mass pulls its path up out of the glide at the end, and turns coordinated; the LQR holds
-    its trim alpha and speed to the ground and sinks faster in a turn. Chosen on three LC2 aim points (shares 0.3,
-    0.6, 0.85 at bearings 120, 45, -60 deg), misses: 0 ft: 623 m at 0.6; 150 ft: 162, 59, 460 m; 200 ft: 146 m
-    at 0.6."""
-    max_bank_deg: float = 25.0
-    """The largest planned bank: the LQR's course hold was designed straight."""
-    max_turn_rate_dps: float = 1.0
-    """The largest planned turn rate (about 23 deg of bank at 780 ft/s)."""
+    """A turn at the end of the plan costs ``1 + late_turn_weight`` times one at its start: the surplus is burnt
+    early and the final approach is straight."""
+    max_turn_rate_dps: float = 1.5
+    """The largest planned turn rate (33 deg of bank at 780 ft/s; the turn factor is flown at it). Against 1.0 on
+    20 calm tuning runs (seed 300): CEP50 48 and 55 m at LC1 and LC2 against 76 and 52 m; an aim point behind at
+    79 % of the footprint missed by 55 m against 7.9 km (the wider turn back cannot reach it). In turbulence 1.0 did
+    not keep the LQR inside the envelope either (50 and 83 % reached the ground on six tuning runs per launch)."""
+    reserve_ft: float = 0.0
+    """The plan touches down with this much energy height to spare."""
     tolerance: float = 1e-6
     """IPOPT's tol: a plan is flown for seconds and then replaced."""
     max_iterations: int = 300
@@ -73,22 +85,21 @@ class PlannerConfig:
 
 @dataclass(frozen=True)
 class Plan:
-    """A solved plan, unscaled: ``t_s`` from the plan's start and the state rows x, y, h ft, V ft/s, gamma, psi rad."""
+    """A solved plan: ``t_s`` from the plan's start, the state rows x, y ft, E ft, psi rad, and the turn rate."""
 
     t_s: np.ndarray
     states: np.ndarray
-    bank_rad: np.ndarray
-    alpha_deg: np.ndarray
+    turn_rate_rad_s: np.ndarray
     solve_time_s: float
     iterations: int
-
-    def at(self, t_s: float) -> np.ndarray:
-        """The planned state ``t_s`` after the plan's start (held at the ends)."""
-        return np.array([np.interp(t_s, self.t_s, row) for row in self.states])
 
     @property
     def touchdown_ft(self) -> tuple[float, float]:
         return float(self.states[0, -1]), float(self.states[1, -1])
+
+    def heading_at(self, t_s: float) -> float:
+        """The planned heading (rad off the course) ``t_s`` after the plan's start, held at the ends."""
+        return float(np.interp(t_s, self.t_s, self.states[3]))
 
 
 class PlanningError(RuntimeError):
@@ -98,70 +109,57 @@ class PlanningError(RuntimeError):
 class GlideToPoint:
     """One collocation problem, re-solved from new states: the start, the aim point and the wind are parameters."""
 
-    def __init__(self, polar: Polar, config: PlannerConfig | None = None) -> None:
+    def __init__(self, tables: GlideTables, config: PlannerConfig | None = None) -> None:
         import casadi as ca
 
         self.cfg = cfg = config or PlannerConfig()
+        self.tables = tables
         n = cfg.nodes
         self.tau, C, D = radau()
-        ode = turning_dynamics(polar)
-        best, best_alpha = self._best_glide(polar)
+        ode = self._dynamics(tables)
         opti = self.opti = ca.Opti()
-        X, Xc = opti.variable(6, n + 1), opti.variable(6, n * DEGREE)
-        U, M, tf = opti.variable(1, n), opti.variable(1, n), opti.variable()
-        self.x0, self.aim, self.wind = opti.parameter(6), opti.parameter(2), opti.parameter(2)
-        dt = tf * 1000.0 / n
+        X, Xc = opti.variable(4, n + 1), opti.variable(4, n * DEGREE)
+        U, tf = opti.variable(1, n), opti.variable()
+        self.x0, self.aim, self.wind = opti.parameter(4), opti.parameter(2), opti.parameter(2)
         rate = math.radians(cfg.max_turn_rate_dps)
+        dt = tf * 1000.0 / n
         effort = 0
         for k in range(n):
             points = [X[:, k]] + [Xc[:, k * DEGREE + j] for j in range(DEGREE)]
             for j in range(1, DEGREE + 1):
                 slope = sum(C[r, j] * points[r] for r in range(DEGREE + 1))
-                rates, mach = ode(points[j], U[k], M[k], self.wind)
-                opti.subject_to(slope == dt * rates)
-                opti.subject_to(opti.bounded(polar.mach[0], mach, polar.mach[-1]))
-                opti.subject_to(opti.bounded(-rate, rates[5], rate))
-                opti.subject_to(points[j][2] >= 0.0)
-            h, v = X[2, k] * STATE_SCALE[2], X[3, k] * STATE_SCALE[3]
-            reference, alpha = best(h), best_alpha(h)
-            speed = (v - reference) / reference
-            late = 1.0 + cfg.late_turn_weight * (k / n) ** 2  # a turn costs more the later it is flown
-            effort += (late * (M[k] / math.radians(cfg.bank_scale_deg)) ** 2 + cfg.speed_weight * speed**2
-                       + cfg.alpha_weight * (U[k] - alpha) ** 2)
+                opti.subject_to(slope == dt * ode(points[j], U[k], self.wind))
             opti.subject_to(X[:, k + 1] == sum(D[r] * points[r] for r in range(DEGREE + 1)))
-        opti.subject_to(opti.bounded(polar.alpha_deg[0], U, polar.alpha_deg[-1]))
-        bank = math.radians(cfg.max_bank_deg)
-        opti.subject_to(opti.bounded(-bank, M, bank))
-        opti.subject_to(X[:, 0] == self.x0 / STATE_SCALE)
-        opti.subject_to(X[2, n] == cfg.reserve_ft / STATE_SCALE[2])
+            effort += (1.0 + cfg.late_turn_weight * (k / n) ** 2) * (U[k] / rate) ** 2
+        opti.subject_to(opti.bounded(-rate, U, rate))
+        opti.subject_to(X[:, 0] == self.x0 / _SCALE)
+        opti.subject_to(X[2, n] == (tables.touchdown_energy_ft + cfg.reserve_ft) / _SCALE[2])
         opti.subject_to(opti.bounded(0.001, tf, 5.0))
-        miss = ((X[0, n] * STATE_SCALE[0] - self.aim[0]) ** 2 + (X[1, n] * STATE_SCALE[1] - self.aim[1]) ** 2)
+        miss = (X[0, n] * _SCALE[0] - self.aim[0]) ** 2 + (X[1, n] * _SCALE[1] - self.aim[1]) ** 2
         opti.minimize(miss / cfg.miss_scale_ft**2 + effort / n)
         opti.solver("ipopt", {"print_time": False},
                     {"print_level": 0, "sb": "yes", "tol": cfg.tolerance, "max_iter": cfg.max_iterations})
-        self.X, self.Xc, self.U, self.M, self.tf = X, Xc, U, M, tf
-        self.best_glide_fps = best
-        self._sound = (np.asarray(polar.altitude_ft), np.asarray(polar.sound_speed_fps))
-
-    def sound_speed_fps(self, h_ft: float) -> float:
-        """The polar's standard atmosphere: the speed of sound at an altitude (held beyond its table)."""
-        return float(np.interp(h_ft, *self._sound))
+        self.X, self.Xc, self.U, self.tf = X, Xc, U, tf
 
     @staticmethod
-    def _best_glide(polar: Polar):
-        """The true airspeed (ft/s) and alpha (deg) of the best glide against altitude, linear CasADi interpolants."""
+    def _dynamics(tables: GlideTables):
+        """d(state/scale)/dt of (state/scale, turn rate, wind): the tables as linear interpolants in E."""
         import casadi as ca
 
-        grid = np.linspace(polar.altitude_ft[0], polar.altitude_ft[-1], 25)
-        points = [polar.best_glide(float(h)) for h in grid]
-        speed = [p.mach * polar.atmosphere(float(h))[1] for p, h in zip(points, grid, strict=True)]
-        tables = (ca.interpolant("best_glide_fps", "linear", [grid.tolist()], speed),
-                  ca.interpolant("best_glide_alpha_deg", "linear", [grid.tolist()], [p.alpha_deg for p in points]))
-        return tuple((lambda h, t=t: t(ca.fmin(ca.fmax(h, grid[0]), grid[-1]))) for t in tables)
+        grid = [tables.energy_ft.tolist()]
+        speed, loss, factor = (ca.interpolant(name, "linear", grid, values) for name, values in (
+            ("speed_fps", tables.speed_fps), ("energy_rate_fps", tables.energy_rate_fps),
+            ("turn_factor", tables.turn_factor)))
+        xs, r, wind = ca.MX.sym("xs", 4), ca.MX.sym("r"), ca.MX.sym("wind", 2)
+        energy = ca.fmin(ca.fmax(xs[2] * _SCALE[2], tables.energy_ft[0]), tables.energy_ft[-1])
+        psi, v = xs[3] * _SCALE[3], speed(energy)
+        rates = ca.vertcat(v * ca.cos(psi) + wind[0], v * ca.sin(psi) + wind[1],
+                           -loss(energy) * (1.0 + factor(energy) * (r * v / _G_FPS2) ** 2), r)
+        return ca.Function("turned_glide", [xs, r, wind], [rates / _SCALE])
 
     def solve(self, state: np.ndarray, aim_ft: tuple[float, float], wind_fps: tuple[float, float],
               previous: Plan | None = None, elapsed_s: float = 0.0) -> Plan:
-        """The plan from ``state`` (x, y, h ft, V ft/s, gamma, psi rad, course frame) to ``aim_ft`` (x, y).
+        """The plan from ``state`` (x, y ft, E ft, psi rad, in the course frame) to ``aim_ft`` (x, y).
 
         Warm-started from ``previous`` shifted by ``elapsed_s``; with none, from a straight glide toward the aim.
         Raises :class:`PlanningError` when IPOPT does not converge.
@@ -181,17 +179,14 @@ class GlideToPoint:
                                 f"{stats.get('iter_count', '?')} iterations)") from None
         elapsed = time.perf_counter() - started
         values = {name: np.atleast_1d(sol.value(getattr(self, name))) for name in _PLAN_VARIABLES}
-        n, tf = self.cfg.nodes, float(values["tf"][0]) * 1000.0
-        bank, alpha = (np.append(values[k], values[k][-1]) for k in ("M", "U"))  # per interval, held to its end
-        return Plan(np.linspace(0.0, tf, n + 1), (values["X"].T * STATE_SCALE).T, bank, alpha, elapsed,
-                    int(sol.stats()["iter_count"]))
+        tf = float(values["tf"][0]) * 1000.0
+        return Plan(np.linspace(0.0, tf, self.cfg.nodes + 1), (values["X"].T * _SCALE).T,
+                    np.append(values["U"], values["U"][-1]), elapsed, int(sol.stats()["iter_count"]))
 
     def _times(self, tf_s: float) -> tuple[np.ndarray, np.ndarray]:
         """The node and collocation times (s) of a plan of length ``tf_s``."""
         n = self.cfg.nodes
-        nodes = np.linspace(0.0, tf_s, n + 1)
-        colloc = np.concatenate([(k + self.tau[1:]) * tf_s / n for k in range(n)])
-        return nodes, colloc
+        return np.linspace(0.0, tf_s, n + 1), np.concatenate([(k + self.tau[1:]) * tf_s / n for k in range(n)])
 
     def _shifted(self, plan: Plan, elapsed_s: float) -> dict[str, np.ndarray]:
         """The previous plan from ``elapsed_s`` on, resampled on the new mesh."""
@@ -199,26 +194,26 @@ class GlideToPoint:
         nodes, colloc = self._times(tf)
 
         def states(t: np.ndarray) -> np.ndarray:
-            return np.vstack([np.interp(t + elapsed_s, plan.t_s, row) for row in plan.states]) / STATE_SCALE[:, None]
+            return np.vstack([np.interp(t + elapsed_s, plan.t_s, row) for row in plan.states]) / _SCALE[:, None]
 
         mid = nodes[:-1] + 0.5 * tf / self.cfg.nodes + elapsed_s
-        return {"X": states(nodes), "Xc": states(colloc), "U": np.interp(mid, plan.t_s, plan.alpha_deg),
-                "M": np.interp(mid, plan.t_s, plan.bank_rad), "tf": tf / 1000.0}
+        return {"X": states(nodes), "Xc": states(colloc), "U": np.interp(mid, plan.t_s, plan.turn_rate_rad_s),
+                "tf": tf / 1000.0}
 
     def _straight(self, state: np.ndarray, aim_ft: tuple[float, float]) -> dict[str, np.ndarray]:
-        """A straight glide at constant speed and path angle from the state to the ground over the aim point."""
-        x, y, h, v = (float(s) for s in state[:4])
+        """A straight glide from the state toward the aim point, at the tables' mean speed, to touchdown energy."""
+        x, y, energy = (float(s) for s in state[:3])
+        t = self.tables
         bearing = math.atan2(aim_ft[1] - y, aim_ft[0] - x)
-        run = max(math.hypot(aim_ft[0] - x, aim_ft[1] - y), 1.0)
-        gamma = -math.atan2(h, run)
-        tf = math.hypot(run, h) / v
+        mean_rate = float(np.mean(t.energy_rate_fps))
+        tf = max(energy - t.touchdown_energy_ft, 1.0) / mean_rate
+        run = float(np.mean(t.speed_fps)) * tf
         nodes, colloc = self._times(tf)
 
-        def states(t: np.ndarray) -> np.ndarray:
-            s = t / tf
-            rows = [x + s * run * math.cos(bearing), y + s * run * math.sin(bearing), h * (1.0 - s),
-                    np.full_like(s, v), np.full_like(s, gamma), np.full_like(s, bearing)]
-            return np.vstack(rows) / STATE_SCALE[:, None]
+        def states(times: np.ndarray) -> np.ndarray:
+            s = times / tf
+            rows = [x + s * run * math.cos(bearing), y + s * run * math.sin(bearing),
+                    energy + s * (t.touchdown_energy_ft - energy), np.full_like(s, bearing)]
+            return np.vstack(rows) / _SCALE[:, None]
 
-        return {"X": states(nodes), "Xc": states(colloc), "U": np.full(self.cfg.nodes, 2.0),
-                "M": np.zeros(self.cfg.nodes), "tf": tf / 1000.0}
+        return {"X": states(nodes), "Xc": states(colloc), "U": np.zeros(self.cfg.nodes), "tf": tf / 1000.0}
