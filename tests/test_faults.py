@@ -102,12 +102,17 @@ def test_workers_stop_and_write_nothing_once_the_parent_is_killed(tmp_path: Path
     hook = tmp_path / "hook"
     hook.mkdir()
     out = tmp_path / "out"
-    # one glide: a second worker's write could straddle the kill and land after the listing below
+    # two glides (run 0 and the nominal): one worker pauses; the other's write must land before the kill, or it
+    # could straddle the kill and land after the listing below (it did, once, on an idle machine)
     proc = start([*SMALL, "--runs", "1", "--out", str(out), "--jobs", "2"], "compare.write", hook)
     worker = int(wait_for(hook / "paused"))  # it has flown its glide and is about to write it
+    deadline = time.monotonic() + 60.0
+    while not list((out / "trajectories").glob("*.csv")) and time.monotonic() < deadline:
+        time.sleep(0.05)
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait(timeout=10)
     written = sorted(p.name for p in (out / "trajectories").glob("*.csv")) if (out / "trajectories").exists() else []
+    assert len(written) == 1  # the other worker's glide
     (hook / "release").touch()
     deadline = time.monotonic() + 5.0
     while running(worker) and time.monotonic() < deadline:
