@@ -97,7 +97,7 @@ def _fly(inner: LQRController | LQGController, launch: LaunchCondition, sim: Gli
          turn_rate_dps: float = 0.0, lead_s: float = 0.0) -> dict[str, np.ndarray]:
     """The inner loop's glide from the nominal launch in calm air (the nominal aircraft), straight or in a steady turn
     (heading mode, the command ``lead_s`` ahead of a ramp at ``turn_rate_dps``): time, altitude, the ground distance
-    flown (straight: along the course; turning: along the path), the energy height and the bank, per step."""
+    flown (straight: along the course; turning: along the path) and the energy height, per step."""
     from glider_rl.envs.glider_env import GliderEnv
 
     env = GliderEnv(launch=launch, observation="extended", root=None if sim is None else str(sim.root),
@@ -117,14 +117,14 @@ def _fly(inner: LQRController | LQGController, launch: LaunchCondition, sim: Gli
         rows.append(_record(obs, info, info["time_s"], path if rate else info["downrange_m"] * M_TO_FT))
         if terminated or truncated:
             break
-    return dict(zip(("time_s", "h_ft", "distance_ft", "energy_ft", "bank_rad"),
+    return dict(zip(("time_s", "h_ft", "distance_ft", "energy_ft"),
                     (np.array(column) for column in zip(*rows, strict=True)), strict=True))
 
 
 def _record(obs: np.ndarray, info: dict, time_s: float, distance_ft: float) -> tuple[float, ...]:
     x = obs.tolist()
     speed = math.sqrt(x[0] ** 2 + x[1] ** 2 + x[2] ** 2)  # over the ground, which is the air's in calm air
-    return time_s, info["h_ft"], distance_ft, energy_height_ft(x[_H], speed), x[3]
+    return time_s, info["h_ft"], distance_ft, energy_height_ft(x[_H], speed)
 
 
 def flown_table(inner: LQRController | LQGController, launch: LaunchCondition,
