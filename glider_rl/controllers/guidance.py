@@ -57,7 +57,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from glider_rl.common.units import M_TO_FT, energy_height_ft, to_course_frame, wrap_pi
+from glider_rl.common.units import G0_FT_S2, M_TO_FT, energy_height_ft, to_course_frame, wrap_pi
 from glider_rl.controllers.lqg import LQGController
 from glider_rl.controllers.lqr import LQRController
 from glider_rl.controllers.variants import GUIDANCE
@@ -93,10 +93,33 @@ class EnergyGuidanceConfig:
     """The largest heading error handed to the LQR (its Bryson limit is 5 deg: more saturates the fins)."""
 
 
+@dataclass(frozen=True)
+class PredictiveGuidanceConfig:
+    """Model-predictive guidance: how often it re-plans, how the plan is flown, when it stops planning."""
+
+    replan_s: float = 10.0
+    """Flight time between plans (each solve warm-starts from the last plan shifted by it)."""
+    lead_s: float = 7.0
+    """The plan's heading is commanded this far ahead of now: the LQR's course hold follows a ramp about this far
+    behind (10.5 deg behind a 1.5 deg/s ramp at LC2), so the aircraft flies the plan's heading of now."""
+    final_m: float = 1500.0
+    """Inside this distance the course is frozen onto the line through the aim point (as the energy guidance's)."""
+    wind_filter_s: float = 10.0
+    """Time constant of the filter on the wind estimate."""
+    max_heading_error_deg: float = 15.0
+    """The largest heading error handed to the LQR."""
+    command_rate_dps: float = 3.0
+    """The heading command moves toward the plan's at most this fast: a re-plan starts from the sensed heading,
+    which turbulence moves by degrees, and a step in the command saturated the fins into a roll oscillation (bank
+    +-50 deg in 0.3 s, then a beta exit). Six tuning runs per launch in turbulence (seed 300): 11 of 12 reach the
+    ground at 2 or 3 deg/s, 4 of 12 without; calm, the largest LC2 miss is 1458 m at 2 and 608 m at 3."""
+
+
 def _fly(inner: LQRController | LQGController, launch: LaunchCondition, sim: GliderSim | None,
-         turn_rate_dps: float = 0.0, lead_s: float = 0.0) -> dict[str, np.ndarray]:
+         turn_rate_dps: float = 0.0, lead_s: float = 0.0, limit_deg: float = 0.0) -> dict[str, np.ndarray]:
     """The inner loop's glide from the nominal launch in calm air (the nominal aircraft), straight or in a steady turn
-    (heading mode, the command ``lead_s`` ahead of a ramp at ``turn_rate_dps``): time, altitude, the ground distance
+    (heading mode, the command ``lead_s`` ahead of a ramp at ``turn_rate_dps``, its error held to ``limit_deg``):
+    time, altitude, the ground distance
     flown (straight: along the course; turning: along the path) and the energy height, per step."""
     from glider_rl.envs.glider_env import GliderEnv
 
@@ -110,10 +133,10 @@ def _fly(inner: LQRController | LQGController, launch: LaunchCondition, sim: Gli
     while True:
         x = obs.tolist()
         if rate:
-            steer_heading(policy, x, math.radians(launch.heading_deg) + rate * (rows[-1][0] + lead_s), 15.0)
+            steer_heading(policy, x, math.radians(launch.heading_deg) + rate * (rows[-1][0] + lead_s), limit_deg)
+            north, east, _ = _to_ned(x, x[:3])
+            path += math.hypot(north, east) / env.config.control_hz
         obs, _, terminated, truncated, info = env.step(policy(obs))
-        north, east, _ = _to_ned(x, x[:3])
-        path += math.hypot(north, east) / env.config.control_hz
         rows.append(_record(obs, info, info["time_s"], path if rate else info["downrange_m"] * M_TO_FT))
         if terminated or truncated:
             break
@@ -151,22 +174,26 @@ def _sound_speeds(h_ft: np.ndarray, sim: GliderSim | None) -> np.ndarray:
 
 
 def flown_glide_tables(inner: LQRController | LQGController, launch: LaunchCondition, sim: GliderSim | None = None,
-                       turn_rate_dps: float = 1.5, lead_s: float = 7.0, step_ft: float = 250.0) -> GlideTables:
+                       turn_rate_dps: float = PlannerConfig.max_turn_rate_dps,
+                       guidance: PredictiveGuidanceConfig | None = None, step_ft: float = 250.0) -> GlideTables:
     """The model-predictive guidance's glide (``dynamics.glide_to_point``): the inner loop flown twice in JSBSim.
 
     Straight, for the horizontal speed and the energy rate against the energy height; and in a steady turn at
-    ``turn_rate_dps``, for the turn factor ``c = (s_turn / s_straight - 1) / tan^2 mu`` with ``tan mu = r v / g``.
+    ``turn_rate_dps``, flown as ``guidance`` flies a plan (its lead and heading-error limit), for the turn factor
+    ``c = (s_turn / s_straight - 1) / tan^2 mu`` with ``tan mu = r v / g``.
     Both are averaged over energy bands ``step_ft`` wide (250 ft against 1,000 ft: CEP50 49 m against 55 m at LC2 on
     10 calm tuning runs). Measured at LC2 in 10,000 ft bands at 0.5, 1.0 and 1.5 deg/s, c changed little with the
     turn rate (0.56-0.63 at 10,000-30,000 ft): the form holds across turn rates.
     """
-    straight, turn = _fly(inner, launch, sim), _fly(inner, launch, sim, turn_rate_dps, lead_s)
+    cfg = guidance or PredictiveGuidanceConfig()
+    straight = _fly(inner, launch, sim)
+    turn = _fly(inner, launch, sim, turn_rate_dps, cfg.lead_s, cfg.max_heading_error_deg)
     top = min(straight["energy_ft"].max(), turn["energy_ft"].max())
     edges = np.arange(max(straight["energy_ft"][-1], turn["energy_ft"][-1]), top, step_ft)
     edges = np.append(edges, top) if top - edges[-1] > 0.5 * step_ft else np.append(edges[:-1], top)
     speed, rate = _banded(straight, edges)
     _, turning = _banded(turn, edges)
-    tan2 = (math.radians(turn_rate_dps) * speed / 32.174) ** 2
+    tan2 = (math.radians(turn_rate_dps) * speed / G0_FT_S2) ** 2
     factor = np.clip((turning / rate - 1.0) / tan2, 0.0, None)
     middle = 0.5 * (edges[1:] + edges[:-1])
     return GlideTables(middle, speed, rate, factor, float(straight["energy_ft"][-1]))
@@ -179,6 +206,7 @@ def _banded(glide: dict[str, np.ndarray], edges: np.ndarray) -> tuple[np.ndarray
     x = np.interp(edges, energy[::-1], glide["distance_ft"][::-1])
     spent = t[:-1] - t[1:]
     return (x[:-1] - x[1:]) / spent, np.diff(edges) / spent
+
 
 class WindEstimator:
     """The wind as autopilots estimate it: the ground velocity less the air velocity, low-pass filtered.
@@ -220,10 +248,15 @@ def _to_ned(x: list[float], body: list[float]) -> tuple[float, float, float]:
             -st * u + sf * ct * v + cf * ct * w)
 
 
+def sight_rad(x: list[float], launch_course_rad: float) -> float:
+    """The aim point's bearing from north: the ground track (the launch course plus the course error) plus the
+    target channel's bearing off the track."""
+    return launch_course_rad + x[_COURSE_ERROR] + x[-2]
+
+
 def aim_ne_ft(x: list[float], launch_course_rad: float) -> tuple[float, float]:
     """The aim point (P_N, P_E ft from the launch) from the target channels: its distance and bearing off the track."""
-    distance_ft, off_track = x[-3], x[-2]
-    sight = launch_course_rad + x[_COURSE_ERROR] + off_track  # the aim point's bearing, from north
+    distance_ft, sight = x[-3], sight_rad(x, launch_course_rad)
     return x[_P_N] + distance_ft * math.cos(sight), x[_P_E] + distance_ft * math.sin(sight)
 
 
@@ -302,28 +335,6 @@ class EnergyGuidance:
         steer_heading(self._inner, x, self._command - crab, self.config.max_heading_error_deg)
 
 
-@dataclass(frozen=True)
-class PredictiveGuidanceConfig:
-    """Model-predictive guidance: how often it re-plans, how the plan is flown, when it stops planning."""
-
-    replan_s: float = 10.0
-    """Flight time between plans (each solve warm-starts from the last plan shifted by it)."""
-    lead_s: float = 7.0
-    """The plan's heading is commanded this far ahead of now: the LQR's course hold follows a ramp about this far
-    behind (10.5 deg behind a 1.5 deg/s ramp at LC2), so the aircraft flies the plan's heading of now."""
-    final_m: float = 1500.0
-    """Inside this distance the course is frozen onto the line through the aim point (as the energy guidance's)."""
-    wind_filter_s: float = 10.0
-    """Time constant of the filter on the wind estimate."""
-    max_heading_error_deg: float = 15.0
-    """The largest heading error handed to the LQR."""
-    command_rate_dps: float = 3.0
-    """The heading command moves toward the plan's at most this fast: a re-plan starts from the sensed heading,
-    which turbulence moves by degrees, and a step in the command saturated the fins into a roll oscillation (bank
-    +-50 deg in 0.3 s, then a beta exit). Six tuning runs per launch in turbulence (seed 300): 11 of 12 reach the
-    ground at 2 or 3 deg/s, 4 of 12 without; calm, the largest LC2 miss is 1458 m at 2 and 608 m at 3."""
-
-
 class PredictiveGuidance:
     """Model-predictive guidance over an LQR: the glide to the aim point re-planned from the sensed state.
 
@@ -370,15 +381,15 @@ class PredictiveGuidance:
 
     # ----------------------------------------------------------------- internals
     def _guide(self, x: list[float], airspeed_fps: float) -> None:
+        sight = sight_rad(x, self._course)
         if x[-3] < self.config.final_m * M_TO_FT:
-            sight = self._course + x[_COURSE_ERROR] + x[-2]
             self._inner.steer(sight, aim_ne_ft(x, self._course))
             self.final = True
             return
         if self._t >= self._next_plan_s - 1e-9:
             self._replan(x, airspeed_fps)
         if self.plan is None:  # no plan yet: point at the aim point
-            wanted = self._course + x[_COURSE_ERROR] + x[-2] - wrap_pi(self._course + x[_COURSE_ERROR] - x[_PSI])
+            wanted = sight - wrap_pi(self._course + x[_COURSE_ERROR] - x[_PSI])  # less the crab: the heading
         else:
             wanted = self._course + self.plan.heading_at(self._t - self._planned_at + self.config.lead_s)
         if self._command is None:
@@ -430,6 +441,6 @@ def make_guidance(name: str, launch: str, sim=None) -> EnergyGuidance | Predicti
         grid = np.arange(0.0, lc.altitude_ft + 5_000.0, _TABLE_STEP_FT)
         sound = {"h_ft": grid, "sound_fps": _sound_speeds(grid, sim)}
         plan = PlannerConfig()  # its turn factor flown at the plan's largest turn rate
-        tables = flown_glide_tables(inner, lc, sim, turn_rate_dps=plan.max_turn_rate_dps)
+        tables = flown_glide_tables(inner, lc, sim, plan.max_turn_rate_dps)
         return PredictiveGuidance(inner, GlideToPoint(tables, plan), sound, lc.heading_deg)
     return EnergyGuidance(inner, flown_table(inner, lc, sim), lc.heading_deg)

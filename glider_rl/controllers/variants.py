@@ -15,6 +15,6 @@ BASELINES = (*LQR_VARIANTS, *LQG_VARIANTS)  # the default --controllers
 VARIANTS = (*BASELINES, *ORACLES)
 SET_POINTS = ("launch", "best-glide", "optimal")
 GUIDANCE = ("energy", "energy-lqg", "mpc", "mpc-lqg")  # the target task's guidance laws (controllers.guidance)
-# the target task's default --controllers: the model-predictive laws re-plan in IPOPT (about 1 min a glide) and do not
-# beat the energy law yet (controllers.guidance), so they are flown when named
+# the target task's default --controllers: the model-predictive laws fly two calibration glides per worker and re-plan
+# in IPOPT through every glide (slower than the energy law), so they are flown when named
 GUIDANCE_BASELINES = ("energy", "energy-lqg")

@@ -38,11 +38,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from glider_rl.common.units import G0_FT_S2
 from glider_rl.dynamics.optimal import DEGREE, radau
 
 _SCALE = np.array([1.0e5, 1.0e5, 1.0e4, 1.0])  # x, y, E ft, psi rad: decision variables are O(1)
 _PLAN_VARIABLES = ("X", "Xc", "U", "tf")
-_G_FPS2 = 32.174
 
 
 @dataclass(frozen=True)
@@ -154,7 +154,7 @@ class GlideToPoint:
         energy = ca.fmin(ca.fmax(xs[2] * _SCALE[2], tables.energy_ft[0]), tables.energy_ft[-1])
         psi, v = xs[3] * _SCALE[3], speed(energy)
         rates = ca.vertcat(v * ca.cos(psi) + wind[0], v * ca.sin(psi) + wind[1],
-                           -loss(energy) * (1.0 + factor(energy) * (r * v / _G_FPS2) ** 2), r)
+                           -loss(energy) * (1.0 + factor(energy) * (r * v / G0_FT_S2) ** 2), r)
         return ca.Function("turned_glide", [xs, r, wind], [rates / _SCALE])
 
     def solve(self, state: np.ndarray, aim_ft: tuple[float, float], wind_fps: tuple[float, float],
