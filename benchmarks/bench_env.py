@@ -1,19 +1,21 @@
-"""``env.step`` at 10 Hz against raw ``fdm.run()`` for the same 12 substeps, on the same glide.
+"""``env.step`` at 10 Hz against raw ``fdm.run()`` for the same 12 substeps, on the same glide, interleaved.
 
 Run by hand: ``.venv/bin/python benchmarks/bench_env.py``; writes results/benchmarks/bench_env.json.
 Both loops fly the trimmed LC2 fins from the same reset, so JSBSim does identical work and
-the difference is the env's Python overhead (action check, state read, reward, info).
+the difference is the env's Python overhead (action check, state read, termination, reward,
+observation, info). The two sides alternate, round by round; the best of each is kept.
 """
 
 from __future__ import annotations
 
 import numpy as np
-from common import best_of, save
+from common import interleaved, save
 
 from glider_rl.dynamics.trim import trim_glide
 from glider_rl.envs.glider_env import GliderEnv
 
 AGENT_STEPS = 1500  # 150 s: the open-loop Dutch roll diverges later (glider-trim)
+ROUNDS = 9
 
 
 def main() -> None:
@@ -37,14 +39,15 @@ def main() -> None:
             if terminated or truncated:
                 raise RuntimeError("the benchmark glide ended early; shorten AGENT_STEPS")
 
-    raw_s, env_s = best_of(raw), best_of(stepped)
+    best = interleaved({"raw": raw, "env": stepped}, ROUNDS)
     save("bench_env", {
-        "raw_agent_steps_per_s": AGENT_STEPS / raw_s,
-        "env_steps_per_s": AGENT_STEPS / env_s,
-        "ratio_env_over_raw": raw_s / env_s,
-        "overhead_us_per_step": (env_s - raw_s) / AGENT_STEPS * 1e6,
+        "raw_agent_steps_per_s": AGENT_STEPS / best["raw"],
+        "env_steps_per_s": AGENT_STEPS / best["env"],
+        "ratio_env_over_raw": best["raw"] / best["env"],
+        "overhead_us_per_step": (best["env"] - best["raw"]) / AGENT_STEPS * 1e6,
         "substeps": env.substeps,
         "agent_steps": AGENT_STEPS,
+        "rounds": ROUNDS,
     })
 
 

@@ -1,4 +1,4 @@
-"""Shared helpers of the hand-run benchmarks: best-of timing and the result file."""
+"""Shared helpers of the hand-run benchmarks: best-of and interleaved timing, and the result file."""
 
 from __future__ import annotations
 
@@ -20,6 +20,20 @@ def best_of(fn: Callable[[], Any], repeats: int = 5) -> float:
         start = time.perf_counter()
         fn()
         best = min(best, time.perf_counter() - start)
+    return best
+
+
+def interleaved(sides: dict[str, Callable[[], Any]], rounds: int = 7) -> dict[str, float]:
+    """The fastest wall-clock time (s) of each side over ``rounds`` rounds that run every side once, in turn.
+
+    Interleaving puts the machine's noise on both sides alike; the best of each is its least disturbed run.
+    """
+    best = dict.fromkeys(sides, float("inf"))
+    for _ in range(rounds):
+        for name, fn in sides.items():
+            start = time.perf_counter()
+            fn()
+            best[name] = min(best[name], time.perf_counter() - start)
     return best
 
 

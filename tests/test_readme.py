@@ -176,3 +176,11 @@ def test_the_readme_sb3_script_trains_as_a_script(tmp_path: Path) -> None:
     done = subprocess.run([sys.executable, "train_sac.py"], cwd=tmp_path, capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr[-2000:]
     assert (tmp_path / "sac.zip").stat().st_size > 10_000 and (tmp_path / "vecnormalize.pkl").is_file()
+
+
+@pytest.mark.parametrize(("marker", "folder"), [("**From scratch on the first rung**", "ladder"),
+                                              ("**PPO from scratch up the ladder**", "ladder/ppo")])
+def test_the_benchmark_tables_are_their_summary_md(marker: str, folder: str) -> None:
+    written = (REPO / "results" / folder / "summary.md").read_text().splitlines()[4:]
+    rows = [[cell.strip() for cell in re.split(r"(?<!\\)\|", line.strip())[1:-1]] for line in written]
+    assert table_after(marker) == rows

@@ -1,4 +1,5 @@
-"""The console commands, one module each: glider-trim, -train, -compare, -optimal, -sweep, -replay, -jsbsim, -aero.
+"""The console commands, one module each: glider-trim, -train, -compare, -optimal, -sweep, -replay, -jsbsim, -aero,
+-benchmark.
 
 Each module's ``main(argv)`` is its entry point (``pyproject.toml``) and returns the exit
 status; ``runner`` holds what they share. ``glider_rl.cli.compare_main`` and the other
@@ -11,7 +12,7 @@ from __future__ import annotations
 import importlib
 from collections.abc import Callable
 
-COMMANDS = ("trim", "train", "compare", "optimal", "sweep", "replay", "jsbsim", "aero")
+COMMANDS = ("trim", "train", "compare", "optimal", "sweep", "replay", "jsbsim", "aero", "benchmark")
 __all__ = [f"{name}_main" for name in COMMANDS]
 
 

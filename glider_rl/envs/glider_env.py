@@ -234,6 +234,7 @@ class GliderEnv(gym.Env):
         self._state_low, self._state_high = low[:12].tolist(), high[:12].tolist()
         self._kept = [i for i in range(len(low)) if not (cfg.exclude_position and i in POSITION)]
         self._low, self._high = low[self._kept], high[self._kept]
+        self._bounds = list(zip(self._low.tolist(), self._high.tolist(), strict=True))  # per step, as Python floats
         self.observation_space = gym.spaces.Box(self._low.astype(np.float32), self._high.astype(np.float32),
                                                 dtype=np.float32)
         self.metadata = {**self.metadata, "render_fps": cfg.control_hz}
@@ -394,14 +395,13 @@ class GliderEnv(gym.Env):
                  flight.crossrange_ft, flight.course_error_rad, *self._action]
         if self.config.observation == "navigation":
             x.append(self._crossrange_integral_ft_s)
-        obs = np.array(x)[self._kept] if self.config.exclude_position else np.array(x)
-        np.maximum(obs, self._low, out=obs)
-        np.minimum(obs, self._high, out=obs)
-        obs = obs.astype(np.float32)
-        nan = np.isnan(obs)
-        if nan.any():
-            obs[nan] = self._obs[nan]
-        self._obs = obs
+        if self.config.exclude_position:
+            x = [x[i] for i in self._kept]
+        # clipped as Python floats, then rounded once to float32: NumPy's calls cost more than the list per step
+        values = [low if v < low else high if v > high else v for v, (low, high) in zip(x, self._bounds, strict=True)]
+        if any(v != v for v in values):  # NaN
+            values = [p if v != v else v for v, p in zip(values, self._obs.tolist(), strict=True)]
+        self._obs = obs = np.array(values, dtype=np.float32)
         return obs.copy()
 
     def _remember(self, info: Mapping[str, Any], flight: Flight) -> None:
@@ -477,10 +477,11 @@ def _substeps(control_hz: float) -> int:
 
 def _checked_action(action: Any) -> tuple[float, float]:
     """Clip to [-1, 1]; refuse NaN/inf and wrong shapes before anything reaches JSBSim."""
-    a = np.asarray(action, dtype=np.float64)
-    if a.shape != (2,):
-        raise ValueError(f"action must have shape (2,) = [RCF, LCF], got shape {a.shape}")
-    rcf, lcf = a.tolist()
+    if type(action) is not np.ndarray or action.shape != (2,) or action.dtype.kind != "f":  # a policy's skips this
+        action = np.asarray(action, dtype=np.float64)
+        if action.shape != (2,):
+            raise ValueError(f"action must have shape (2,) = [RCF, LCF], got shape {action.shape}")
+    rcf, lcf = action.tolist()
     if not (math.isfinite(rcf) and math.isfinite(lcf)):
         name, v = (ACTION_NAMES[0], rcf) if not math.isfinite(rcf) else (ACTION_NAMES[1], lcf)
         raise ValueError(f"action component {name} is {v}; fin commands must be finite")

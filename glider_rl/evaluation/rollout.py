@@ -13,15 +13,13 @@ import pandas as pd
 from glider_rl.common.units import FT_TO_M, RAD_TO_DEG
 from glider_rl.controllers.policy import Policy
 from glider_rl.envs.glider_env import GliderEnv
+from glider_rl.sim.envelope import COURSE_TOLERANCE_KM
 
 STATE_COLUMNS = ("U_fps", "V_fps", "W_fps", "phi_deg", "theta_deg", "psi_deg", "P_dps", "Q_dps", "R_dps",
                  "h_ft", "north_ft", "east_ft")
 _STATE_SCALE = np.array([1.0, 1.0, 1.0, *(RAD_TO_DEG,) * 6, 1.0, 1.0, 1.0])
 INFO_COLUMNS = ("downrange_m", "crossrange_m", "alpha_deg", "beta_deg", "mach")
 TRAJECTORY_COLUMNS = ("t_s", *STATE_COLUMNS, *INFO_COLUMNS, "rcf_cmd", "lcf_cmd", "rcf_deg", "lcf_deg", "reward")
-
-
-COURSE_TOLERANCE_KM = 1.0  # "on course": abs(cross-track) at the end under this (glider-compare's success)
 
 
 def reached_ground(termination: Any) -> Any:

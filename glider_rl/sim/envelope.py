@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+COURSE_TOLERANCE_KM = 1.0  # "on course": abs(cross-track) at the end under this (a glide's success: rollout.succeeded)
+
 
 @dataclass(frozen=True)
 class Envelope:

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import astuple, dataclass
+from dataclasses import astuple, dataclass, fields
 
 from glider_rl.sim.envelope import Envelope
 
@@ -31,6 +31,12 @@ class LaunchCondition:
     gamma_deg: float = 0.0  # launched in level flight
     latitude_deg: float = 0.0
     longitude_deg: float = 0.0
+    # An upset (the Stabilise task's start, glider_rl.envs.stabilise): zero is the paper's wings-level start
+    roll_deg: float = 0.0
+    beta_deg: float = 0.0
+    p_dps: float = 0.0  # body rates, deg/s
+    q_dps: float = 0.0
+    r_dps: float = 0.0
 
 
 LAUNCH_CONDITIONS: dict[str, LaunchCondition] = {
@@ -53,8 +59,7 @@ def get_launch(name: str | LaunchCondition) -> LaunchCondition:
 def check_launch(lc: LaunchCondition, envelope: Envelope | None = None) -> LaunchCondition:
     """The launch itself if the model can start from it, else :class:`LaunchOutsideEnvelopeError` naming the value."""
     env = envelope or Envelope()
-    for name, value in zip(("altitude_ft", "mach", "alpha_deg", "heading_deg", "gamma_deg", "latitude_deg",
-                            "longitude_deg"), astuple(lc)[1:], strict=True):
+    for name, value in zip((f.name for f in fields(lc)[1:]), astuple(lc)[1:], strict=True):
         if not math.isfinite(value):
             raise LaunchOutsideEnvelopeError(f"launch {lc.name}: {name} must be finite, got {value}")
     if not 0.0 <= lc.altitude_ft <= MAX_LAUNCH_ALTITUDE_FT:

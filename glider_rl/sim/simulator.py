@@ -17,6 +17,7 @@ from glider_rl.sim.uncertainty import ModelError
 
 SIM_RATE_HZ = 120.0  # Sec. 2.1 leaves it open; JSBSim's customary rate
 NEAR_GROUND_FT = 30.0  # below this, contacts are watched every frame (wing tips are within 1 ft of the cg)
+MAX_DESCENT_FPS = 3_500.0  # over any speed inside the observation bounds: U, V, W within 2,000 ft/s, 2000 sqrt(3)
 
 
 class SimulationError(RuntimeError):
@@ -152,6 +153,10 @@ class GliderSim:
         meets the ground before its cg does, and the contact forces would spin it up.
         """
         run, h_agl = self.fdm.run, self._h_agl.get_double_value
+        if h_agl() > NEAR_GROUND_FT + MAX_DESCENT_FPS * substeps / SIM_RATE_HZ:  # no frame of these can reach the
+            for _ in range(substeps):                                         # ground: none is watched
+                run()
+            return True
         for _ in range(substeps):
             run()
             if h_agl() < NEAR_GROUND_FT and self.on_ground():
@@ -193,23 +198,29 @@ def launch_ic(lc: LaunchCondition) -> dict[str, float]:
     """JSBSim initial-condition properties for a launch condition.
 
     Insertion order matters: FGInitialCondition derives the attitude from the velocity
-    vector, so the speed is set before the angles (beta set at zero speed zeroes psi).
+    vector, so the speed is set before the angles (beta set at zero speed zeroes psi). A
+    sideslip (an upset's) is set last, after alpha and gamma, which would otherwise re-derive
+    it; the wings-level launches keep the order their results were flown with.
     """
-    return {
+    ic = {
         prop.IC_TERRAIN_ELEVATION_FT: 0.0,
         prop.IC_LAT_GEOD_DEG: lc.latitude_deg,
         prop.IC_LONG_GC_DEG: lc.longitude_deg,
         prop.IC_H_SL_FT: lc.altitude_ft,
         prop.IC_MACH: lc.mach,
         prop.IC_BETA_RAD: 0.0,
-        prop.IC_PHI_RAD: 0.0,
+        prop.IC_PHI_RAD: math.radians(lc.roll_deg),
         prop.IC_PSI_TRUE_RAD: math.radians(lc.heading_deg),
-        prop.IC_P_RAD_SEC: 0.0,
-        prop.IC_Q_RAD_SEC: 0.0,
-        prop.IC_R_RAD_SEC: 0.0,
+        prop.IC_P_RAD_SEC: math.radians(lc.p_dps),
+        prop.IC_Q_RAD_SEC: math.radians(lc.q_dps),
+        prop.IC_R_RAD_SEC: math.radians(lc.r_dps),
         prop.IC_GAMMA_RAD: math.radians(lc.gamma_deg),
         prop.IC_ALPHA_RAD: math.radians(lc.alpha_deg),
     }
+    if lc.beta_deg != 0.0:
+        del ic[prop.IC_BETA_RAD]
+        ic[prop.IC_BETA_RAD] = math.radians(lc.beta_deg)
+    return ic
 
 
 def run_script(script: str, out: Path, root: Path | None = None, flightgear: bool = False) -> list[Path]:

@@ -1,0 +1,58 @@
+"""Env steps per second of SB3's ``SubprocVecEnv`` with 2 envs against one env, interleaved.
+
+Run by hand: ``.venv/bin/python benchmarks/bench_vec.py``; writes results/benchmarks/bench_vec.json.
+Both sides step the Stabilise rung (``glider_rl/VTailGlider-Stabilise-v0``) at curriculum level 0
+with LC2's trimmed fins, so every episode glides its full 90 s and resets itself, for the same
+number of env steps per env; one
+env runs in this process (``DummyVecEnv``, as SB3 wraps a single env), the two in worker
+processes. The ratio is the pair's env steps per second over the single env's: what a learner
+collecting from two envs gains on a 2-core machine.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from common import interleaved, save
+from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+
+import glider_rl
+from glider_rl.dynamics.trim import trim_glide
+from glider_rl.sim.simulator import GliderSim
+
+STEPS = 3_000  # per env: over three episodes, so the resets are in it
+ROUNDS = 5
+
+
+def _stepper(vec, steps: int, fins: tuple[float, float]):
+    action = np.tile(np.array(fins, dtype=np.float32), (vec.num_envs, 1))
+
+    def run() -> None:
+        vec.reset()
+        for _ in range(steps):
+            vec.step(action)
+
+    return run
+
+
+def main() -> None:
+    trim = trim_glide(GliderSim(), "LC2")
+    fins = (trim.rcf_cmd_norm, trim.lcf_cmd_norm)
+    kwargs = {"stabilise": {"level": 0.0}, "initial_fins": fins}
+    one = make_vec_env(glider_rl.STABILISE_ENV_ID, n_envs=1, seed=0, vec_env_cls=DummyVecEnv, env_kwargs=kwargs)
+    two = make_vec_env(glider_rl.STABILISE_ENV_ID, n_envs=2, seed=0, vec_env_cls=SubprocVecEnv, env_kwargs=kwargs)
+    try:
+        best = interleaved({"one": _stepper(one, STEPS, fins), "two": _stepper(two, STEPS, fins)}, ROUNDS)
+    finally:
+        two.close()
+    save("bench_vec", {
+        "one_env_steps_per_s": STEPS / best["one"],
+        "subproc_2_env_steps_per_s": 2 * STEPS / best["two"],
+        "ratio_two_over_one": 2 * best["one"] / best["two"],
+        "steps_per_env": STEPS,
+        "rounds": ROUNDS,
+    })
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,96 @@
+"""glider-benchmark: rl-zoo3 hyperparameters, a from-scratch trial that repeats itself, and a smoke run on Ray Tune."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from glider_rl.cli import benchmark_main
+from glider_rl.sim.assets import configs_dir
+from glider_rl.training import benchmark
+
+HYPERPARAMS = configs_dir() / "benchmark"
+TINY = ["--algos", "ppo", "--rungs", "Stabilise", "--steps", "256", "--eval-every", "256", "--curve-episodes", "1",
+        "--eval-episodes", "1"]
+
+
+def test_the_shipped_hyperparameters_cover_every_rung_and_algorithm() -> None:
+    from glider_rl.envs.ladder import LADDER
+
+    for algo in benchmark.ALGOS:
+        for rung in benchmark.RUNGS:
+            entry = benchmark.hyperparams(algo, LADDER[rung], HYPERPARAMS)
+            assert entry["n_timesteps"] > 0 and entry["normalize"] is True
+    assert benchmark.hyperparams("td3", LADDER["Glide"], HYPERPARAMS)["env_kwargs"]["glide"]["level"] == 1.0
+
+
+def test_hyperparameter_files_that_do_not_serve_are_named(tmp_path: Path) -> None:
+    with pytest.raises(benchmark.BenchmarkError, match=r"no hyperparameters for sac: .*sac\.yml is not a file"):
+        benchmark.hyperparams("sac", "glider_rl/VTailGlider-Stabilise-v0", tmp_path)
+    (tmp_path / "sac.yml").write_text("other/Env-v0:\n  n_timesteps: 10\n")
+    with pytest.raises(benchmark.BenchmarkError, match="has no entry for glider_rl/VTailGlider-Stabilise-v0; it has "
+                                                       "other/Env-v0"):
+        benchmark.hyperparams("sac", "glider_rl/VTailGlider-Stabilise-v0", tmp_path)
+    (tmp_path / "sac.yml").write_text("glider_rl/VTailGlider-Stabilise-v0:\n  policy_kwargs: 'dict(net_arch=[8])'\n")
+    with pytest.raises(benchmark.BenchmarkError, match="has a Python expression"):
+        benchmark.hyperparams("sac", "glider_rl/VTailGlider-Stabilise-v0", tmp_path)
+
+
+@pytest.mark.parametrize("extra, message", [
+    (["--steps", "0"], "--steps must be a positive number of env steps"),
+    (["--seeds", "1", "1"], "--seeds must be distinct and non-negative"),
+    (["--eval-episodes", "0"], "--curve-episodes and --eval-episodes must be at least 1"),
+    (["--hyperparams", "/nonexistent"], "no hyperparameters for ppo: /nonexistent/ppo.yml is not a file"),
+])
+def test_bad_input_is_one_line_and_exit_2(tmp_path: Path, capsys, extra: list[str], message: str) -> None:
+    assert benchmark_main([*TINY, "--backend", "local", "--out", str(tmp_path / "b"), *extra]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("glider-benchmark: error:") and message in err[0], err
+    assert not (tmp_path / "b").exists()
+
+
+def test_a_trial_from_the_same_seed_trains_the_same_learner(tmp_path: Path) -> None:
+    trial = benchmark.BenchmarkTrial("sac", "Stabilise", 3, steps=300, eval_every=150, curve_episodes=1,
+                                     eval_episodes=1).__dict__
+    one = benchmark.train_trial({**trial}, str(tmp_path / "one"), str(HYPERPARAMS))
+    two = benchmark.train_trial({**trial}, str(tmp_path / "two"), str(HYPERPARAMS))
+    assert one["scores"] == two["scores"] and one["env_steps"] == two["env_steps"] == 300
+    curves = [pd.read_csv(tmp_path / name / "curve.csv") for name in ("one", "two")]
+    assert len(curves[0]) == 2 and curves[0]["score"].tolist() == curves[1]["score"].tolist()
+    import torch
+    from stable_baselines3 import SAC
+
+    params = [SAC.load(tmp_path / name / "model.zip", device="cpu").policy.state_dict() for name in ("one", "two")]
+    assert all(torch.equal(params[0][k], params[1][k]) for k in params[0])
+
+
+def test_a_smoke_run_on_ray_tune_writes_the_table_and_resumes_without_training(tmp_path: Path, capsys) -> None:
+    pytest.importorskip("ray")
+    import ray
+
+    out = tmp_path / "bench"
+    try:
+        assert benchmark_main([*TINY, "--seeds", "0", "1", "--out", str(out)]) == 0
+    finally:
+        ray.shutdown()
+    table = pd.read_csv(out / "summary.csv")
+    ppo = table[table["method"] == "PPO"].iloc[0]
+    assert (ppo["seeds"], ppo["env_steps"]) == (2, 2048)  # one rollout of PPO's 4 x 512 steps
+    references = table.set_index("method")["iqm"]
+    assert references["lqr"] >= 0.95 and references["random"] < 0.05
+    assert (out / "curves.png").stat().st_size > 10_000
+    results = {t: json.loads((out / "trials" / f"Stabilise_ppo_seed{t}" / "result.json").read_text()) for t in (0, 1)}
+    assert all(r["finished"] and r["steps_per_s"] > 0 for r in results.values())
+    assert "| Stabilise | PPO | 2 | 2,048 |" in (out / "summary.md").read_text()
+    stamp = (out / "trials" / "Stabilise_ppo_seed0" / "model.zip").stat().st_mtime_ns
+    capsys.readouterr()
+    assert benchmark_main([*TINY, "--seeds", "0", "1", "--out", str(out), "--resume", "--backend", "local"]) == 0
+    assert (out / "trials" / "Stabilise_ppo_seed0" / "model.zip").stat().st_mtime_ns == stamp  # kept, not retrained
+    assert pd.read_csv(out / "summary.csv").equals(table)
+    assert "resuming: 2 of 2 trials kept" in capsys.readouterr().err
+    other = [*TINY, "--seeds", "0", "1", "--out", str(out), "--resume", "--backend", "local", "--steps", "512"]
+    assert benchmark_main(other) == 2
+    assert "--resume: Stabilise_ppo_seed0 in" in capsys.readouterr().err

@@ -1,0 +1,74 @@
+"""The Glide rung: scored against the range limit, with curriculum starts along the optimal glide."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from glider_rl.controllers.lqr import make_lqr
+from glider_rl.dynamics.optimal import limit
+from glider_rl.envs.glide import GlideConfig, GlideEnv
+
+
+@pytest.fixture(scope="module")
+def env() -> GlideEnv:
+    return GlideEnv()
+
+
+def _fly(env: GlideEnv, policy, seed: int, **options) -> dict:
+    obs, _ = env.reset(seed=seed, options=options or None)
+    done, info = False, {}
+    while not done:
+        obs, _, terminated, truncated, info = env.step(policy(obs))
+        done = terminated or truncated
+    return info
+
+
+def test_the_score_is_the_range_over_the_limit(env) -> None:
+    lqr = make_lqr("lqr-glide", "LC2")
+    end = _fly(env, lambda obs: lqr(obs[:12]), 0)
+    assert end["termination"] == "ground"
+    assert end["score"] == pytest.approx(end["downrange_m"] / (limit("LC2").range_km * 1000.0), rel=1e-9)
+    assert 0.88 < end["score"] < 0.95  # lqr-glide flies about 92 % of the limit (README)
+    rng = np.random.default_rng(0)
+    assert _fly(env, lambda obs: rng.uniform(-1.0, 1.0, 2), 1)["score"] == 0.0
+
+
+def test_a_curriculum_start_lies_along_the_optimal_glide(env) -> None:
+    _, info = env.reset(seed=2, options={"level": 1.0})
+    path = limit("LC2").schedule
+    t = info["start_share"] * path["t_s"].iloc[-1]
+    assert 0.0 < info["start_share"] <= 1.0
+    assert info["h_ft"] == pytest.approx(np.interp(t, path["t_s"], path["h_ft"]), abs=1.0)
+    assert abs(info["mach"] - np.interp(t, path["t_s"], path["mach"])) <= 0.05 + 1e-3
+    assert info["downrange_m"] == 0.0  # measured from the start
+    assert env.reset(seed=2)[1]["h_ft"] == pytest.approx(35_000.0)  # level 0: the launch
+
+
+def test_a_training_env_skips_the_solve() -> None:
+    env = GlideEnv(glide=GlideConfig(score=False, episode_s=5.0, level=0.5))
+    env.reset(seed=0)
+    done = False
+    while not done:
+        _, _, terminated, truncated, info = env.step(np.zeros(2))
+        done = terminated or truncated
+    assert truncated and info["time_s"] == pytest.approx(5.0) and np.isnan(info["score"])
+
+
+def test_every_curriculum_start_lies_inside_the_envelope(env) -> None:
+    """The float at the end of the optimal glide flies alpha near 18 deg: its spread is kept inside the 20 deg."""
+    for seed in range(40):
+        _, info = env.reset(seed=seed, options={"level": 1.0})
+        assert -10.0 < info["alpha_deg"] < 20.0 and 0.2 < info["mach"] < 0.95
+    path = limit("LC2").schedule
+    assert path["alpha_deg"].max() > 17.0  # what the margin is for
+
+
+def test_a_glide_that_lands_off_course_scores_zero() -> None:
+    """The course is 30 deg off the LQR's: it lands tens of km to the side, which is no range (glider-compare's
+    success: within 1 km)."""
+    env = GlideEnv(course_deg=30.0)
+    lqr = make_lqr("lqr-glide", "LC2")
+    end = _fly(env, lambda obs: lqr(obs[:12]), 0)
+    assert end["termination"] == "ground" and abs(end["crossrange_m"]) > 10_000.0
+    assert end["score"] == 0.0
