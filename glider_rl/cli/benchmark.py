@@ -86,7 +86,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"glider-benchmark: {len(unfinished)} of {len(todo)} trials did not finish ({unfinished[0]}, ...); "
                   f"the finished ones are kept in {args.out} (continue with --resume)", file=sys.stderr)
             return 130
-        results = [benchmark.read_result(args.out, t) for t in todo]
+        results = [benchmark.kept_result(args.out / "trials" / t.name) for t in todo]
         table = benchmark.summary(results, benchmark.references(args.rungs, args.eval_episodes))
         write_text(args.out / "summary.csv", table.to_csv(index=False))
         markdown = benchmark.summary_markdown(table, args.eval_episodes)

@@ -233,9 +233,9 @@ class GliderEnv(gym.Env):
         low, high = bounds(cfg.observation)
         self._state_low, self._state_high = low[:12].tolist(), high[:12].tolist()
         self._kept = [i for i in range(len(low)) if not (cfg.exclude_position and i in POSITION)]
-        self._low, self._high = low[self._kept], high[self._kept]
-        self._bounds = list(zip(self._low.tolist(), self._high.tolist(), strict=True))  # per step, as Python floats
-        self.observation_space = gym.spaces.Box(self._low.astype(np.float32), self._high.astype(np.float32),
+        kept_low, kept_high = low[self._kept], high[self._kept]
+        self._bounds = list(zip(kept_low.tolist(), kept_high.tolist(), strict=True))  # per step, as Python floats
+        self.observation_space = gym.spaces.Box(kept_low.astype(np.float32), kept_high.astype(np.float32),
                                                 dtype=np.float32)
         self.metadata = {**self.metadata, "render_fps": cfg.control_hz}
         self._picture = None  # the renderer (matplotlib), built only for a render mode

@@ -17,7 +17,7 @@ import numpy as np
 from glider_rl.common.units import wrap_pi
 from glider_rl.envs.glider_env import EnvConfig, GliderEnv, as_launch
 from glider_rl.envs.ladder import Curriculum, as_config, closeness, spread
-from glider_rl.envs.reward import Flight
+from glider_rl.envs.reward import Flight, left_envelope
 
 COMMAND_CHANNELS = ("course_command_error_rad", "mach_command_error")
 
@@ -167,5 +167,5 @@ class HeadingEnv(Curriculum, GliderEnv):
 
     def _reward(self, prev: Flight, now: Flight, action: Any, termination: str | None) -> tuple[float, dict]:
         terms = {"closeness": closeness(self._errors(now), self._scales) * self.dt_s / self.heading.episode_s,
-                 "envelope": -self.heading.envelope_penalty if termination not in (None, "ground") else 0.0}
+                 "envelope": -self.heading.envelope_penalty if left_envelope(termination) else 0.0}
         return sum(terms.values()), terms

@@ -69,6 +69,11 @@ class Flight(NamedTuple):
         return energy_height_ft(self.h_ft, self.vt_fps)
 
 
+def left_envelope(termination: str | None) -> bool:
+    """The episode ended outside the envelope (alpha, beta, Mach, the state bounds, NaN): not on the ground."""
+    return termination not in (None, "ground")
+
+
 class Reward(Protocol):
     def __call__(self, prev: Flight, now: Flight, action: Sequence[float],
                  termination: str | None) -> tuple[float, dict[str, float]]: ...
@@ -186,7 +191,7 @@ class RangeReward:
             "sideslip": cfg.sideslip_weight * abs(now.beta_rad),
             "acceleration": cfg.acceleration_weight * abs(now.vt_fps - prev.vt_fps),
             "margin": cfg.margin_weight * _margin(now, cfg),
-            "termination": cfg.envelope_penalty if termination not in (None, "ground") else 0.0,
+            "termination": cfg.envelope_penalty if left_envelope(termination) else 0.0,
         }
         value = terms["progress"] - sum(v for k, v in terms.items() if k != "progress")
         return value, terms

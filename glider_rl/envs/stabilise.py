@@ -15,7 +15,8 @@ import numpy as np
 
 from glider_rl.envs.glider_env import EnvConfig, GliderEnv, as_launch
 from glider_rl.envs.ladder import Curriculum, as_config, closeness, spread
-from glider_rl.envs.reward import Flight
+from glider_rl.envs.reward import Flight, left_envelope
+from glider_rl.sim import properties as prop
 from glider_rl.sim.launch import LaunchCondition
 
 _PHI = 3  # eq. (2)'s roll in the state vector
@@ -131,9 +132,12 @@ class StabiliseEnv(Curriculum, GliderEnv):
         """The launch with an upset drawn at ``level`` from ``np_random``."""
         cfg, rng, lc = self.stabilise, self.np_random, as_launch(launch)
         p, q, r = (spread(rng, level, h) for h in cfg.rates_dps)
-        return replace(lc, roll_deg=spread(rng, level, cfg.roll_deg), gamma_deg=lc.gamma_deg
-                       + spread(rng, level, cfg.gamma_deg), alpha_deg=lc.alpha_deg + spread(rng, level, cfg.alpha_deg),
-                       beta_deg=spread(rng, level, cfg.beta_deg), p_dps=p, q_dps=q, r_dps=r,
+        return replace(lc,
+                       roll_deg=spread(rng, level, cfg.roll_deg),
+                       gamma_deg=lc.gamma_deg + spread(rng, level, cfg.gamma_deg),
+                       alpha_deg=lc.alpha_deg + spread(rng, level, cfg.alpha_deg),
+                       beta_deg=spread(rng, level, cfg.beta_deg),
+                       p_dps=p, q_dps=q, r_dps=r,
                        mach=lc.mach + spread(rng, level, cfg.mach),
                        altitude_ft=lc.altitude_ft + spread(rng, level, cfg.altitude_ft))
 
@@ -153,9 +157,13 @@ class StabiliseEnv(Curriculum, GliderEnv):
     def _errors(roll_rad: float, flight: Flight) -> tuple[float, ...]:
         return roll_rad, flight.p, flight.q, flight.r, flight.beta_rad
 
+    def _bind_nodes(self) -> None:
+        super()._bind_nodes()
+        self._phi = self.sim.node(prop.STATE[_PHI].name)  # the reward's roll: Flight carries no attitude
+
     def _reward(self, prev: Flight, now: Flight, action: Any, termination: str | None) -> tuple[float, dict]:
-        # the roll after this step is read from the sim: Flight carries no attitude
-        roll = self.sim.state_values()[_PHI] if termination not in ("nonfinite", "state_bounds") else self._roll
+        # a nonfinite or state_bounds end is scored on the last flight inside the bounds, as GliderEnv's flight is
+        roll = self._phi.get_double_value() if termination not in ("nonfinite", "state_bounds") else self._roll
         terms = {"closeness": closeness(self._errors(roll, now), self._bands) * self.dt_s / self.stabilise.hold_s,
-                 "envelope": -self.stabilise.envelope_penalty if termination not in (None, "ground") else 0.0}
+                 "envelope": -self.stabilise.envelope_penalty if left_envelope(termination) else 0.0}
         return sum(terms.values()), terms

@@ -18,11 +18,10 @@ from glider_rl.common.units import FT_TO_M, M_TO_FT, to_course_frame, wrap_pi
 from glider_rl.dynamics.footprint import Footprint, FootprintConfig, footprint
 from glider_rl.dynamics.optimal import SteadyWind
 from glider_rl.envs.glider_env import EnvConfig, GliderEnv, as_launch
-from glider_rl.envs.reward import Flight
+from glider_rl.envs.reward import Flight, left_envelope
 from glider_rl.sim.launch import LaunchCondition
 
 TARGET_CHANNELS = ("target_distance_ft", "target_bearing_rad", "energy_margin_ft")
-_ENVELOPE_ENDS = ("alpha", "beta", "mach", "state_bounds", "nonfinite")
 
 
 @dataclass(frozen=True)
@@ -202,6 +201,6 @@ class TargetEnv(GliderEnv):
         terms = {"progress": (d_prev - d_now) / self._start_ft, "hit": 0.0, "envelope": 0.0}
         if termination == "ground":
             terms["hit"] = self.target.hit_reward * math.exp(-d_now * FT_TO_M / self.target.hit_scale_m)
-        elif termination in _ENVELOPE_ENDS:
+        elif left_envelope(termination):
             terms["envelope"] = -self.target.envelope_penalty
         return sum(terms.values()), terms

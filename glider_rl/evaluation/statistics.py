@@ -1,4 +1,5 @@
-"""A comparison's statistics: each run judged, then per controller x launch x condition x uncertainty level.
+"""A comparison's statistics: each run judged, then per controller x launch x condition x uncertainty level; and
+the statistics across seeds that the sweep and the benchmark tables share (IQM, bootstrap intervals).
 
 A run succeeds when it reaches the ground inside the envelope, on course
 (:func:`glider_rl.evaluation.rollout.succeeded`). CEP50 is measured about the runs' mean impact
@@ -83,3 +84,23 @@ def per_cell(summary: pd.DataFrame, course_tolerance_km: float = COURSE_TOLERANC
             "range_pct_of_limit_runs": int(group.range_pct_of_limit.notna().sum()),  # those that reached the ground
         })
     return pd.DataFrame(rows)
+
+
+def iqm(values: np.ndarray, axis: int = -1) -> np.ndarray:
+    """The interquartile mean, the mean of the middle 50 % (rliable's ``aggregate_iqm``: SciPy's 25 % trimmed
+    mean); vectorised over ``axis`` for :func:`bootstrap_interval`."""
+    from scipy import stats as scipy_stats  # SciPy's statistics load only when a table is written, not for --help
+
+    return scipy_stats.trim_mean(values, 0.25, axis=axis)
+
+
+def bootstrap_interval(values: np.ndarray, statistic, n_resamples: int = 9999) -> tuple[float, float] | None:
+    """The 95 % percentile-bootstrap interval of ``statistic`` over ``values`` (seeds), from a fixed generator;
+    None for fewer than two values or values all alike, where resampling says nothing."""
+    if len(values) < 2 or np.ptp(values) == 0:
+        return None
+    from scipy import stats as scipy_stats
+
+    ci = scipy_stats.bootstrap((values,), statistic, confidence_level=0.95, method="percentile",
+                               n_resamples=n_resamples, random_state=np.random.default_rng(0)).confidence_interval
+    return float(ci.low), float(ci.high)

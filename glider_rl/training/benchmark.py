@@ -125,6 +125,12 @@ def evaluate(policy: Callable[[np.ndarray], np.ndarray], env_id: str, seeds: Seq
     return scores
 
 
+def kept_result(run_dir: Path) -> dict[str, Any] | None:
+    """A trial folder's ``result.json`` (written last: the trial finished), or None."""
+    path = run_dir / "result.json"
+    return json.loads(path.read_text()) if path.is_file() else None
+
+
 def train_trial(trial: dict[str, Any], run_dir: str, folder: str) -> dict[str, Any]:
     """Train one learner from scratch; write its curve, model and result into ``run_dir``; return the result."""
     import stable_baselines3 as sb3
@@ -135,8 +141,8 @@ def train_trial(trial: dict[str, Any], run_dir: str, folder: str) -> dict[str, A
     from glider_rl.envs.ladder import LADDER
 
     spec, out = BenchmarkTrial(**trial), Path(run_dir)
-    if (out / "result.json").is_file():
-        return json.loads((out / "result.json").read_text())
+    if (kept := kept_result(out)) is not None:
+        return kept
     torch.set_num_threads(1)
     env_id = LADDER[spec.rung]
     entry = hyperparams(spec.algo, env_id, Path(folder))
@@ -222,9 +228,9 @@ def check_kept(out: Path, todo: Sequence[BenchmarkTrial]) -> int:
     """How many trials ``--resume`` keeps; BenchmarkError if one was trained with another budget or evaluation."""
     kept = 0
     for t in todo:
-        path = out / "trials" / t.name / "result.json"
-        if path.is_file():
-            spec = json.loads(path.read_text()).get("spec")
+        result = kept_result(out / "trials" / t.name)
+        if result is not None:
+            spec = result.get("spec")
             if spec != t.__dict__:
                 raise BenchmarkError(f"--resume: {t.name} in {out} was trained as {spec}, not {t.__dict__}; "
                                      "give its options, or --force")
@@ -233,11 +239,6 @@ def check_kept(out: Path, todo: Sequence[BenchmarkTrial]) -> int:
 
 
 # ---------------------------------------------------------------------------- the table
-def read_result(out: Path, trial: BenchmarkTrial) -> dict[str, Any]:
-    """A finished trial's ``result.json``."""
-    return json.loads((out / "trials" / trial.name / "result.json").read_text())
-
-
 def references(rungs: Sequence[str], episodes: int) -> pd.DataFrame:
     """The reference rows: each rung's LQR and a random policy on the evaluation seeds, and the Glide's limit."""
     from glider_rl.controllers.ladder import REFERENCES, RandomPolicy, reference_policy
@@ -253,39 +254,23 @@ def references(rungs: Sequence[str], episodes: int) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def _interval(values: np.ndarray, statistic: Callable[..., Any]) -> tuple[float, float]:
-    if len(values) < 2 or np.ptp(values) == 0:
-        return float(statistic(values)), float(statistic(values))
-    from scipy import stats
-
-    ci = stats.bootstrap((values,), statistic, confidence_level=0.95, method="percentile", n_resamples=2000,
-                         random_state=np.random.default_rng(0)).confidence_interval
-    return float(ci.low), float(ci.high)
-
-
-def _iqm(values: np.ndarray, axis: int = -1) -> np.ndarray:
-    from rliable import metrics
-
-    return np.apply_along_axis(lambda v: metrics.aggregate_iqm(v[:, None]), axis, values)
-
-
-def _median(values: np.ndarray, axis: int = -1) -> np.ndarray:
-    from rliable import metrics
-
-    return np.apply_along_axis(lambda v: metrics.aggregate_median(v[:, None]), axis, values)
-
-
 def summary(results: Sequence[dict[str, Any]], refs: pd.DataFrame) -> pd.DataFrame:
     """Per rung and method: seeds, budget, IQM and median of the final score with their intervals, steps/s."""
+    from rliable import metrics
+
+    from glider_rl.evaluation.statistics import bootstrap_interval, iqm
+
     runs = pd.DataFrame([{k: r[k] for k in ("rung", "algo", "seed", "score", "env_steps", "steps_per_s", "wall_s")}
                          for r in results])
     rows = []
     for (rung, algo), group in runs.groupby(["rung", "algo"], sort=False):
         scores = group["score"].to_numpy(dtype=float)
-        low, high = _interval(scores, _iqm)
-        rows.append({"rung": rung, "method": algo.upper(), "seeds": len(scores), "env_steps": int(group["env_steps"]
-                     .max()), "iqm": float(_iqm(scores)), "iqm_low": low, "iqm_high": high,
-                     "median": float(_median(scores)), "min": scores.min(), "max": scores.max(),
+        point = float(metrics.aggregate_iqm(scores[:, None]))  # runs x one task, rliable's layout
+        low, high = bootstrap_interval(scores, iqm, n_resamples=2000) or (point, point)
+        rows.append({"rung": rung, "method": algo.upper(), "seeds": len(scores),
+                     "env_steps": int(group["env_steps"].max()), "iqm": point, "iqm_low": low, "iqm_high": high,
+                     "median": float(metrics.aggregate_median(scores[:, None])), "min": scores.min(),
+                     "max": scores.max(),
                      "steps_per_s": float(group["steps_per_s"].median()),
                      "wall_min": float(group["wall_s"].median() / 60.0)})
     for _, ref in refs.iterrows():

@@ -247,24 +247,17 @@ def evaluate(todo: Sequence[Trial], out: Path, matrix: Matrix, jobs: int, backen
 
 
 def _interval(values: np.ndarray, statistic) -> str:
-    if len(values) < 2 or np.ptp(values) == 0:
-        return "n/a"
-    from scipy import stats as scipy_stats  # SciPy's statistics load only when a table is written, not for --help
+    from glider_rl.evaluation.statistics import bootstrap_interval  # the comparison stack loads for a table only
 
-    ci = scipy_stats.bootstrap((values,), statistic, confidence_level=0.95, method="percentile",
-                               random_state=np.random.default_rng(0)).confidence_interval
-    return f"[{ci.low:.1f}, {ci.high:.1f}]"
-
-
-def _iqm(values: np.ndarray, axis: int = -1) -> np.ndarray:
-    from scipy import stats as scipy_stats
-
-    return scipy_stats.trim_mean(values, 0.25, axis=axis)
+    interval = bootstrap_interval(values, statistic)
+    return "n/a" if interval is None else f"[{interval[0]:.1f}, {interval[1]:.1f}]"
 
 
 def summary_markdown(table: pd.DataFrame, todo: Sequence[Trial]) -> str:
     """sweep.md: across seeds, per grid point, the median and IQM of the mean range with bootstrap intervals."""
     from tabulate import tabulate
+
+    from glider_rl.evaluation.statistics import iqm
 
     points = {t.name: t.point for t in todo}
     rows = []
@@ -272,7 +265,7 @@ def summary_markdown(table: pd.DataFrame, todo: Sequence[Trial]) -> str:
     for point, group in table.groupby("point", sort=False):
         x = group.range_km_mean.to_numpy(dtype=float)
         rows.append([point, len(x), f"{np.median(x):.1f} {_interval(x, np.median)}",
-                     f"{float(_iqm(x)):.1f} {_interval(x, _iqm)}", f"{group.success_mean.mean():.0%}"])
+                     f"{float(iqm(x)):.1f} {_interval(x, iqm)}", f"{group.success_mean.mean():.0%}"])
     header = ["grid point", "seeds", "median range km [95 % CI]", "IQM range km [95 % CI]", "mean success"]
     return tabulate(rows, headers=header, tablefmt="github", disable_numparse=True) + "\n"
 
