@@ -24,6 +24,7 @@ def test_the_shipped_hyperparameters_cover_every_rung_and_algorithm() -> None:
         for rung in benchmark.RUNGS:
             entry = benchmark.hyperparams(algo, LADDER[rung], HYPERPARAMS)
             assert entry["n_timesteps"] > 0 and entry["normalize"] is True
+            benchmark.check_entry(algo, LADDER[rung], entry)  # every keyword SB3's, every env_kwargs the rung's
     assert benchmark.hyperparams("td3", LADDER["Glide"], HYPERPARAMS)["env_kwargs"]["glide"]["level"] == 1.0
 
 
@@ -37,6 +38,21 @@ def test_hyperparameter_files_that_do_not_serve_are_named(tmp_path: Path) -> Non
     (tmp_path / "sac.yml").write_text("glider_rl/VTailGlider-Stabilise-v0:\n  policy_kwargs: 'dict(net_arch=[8])'\n")
     with pytest.raises(benchmark.BenchmarkError, match="has a Python expression"):
         benchmark.hyperparams("sac", "glider_rl/VTailGlider-Stabilise-v0", tmp_path)
+
+
+@pytest.mark.parametrize("entry, message", [
+    ("  learnin_rate: 0.001\n", "ppo on glider_rl/VTailGlider-Stabilise-v0: learnin_rate not a keyword of SB3's PPO"),
+    ("  env_kwargs: {stabilise: {level: 2.0}}\n", "env_kwargs refused: curriculum level must be a number in [0, 1]"),
+    ("  env_kwargs: {stabilise: {roll: 10}}\n", "env_kwargs refused: StabiliseConfig: "),
+])
+def test_an_entry_its_trial_would_fail_on_is_refused_before_any_trial(tmp_path: Path, capsys, entry: str,
+                                                                      message: str) -> None:
+    (tmp_path / "ppo.yml").write_text("glider_rl/VTailGlider-Stabilise-v0:\n  n_timesteps: 256\n" + entry)
+    out = tmp_path / "b"
+    assert benchmark_main([*TINY, "--backend", "local", "--hyperparams", str(tmp_path), "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and message in err[0], err
+    assert not out.exists()
 
 
 @pytest.mark.parametrize("extra, message", [

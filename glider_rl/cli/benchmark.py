@@ -16,6 +16,7 @@ def _trials(args, benchmark) -> list:
     for rung in args.rungs:
         for algo in args.algos:
             entry = benchmark.hyperparams(algo, LADDER[rung], args.hyperparams)
+            benchmark.check_entry(algo, LADDER[rung], entry)
             steps = args.steps or int(entry.get("n_timesteps", 0))
             if steps <= 0:
                 raise benchmark.BenchmarkError(f"{algo} on {rung}: no --steps and no n_timesteps in its entry")

@@ -88,6 +88,24 @@ def hyperparams(algo: str, env_id: str, folder: Path) -> dict[str, Any]:
     return entry
 
 
+def check_entry(algo: str, env_id: str, entry: dict[str, Any]) -> None:
+    """BenchmarkError naming what of a zoo entry its trial would fail on: a keyword the algorithm does not take, or
+    ``env_kwargs`` the rung refuses (checked here, before any trial starts, not inside one)."""
+    import inspect
+
+    import gymnasium as gym
+    import stable_baselines3 as sb3
+
+    accepted = inspect.signature(getattr(sb3, algo.upper())).parameters
+    unknown = sorted(set(_model_kwargs(entry, 2)) - set(accepted))
+    if unknown:
+        raise BenchmarkError(f"{algo} on {env_id}: {', '.join(unknown)} not a keyword of SB3's {algo.upper()}")
+    try:
+        gym.make(env_id, **(entry.get("env_kwargs") or {})).close()
+    except (TypeError, ValueError) as error:
+        raise BenchmarkError(f"{algo} on {env_id}: env_kwargs refused: {error}") from None
+
+
 def _model_kwargs(entry: dict[str, Any], n_actions: int) -> dict[str, Any]:
     """The algorithm's constructor keywords from a zoo entry (its zoo-only keys dropped, its noise built)."""
     kwargs = {k: v for k, v in entry.items() if k not in _ZOO_ONLY}
