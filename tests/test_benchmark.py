@@ -110,3 +110,27 @@ def test_a_smoke_run_on_ray_tune_writes_the_table_and_resumes_without_training(t
     other = [*TINY, "--seeds", "0", "1", "--out", str(out), "--resume", "--backend", "local", "--steps", "512"]
     assert benchmark_main(other) == 2
     assert "--resume: Stabilise_ppo_seed0 in" in capsys.readouterr().err
+
+
+def test_the_scored_rung_keeps_what_the_policy_was_trained_to_see() -> None:
+    entry = {"env_kwargs": {"exclude_position": True, "reward": "glide", "glide": {"level": 1.0}}}
+    assert benchmark.seen_kwargs(entry) == {"exclude_position": True}
+    shapes = []
+
+    def hard_over(obs):
+        shapes.append(obs.shape)
+        return [1.0, -1.0]
+
+    scores = benchmark.evaluate(hard_over, "glider_rl/VTailGlider-Glide-v0", [0], seen=benchmark.seen_kwargs(entry))
+    assert scores == [0.0] and set(shapes) == {(17,)}  # the extended observation less P_N, P_E; a crash scores 0
+
+
+def test_the_table_gives_the_median_over_seeds_not_the_mean() -> None:
+    results = [{"rung": "Glide", "algo": "ppo", "seed": seed, "score": score, "env_steps": 800_768,
+                "steps_per_s": 1000.0, "wall_s": 600.0} for seed, score in enumerate((0.57, 0.77, 0.0, 0.86, 0.0))]
+    refs = pd.DataFrame([{"rung": "Glide", "method": "limit", "score": 1.0}])
+    table = benchmark.summary(results, refs)
+    ppo = table.iloc[0]
+    assert ppo["median"] == pytest.approx(0.57) and ppo["min"] == 0.0 and ppo["max"] == pytest.approx(0.86)
+    assert ppo["iqm"] == pytest.approx((0.57 + 0.0 + 0.77) / 3)  # rliable's IQM of five: the middle three (one 0)
+    assert list(table["method"]) == ["PPO", "limit"]

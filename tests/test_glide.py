@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from glider_rl.common.units import FT_TO_M, energy_height_ft
 from glider_rl.controllers.lqr import make_lqr
 from glider_rl.dynamics.optimal import limit
 from glider_rl.envs.glide import GlideConfig, GlideEnv
@@ -72,3 +73,36 @@ def test_a_glide_that_lands_off_course_scores_zero() -> None:
     end = _fly(env, lambda obs: lqr(obs[:12]), 0)
     assert end["termination"] == "ground" and abs(end["crossrange_m"]) > 10_000.0
     assert end["score"] == 0.0
+
+
+def test_the_glide_reward_sums_to_the_range_less_the_start_energy() -> None:
+    """The shaped reward's return telescopes: downrange less c |cross-range| less Phi(E) at the start, in km."""
+    env = GlideEnv(reward="glide", glide=GlideConfig(score=False))
+    cfg = env.reward_fn.config
+    lqr = make_lqr("lqr-glide", "LC2")
+    obs, info = env.reset(seed=0)
+    start_ft = energy_height_ft(info["h_ft"], float(np.linalg.norm(info["state"][:3])))  # calm: airspeed = |U, V, W|
+    total, done, steps = 0.0, False, 0
+    while not done and steps < 600:
+        obs, reward, terminated, truncated, info = env.step(lqr(obs[:12]) if steps < 300 else np.array([1.0, -1.0]))
+        total, done, steps = total + reward, terminated or truncated, steps + 1
+    assert terminated and info["termination"] != "ground"  # hard-over fins after 30 s leave the envelope
+    expected = (info["downrange_m"] - cfg.crossrange_weight * abs(info["crossrange_m"])) / 1000.0 \
+        - env.reward_fn.potential_ft(start_ft) * FT_TO_M / 1000.0
+    assert total == pytest.approx(expected, rel=1e-9)
+
+
+def test_the_launches_are_drawn_per_episode() -> None:
+    env = GlideEnv(glide={"launches": ["LC1", "LC2"], "score": False})
+    names = {env.reset(seed=seed)[1]["mach"] > 0.8 for seed in range(12)}  # LC1 launches at Mach 0.85, LC2 at 0.7
+    assert names == {True, False}
+    with pytest.raises(Exception, match="unknown launch condition 'LC9'"):
+        GlideEnv(glide={"launches": ["LC9"]})
+
+
+def test_the_conditions_are_drawn_per_episode() -> None:
+    env = GlideEnv(glide={"conditions": ["calm", "random-wind+turbulence"], "score": False})
+    drawn = {env.reset(seed=seed)[0] is not None and env.active_conditions.turbulence is not None for seed in range(12)}
+    assert drawn == {True, False}
+    with pytest.raises(Exception, match="unknown condition"):
+        GlideEnv(glide={"conditions": ["stormy"]})

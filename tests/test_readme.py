@@ -179,8 +179,21 @@ def test_the_readme_sb3_script_trains_as_a_script(tmp_path: Path) -> None:
 
 
 @pytest.mark.parametrize(("marker", "folder"), [("**From scratch on the first rung**", "ladder"),
-                                              ("**PPO from scratch up the ladder**", "ladder/ppo")])
+                                              ("**PPO from scratch up the ladder**", "ladder/ppo"),
+                                              ("**The glide from scratch**", "ladder/glide")])
 def test_the_benchmark_tables_are_their_summary_md(marker: str, folder: str) -> None:
     written = (REPO / "results" / folder / "summary.md").read_text().splitlines()[4:]
     rows = [[cell.strip() for cell in re.split(r"(?<!\\)\|", line.strip())[1:-1]] for line in written]
     assert table_after(marker) == rows
+
+
+def test_the_scratch_matrix_is_matrix_stats_csv() -> None:
+    stats = pd.read_csv(REPO / "results" / "ladder" / "glide" / "matrix_stats.csv")
+    stats = stats.set_index(["controller", "launch", "condition"])
+    shown = table_after("**Every seed of the glide from scratch on the goal's matrix**")
+    cells = [(launch, condition) for launch in ("LC1", "LC2") for condition in ("calm", "random-wind+turbulence")]
+    assert [row[0] for row in shown] == list(dict.fromkeys(stats.index.get_level_values(0)))
+    for row in shown:
+        for (launch, condition), cell in zip(cells, row[1:], strict=True):
+            s = stats.loc[(row[0], launch, condition)]
+            assert cell == f"{s.success_rate:.0%} · {s.range_pct_of_limit_mean:.1f}", (row[0], launch, condition)

@@ -11,6 +11,8 @@ from glider_rl.envs.reward import (
     FT_TO_M,
     PAPER_PENALTY_TERMS,
     Flight,
+    GlideReward,
+    GlideRewardConfig,
     PaperReward,
     PaperRewardConfig,
     RangeReward,
@@ -104,3 +106,39 @@ def test_rewards_by_name_and_unknown() -> None:
     assert make_reward("range", crossrange_weight=2.0).config.crossrange_weight == 2.0
     with pytest.raises(UnknownRewardError, match="unknown reward 'speed'; valid: paper, range"):
         make_reward("speed")
+
+
+def test_glide_reward_pays_range_less_its_energy_at_the_reference_ratio() -> None:
+    reward = GlideReward(GlideRewardConfig(potential="linear"))
+    k, c = reward.config.glide_ratio, reward.config.crossrange_weight
+    prev = flight(downrange_ft=0.0, crossrange_ft=100.0, h_ft=30_000.0)
+    for glide_ratio in (8.0, 11.0, 14.0):
+        now = flight(downrange_ft=1000.0, crossrange_ft=100.0, h_ft=30_000.0 - 1000.0 / glide_ratio)
+        value = reward(prev, now, (0.0, 0.0), None)[0]
+        assert value == pytest.approx(1000.0 * (1.0 - k / glide_ratio) * FT_TO_M / 1000.0, rel=1e-9, abs=1e-12)
+    wider = flight(downrange_ft=1000.0, crossrange_ft=-400.0, h_ft=30_000.0 - 1000.0 / k)
+    assert reward(prev, wider, (0, 0), None)[0] == pytest.approx(-c * 300.0 * FT_TO_M / 1000.0)
+
+
+def test_glide_reward_forfeits_the_potential_at_any_end() -> None:
+    reward = GlideReward()
+    prev = flight(h_ft=30_000.0, vt_fps=700.0)
+    now = flight(downrange_ft=70.0, h_ft=29_990.0, vt_fps=700.0)
+    for end in ("alpha", "ground", "mach"):
+        value, terms = reward(prev, now, (0, 0), end)
+        assert terms["energy"] == pytest.approx(-reward.potential_ft(prev.energy_height_ft) * FT_TO_M / 1000.0)
+        assert value == pytest.approx(70.0 * FT_TO_M / 1000.0 + terms["energy"])
+
+
+def test_the_limit_potential_is_the_range_the_optimum_still_flies() -> None:
+    from glider_rl.dynamics.optimal import limit
+
+    reward = GlideReward()
+    lc2 = limit("LC2")  # LC2's launch energy lies on LC1's limit: the two optima share their glide below it
+    assert reward.potential_ft(flight(h_ft=35_000.0, vt_fps=lc2.schedule["tas_fps"].iloc[0]).energy_height_ft) \
+        * FT_TO_M / 1000.0 == pytest.approx(lc2.range_km, rel=0.02)
+    slope = (reward.potential_ft(21_000.0 + 10_400.0) - reward.potential_ft(21_000.0 + 8_400.0)) / 2_000.0
+    assert 11.0 < slope < 13.0  # the optimum's own glide ratio at altitude (AERO.md: trimmed L/D 8.5-12)
+    assert reward.potential_ft(0.0) == 0.0
+    with pytest.raises(ValueError, match="unknown potential 'cubic'; valid: limit, linear"):
+        GlideReward(GlideRewardConfig(potential="cubic"))

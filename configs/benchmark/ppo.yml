@@ -15,11 +15,18 @@ glider_rl/VTailGlider-Heading-v0:
   normalize: true
   n_steps: 512
 
+# The Glide: the range reward shaped by the range limit's potential (reward.GlideReward), the position dropped (a
+# policy trained on 120 s episodes never saw P_N beyond 25 km; the full glide flies 150), a smaller first action
+# spread (std 0.37 of the fins' range, not 1), episodes drawn over both launches and both conditions.
 glider_rl/VTailGlider-Glide-v0:
-  n_timesteps: !!float 2e5
+  n_timesteps: !!float 8e5
   policy: 'MlpPolicy'
   n_envs: 4
   normalize: true
   n_steps: 512
+  policy_kwargs: {log_std_init: -1.0}
   env_kwargs:
-    glide: {level: 1.0, episode_s: 120.0, score: false}
+    reward: glide
+    exclude_position: true
+    glide: {level: 1.0, episode_s: 120.0, score: false, launches: [LC1, LC2],
+            conditions: [calm, random-wind+turbulence]}

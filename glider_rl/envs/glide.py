@@ -17,6 +17,7 @@ from glider_rl.dynamics.optimal import OptimalControlError, OptimalGlide, Steady
 from glider_rl.dynamics.polar import load_polar
 from glider_rl.envs.glider_env import MAX_FLIGHT_TIME_S, EnvConfig, GliderEnv, as_launch
 from glider_rl.envs.ladder import Curriculum, as_config, spread
+from glider_rl.sim.conditions import Conditions, get_conditions
 from glider_rl.sim.envelope import COURSE_TOLERANCE_KM
 from glider_rl.sim.launch import LaunchCondition
 
@@ -41,6 +42,12 @@ class GlideConfig:
     episode_s: float = MAX_FLIGHT_TIME_S
     """The truncation time: a short one with a curriculum gives short episodes that bootstrap at truncation and
     still cover the whole glide."""
+    launches: tuple[str, ...] = ()
+    """The launches an episode's start is drawn from, uniformly (e.g. ``("LC1", "LC2")``); empty: the env's launch.
+    A launch in ``reset(options=...)`` overrides it."""
+    conditions: tuple[str, ...] = ()
+    """The conditions an episode is flown in, drawn uniformly (e.g. ``("calm", "random-wind+turbulence")``); empty:
+    the env's condition. A condition in ``reset(options=...)`` overrides it."""
     score: bool = True
     """Solve the range limit from each start (cached; a new start or wind costs one IPOPT solve, seconds) to give
     ``info["score"]``. Off for training envs whose starts are all new."""
@@ -51,7 +58,8 @@ class GlideEnv(Curriculum, GliderEnv):
 
     ## Starting State
 
-    At curriculum level 0 (default) the launch (default ``LC2``). At level ``L`` a share ``u``
+    At curriculum level 0 (default) the launch (default ``LC2``; ``GlideConfig.launches`` draws
+    one of several per episode, ``GlideConfig.conditions`` the conditions). At level ``L`` a share ``u``
     uniform on ``[0, L]`` of the way along the launch's optimal glide in calm air (by time, the
     cached range limit of ``glider_rl.dynamics.optimal``): its altitude, Mach, flight-path angle
     and alpha there, with alpha and Mach off by uniform ``+-L`` times 3 deg and 0.05.
@@ -65,6 +73,9 @@ class GlideEnv(Curriculum, GliderEnv):
 
     ``reward="range"`` by default (``glider_rl.envs.reward``): the distance along the course per
     unit energy spent, less course, rate and envelope penalties; steps O(0.1-1).
+    ``reward="glide"`` is what PPO learns the glide from scratch on (``configs/benchmark/ppo.yml``):
+    the downrange less 5 times the cross-range, shaped by the range the limit still flies from
+    the energy height; steps O(0.01) km, one of O(1-100) km at the end.
 
     ## Score
 
@@ -92,15 +103,26 @@ class GlideEnv(Curriculum, GliderEnv):
             overrides.setdefault(key, value)
         super().__init__(config, render_mode, max_flight_time_s=cfg.episode_s, **overrides)
         self._level = cfg.level
+        self._launches = tuple(as_launch(launch) for launch in cfg.launches)  # a name not known fails here
+        self._conditions = tuple(get_conditions(condition) for condition in cfg.conditions)
         self._optimal: dict[LaunchCondition, OptimalGlide] = {}
 
     def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None
               ) -> tuple[np.ndarray, dict[str, Any]]:
         options, level = self._begin(seed, options)
-        start = self.start(as_launch(options.pop("launch", self.launch)), level)
-        obs, info = super().reset(options={**options, "launch": start})
+        start = self.start(as_launch(options.pop("launch", self._launch_of_episode())), level)
+        condition = options.pop("condition", self._condition_of_episode())
+        obs, info = super().reset(options={**options, "launch": start, "condition": condition})
         info["start_share"] = self._share
         return obs, info
+
+    def _launch_of_episode(self) -> str | LaunchCondition:
+        launches = self._launches
+        return launches[int(self.np_random.integers(len(launches)))] if launches else self.launch
+
+    def _condition_of_episode(self) -> str | Conditions:
+        conditions = self._conditions
+        return conditions[int(self.np_random.integers(len(conditions)))] if conditions else self.conditions
 
     def start(self, launch: LaunchCondition, level: float) -> LaunchCondition:
         """The start at ``level``: the launch itself at 0, else a point along its optimal glide, drawn."""

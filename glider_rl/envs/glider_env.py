@@ -130,12 +130,14 @@ class GliderEnv(gym.Env):
     |------|--------|
     | `paper` | eqs. (7)-(8): ``1e-3 xcurr^2 + (36000 - zcurr) - pen`` (default) |
     | `range` | distance along the course per unit energy, minus course, rate and envelope penalties |
+    | `glide` | distance along the course less cross-range, shaped by the range potential ``k E`` (km) |
 
     Every term of the step is in ``info["reward_terms"]``. Scale: the paper's reward grows
     with the square of the distance flown (1e-3 ft^-1 x^2), so a step late in a glide is worth
     about 2e8 and an episode's return is near 1e11 (an LQR glide: 4.8e11 from LC1, 1.9e11 from
     LC2); normalise it (or calibrate its weights, ``reward.calibrate_paper_weights``) before
-    learning on it. ``range`` steps are O(0.1-1), returns O(1e3).
+    learning on it. ``range`` steps are O(0.1-1), returns O(1e3). ``glide`` steps are
+    O(0.01) km, about 0 on the optimal glide, with one step of O(1-100) km at the end.
 
     ## Starting State
 

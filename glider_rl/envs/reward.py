@@ -1,4 +1,4 @@
-"""Rewards: the paper's eqs. (7)-(8) exactly as printed, its calibration step, and a range reward.
+"""Rewards: the paper's eqs. (7)-(8) exactly as printed, its calibration step, a range reward and its shaped form.
 
 A reward is any callable ``reward(prev, now, action, termination) -> (value, terms)`` taking
 two :class:`Flight` snapshots (before and after the agent step), the action applied, and the
@@ -31,6 +31,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 from typing import NamedTuple, Protocol
 
 import numpy as np
@@ -209,7 +210,88 @@ def _margin(now: Flight, cfg: RangeRewardConfig) -> float:
     return min(over, 1.0)
 
 
-REWARDS: dict[str, Callable[[], Reward]] = {"paper": PaperReward, "range": RangeReward}
+POTENTIALS = ("limit", "linear")
+
+
+@dataclass(frozen=True)
+class GlideRewardConfig:
+    """The constants of the potential-shaped range reward (our design; the shaping is Ng, Harada and Russell 1999)."""
+
+    potential: str = "limit"
+    """The range potential of the energy height E. ``"limit"``: the distance that ``launch``'s range limit still
+    flies from E (so its slope is the optimum's own glide ratio there: 12.2 between 29,000 and 21,000 ft on LC1's,
+    11.3 between 10,000 and 2,000 ft); ``"linear"``: ``glide_ratio`` times E."""
+    launch: str = "LC1"
+    """Whose range limit (calm air, ``glider-optimal``) gives the ``"limit"`` potential: LC1's starts at the higher
+    energy height (46,000 ft, LC2's 42,100), so it spans both launches; above its start the slope stays its first."""
+    glide_ratio: float = 12.0
+    """k of the ``"linear"`` potential: feet of range per foot of energy height."""
+    crossrange_weight: float = 5.0
+    """Feet of range that a foot of cross-range at the end is worth: the return is downrange minus this times
+    |cross-range|, so the course is part of the objective, not a penalty beside it. At 2, PPO landed 1.3 km off
+    the course, outside ``glider-compare``'s 1 km success."""
+
+
+@dataclass(frozen=True)
+class GlideReward:
+    """The distance gained along the course, shaped by a range potential of the energy height; km per step.
+
+        r = dx - c d|y| + Phi(E_now) - Phi(E_prev)        while flying
+        r = dx - c d|y| - Phi(E_prev)                     at the last step (any end: the potential of an end is 0)
+
+    The objective is the downrange at the end less ``c`` times the cross-range, ``x - c|y|``:
+    its increments sum to it. ``Phi`` is a potential (Ng, Harada and Russell 1999), so the
+    shaping leaves the best policy as it is, and the return of any episode is
+    ``x_end - c |y_end| - Phi(E_start)``: what the glide made of its energy. A step at glide
+    ratio ``G`` earns ``dx (1 - Phi'(E)/G)``: about 0 where the glide is as good as the
+    optimum's there, less off it, so the cost of a dive shows in the step that flies it, not
+    100 s later when the range runs out. With a learner's discount below 1 a step's value is
+    then the speed-to-fly trade of the next seconds, ``v - Phi'(E) w`` (w the sink rate): a
+    potential whose slope is below the optimum's glide ratio pays for speed, above it for slow
+    flight. Ending outside the envelope at altitude forfeits ``Phi(E)``, the range it had
+    left (about 150 km from LC2); reaching the ground fast forfeits the float its speed was
+    worth. Scale: about 0.02 km per step flown less what it wastes; one step of O(1-100) km
+    at the end.
+    """
+
+    config: GlideRewardConfig = field(default_factory=GlideRewardConfig)
+
+    def __post_init__(self) -> None:
+        if self.config.potential not in POTENTIALS:
+            raise ValueError(f"unknown potential {self.config.potential!r}; valid: {', '.join(POTENTIALS)}")
+
+    @cached_property
+    def _to_go(self) -> tuple[np.ndarray, np.ndarray, float]:
+        """The limit's energy heights (ft, rising), the distance it still flies from each (ft), the top slope."""
+        from glider_rl.dynamics.optimal import limit
+
+        path = limit(self.config.launch).schedule.iloc[::-1]  # from the ground up
+        energy = np.maximum.accumulate(energy_height_ft(path["h_ft"].to_numpy(), path["tas_fps"].to_numpy()))
+        to_go = (path["downrange_m"].iloc[0] - path["downrange_m"].to_numpy()) / FT_TO_M
+        return energy, to_go, float((to_go[-1] - to_go[-2]) / max(energy[-1] - energy[-2], 1e-9))
+
+    def potential_ft(self, energy_ft: float) -> float:
+        """Phi(E): the range (ft) that the potential credits to an energy height (ft)."""
+        if self.config.potential == "linear":
+            return self.config.glide_ratio * energy_ft
+        energy, to_go, slope = self._to_go
+        if energy_ft > energy[-1]:
+            return float(to_go[-1] + slope * (energy_ft - energy[-1]))
+        return float(np.interp(energy_ft, energy, to_go))
+
+    def __call__(self, prev: Flight, now: Flight, action: Sequence[float],
+                 termination: str | None) -> tuple[float, dict[str, float]]:
+        cfg = self.config
+        potential = 0.0 if termination is not None else self.potential_ft(now.energy_height_ft)
+        terms = {
+            "progress": (now.downrange_ft - prev.downrange_ft) * FT_TO_M / 1000.0,
+            "crossrange": cfg.crossrange_weight * (abs(now.crossrange_ft) - abs(prev.crossrange_ft)) * FT_TO_M / 1000.0,
+            "energy": (potential - self.potential_ft(prev.energy_height_ft)) * FT_TO_M / 1000.0,
+        }
+        return terms["progress"] - terms["crossrange"] + terms["energy"], terms
+
+
+REWARDS: dict[str, Callable[[], Reward]] = {"paper": PaperReward, "range": RangeReward, "glide": GlideReward}
 
 
 def make_reward(name: str | Reward, **config: float) -> Reward:

@@ -29,7 +29,7 @@ from __future__ import annotations
 import json
 import math
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -44,6 +44,7 @@ FROM_SCRATCH = ("sac", "td3", "ppo")  # the standard baselines, glider-benchmark
 RUNGS = ("Stabilise", "Heading", "Glide")
 EXPERIMENT = "benchmark"  # the Tune experiment under <out>/tune/
 EVAL_SEED_BASE = 1_000_000  # evaluation episodes' seeds: far from any seed a training env draws (seed + rank)
+_SEEN = ("observation", "exclude_position")  # env_kwargs that the scored rung keeps (seen_kwargs)
 _ZOO_ONLY = ("n_timesteps", "policy", "n_envs", "normalize", "env_kwargs", "noise_type", "noise_std")
 
 
@@ -106,6 +107,12 @@ def check_entry(algo: str, env_id: str, entry: dict[str, Any]) -> None:
         raise BenchmarkError(f"{algo} on {env_id}: env_kwargs refused: {error}") from None
 
 
+def seen_kwargs(entry: Mapping[str, Any]) -> dict[str, Any]:
+    """The ``env_kwargs`` of a zoo entry that shape the observation (its mode, the position dropped): the scored
+    rung keeps them, so the policy is evaluated on the inputs it learned from."""
+    return {k: v for k, v in (entry.get("env_kwargs") or {}).items() if k in _SEEN}
+
+
 def _model_kwargs(entry: dict[str, Any], n_actions: int) -> dict[str, Any]:
     """The algorithm's constructor keywords from a zoo entry (its zoo-only keys dropped, its noise built)."""
     kwargs = {k: v for k, v in entry.items() if k not in _ZOO_ONLY}
@@ -120,15 +127,16 @@ def _model_kwargs(entry: dict[str, Any], n_actions: int) -> dict[str, Any]:
 
 # ---------------------------------------------------------------------------- one trial
 def evaluate(policy: Callable[[np.ndarray], np.ndarray], env_id: str, seeds: Sequence[int],
-             reset: Callable[[], None] | None = None) -> list[float]:
+             reset: Callable[[], None] | None = None, seen: Mapping[str, Any] | None = None) -> list[float]:
     """The score of ``policy`` (raw observation to action) on the rung as registered, one episode per seed.
 
     The registered rung is the scored task: the Stabilise and Heading at curriculum level 1, the Glide from the
-    launch with its limit solved, whatever the training env's ``env_kwargs`` changed.
+    launch with its limit solved, whatever the training env's ``env_kwargs`` changed, except what the policy
+    sees: ``seen`` (:func:`seen_kwargs`) gives the observation it was trained on.
     """
     import gymnasium as gym
 
-    env = gym.make(env_id)
+    env = gym.make(env_id, **(seen or {}))
     scores = []
     for seed in seeds:
         obs, _ = env.reset(seed=int(seed))
@@ -179,11 +187,12 @@ def train_trial(trial: dict[str, Any], run_dir: str, folder: str) -> dict[str, A
         trained_s += time.perf_counter() - tick
         done_steps = model.num_timesteps
         seeds = [EVAL_SEED_BASE + i for i in range(spec.curve_episodes)]
-        scores = evaluate(_acting(model, env), env_id, seeds)
+        scores = evaluate(_acting(model, env), env_id, seeds, seen=seen_kwargs(entry))
         curve.append({"env_steps": done_steps, "wall_s": time.perf_counter() - start, "train_s": trained_s,
                       "score": float(np.mean(scores))})
         write_text(out / "curve.csv", pd.DataFrame(curve).to_csv(index=False))
-    final = evaluate(_acting(model, env), env_id, [EVAL_SEED_BASE + i for i in range(spec.eval_episodes)])
+    final = evaluate(_acting(model, env), env_id, [EVAL_SEED_BASE + i for i in range(spec.eval_episodes)],
+                     seen=seen_kwargs(entry))
     model.save(out / "model.zip")
     if isinstance(env, VecNormalize):
         env.save(str(out / "vecnormalize.pkl"))
@@ -287,7 +296,8 @@ def summary(results: Sequence[dict[str, Any]], refs: pd.DataFrame) -> pd.DataFra
         low, high = bootstrap_interval(scores, iqm, n_resamples=2000) or (point, point)
         rows.append({"rung": rung, "method": algo.upper(), "seeds": len(scores),
                      "env_steps": int(group["env_steps"].max()), "iqm": point, "iqm_low": low, "iqm_high": high,
-                     "median": float(metrics.aggregate_median(scores[:, None])), "min": scores.min(),
+                     "median": float(np.median(scores)), "min": scores.min(),  # over seeds (rliable's
+                     # aggregate_median is the median over tasks of the mean over runs: here the mean)
                      "max": scores.max(),
                      "steps_per_s": float(group["steps_per_s"].median()),
                      "wall_min": float(group["wall_s"].median() / 60.0)})
