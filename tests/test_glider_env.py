@@ -136,7 +136,7 @@ def test_unknown_names_raise_with_valid_list() -> None:
         GliderEnv(launch="LC3")
     with pytest.raises(ValueError, match=r"unknown condition 'fog'.*valid: calm, wind, random-wind, turbulence, gusts"):
         GliderEnv(condition="fog")
-    with pytest.raises(ValueError, match="unknown reward 'x'; valid: paper, range"):
+    with pytest.raises(ValueError, match="unknown reward 'x'; valid: paper, range, glide"):
         GliderEnv(reward="x")
     with pytest.raises(ValueError, match="unknown observation 'pixels'; valid: state, extended, navigation"):
         GliderEnv(observation="pixels")
@@ -420,7 +420,7 @@ def test_flightgear_output_streams_the_glider_position() -> None:
     ({"launch": {"altitude_ft": 30_000.0, "mach": 5.0, "alpha_deg": 0.0}}, "mach 5 is outside the aero tables"),
     ({"launch": {"altitude_ft": 30_000.0, "mach": 0.0, "alpha_deg": 0.0}}, "mach 0 is outside the aero tables"),
     ({"launch": {"altitude_ft": float("nan"), "mach": 0.7, "alpha_deg": 0.0}}, "altitude_ft must be finite"),
-    ({"reward": 5}, "reward must be a name (paper, range) or a callable"),
+    ({"reward": 5}, "reward must be a name (paper, range, glide) or a callable"),
     ({"dispersion": "yes"}, "dispersion must be a Dispersion or None, got 'yes'"),
     ({"max_flight_time_s": 0.0}, "max_flight_time_s must be a positive number, got 0.0"),
     ({"flightgear_port": 0}, "flightgear_port must be an integer port 1-65535, got 0"),

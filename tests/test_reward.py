@@ -104,7 +104,7 @@ def test_range_margin_penalty_grows_toward_the_envelope() -> None:
 def test_rewards_by_name_and_unknown() -> None:
     assert isinstance(make_reward("paper"), PaperReward)
     assert make_reward("range", crossrange_weight=2.0).config.crossrange_weight == 2.0
-    with pytest.raises(UnknownRewardError, match="unknown reward 'speed'; valid: paper, range"):
+    with pytest.raises(UnknownRewardError, match="unknown reward 'speed'; valid: paper, range, glide"):
         make_reward("speed")
 
 
