@@ -17,7 +17,7 @@ from glider_rl.dynamics.optimal import OptimalControlError, OptimalGlide, Steady
 from glider_rl.dynamics.polar import load_polar
 from glider_rl.envs.glider_env import MAX_FLIGHT_TIME_S, EnvConfig, GliderEnv, as_launch
 from glider_rl.envs.ladder import Curriculum, as_config, spread
-from glider_rl.sim.conditions import Conditions, get_conditions
+from glider_rl.sim.conditions import get_conditions
 from glider_rl.sim.envelope import COURSE_TOLERANCE_KM
 from glider_rl.sim.launch import LaunchCondition
 
@@ -110,19 +110,15 @@ class GlideEnv(Curriculum, GliderEnv):
     def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None
               ) -> tuple[np.ndarray, dict[str, Any]]:
         options, level = self._begin(seed, options)
-        start = self.start(as_launch(options.pop("launch", self._launch_of_episode())), level)
-        condition = options.pop("condition", self._condition_of_episode())
+        start = self.start(as_launch(options.pop("launch", self._one_of(self._launches, self.launch))), level)
+        condition = options.pop("condition", self._one_of(self._conditions, self.conditions))
         obs, info = super().reset(options={**options, "launch": start, "condition": condition})
         info["start_share"] = self._share
         return obs, info
 
-    def _launch_of_episode(self) -> str | LaunchCondition:
-        launches = self._launches
-        return launches[int(self.np_random.integers(len(launches)))] if launches else self.launch
-
-    def _condition_of_episode(self) -> str | Conditions:
-        conditions = self._conditions
-        return conditions[int(self.np_random.integers(len(conditions)))] if conditions else self.conditions
+    def _one_of(self, choices: tuple[Any, ...], default: Any) -> Any:
+        """An episode's launch or condition: one of ``choices``, drawn uniformly, or ``default`` when there are none."""
+        return choices[int(self.np_random.integers(len(choices)))] if choices else default
 
     def start(self, launch: LaunchCondition, level: float) -> LaunchCondition:
         """The start at ``level``: the launch itself at 0, else a point along its optimal glide, drawn."""

@@ -130,7 +130,7 @@ class GliderEnv(gym.Env):
     |------|--------|
     | `paper` | eqs. (7)-(8): ``1e-3 xcurr^2 + (36000 - zcurr) - pen`` (default) |
     | `range` | distance along the course per unit energy, minus course, rate and envelope penalties |
-    | `glide` | distance along the course less cross-range, shaped by the range potential ``k E`` (km) |
+    | `glide` | distance along the course less cross-range, shaped by a range potential of the energy height (km) |
 
     Every term of the step is in ``info["reward_terms"]``. Scale: the paper's reward grows
     with the square of the distance flown (1e-3 ft^-1 x^2), so a step late in a glide is worth

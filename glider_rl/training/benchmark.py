@@ -177,6 +177,7 @@ def train_trial(trial: dict[str, Any], run_dir: str, folder: str) -> dict[str, A
         env = VecNormalize(env, gamma=entry.get("gamma", 0.99))
     model = getattr(sb3, spec.algo.upper())(entry.get("policy", "MlpPolicy"), env, seed=spec.seed, device="cpu",
                                             verbose=0, **_model_kwargs(entry, env.action_space.shape[0]))
+    seen = seen_kwargs(entry)
     curve: list[dict[str, float]] = []
     start, trained_s = time.perf_counter(), 0.0
     done_steps = 0
@@ -187,12 +188,11 @@ def train_trial(trial: dict[str, Any], run_dir: str, folder: str) -> dict[str, A
         trained_s += time.perf_counter() - tick
         done_steps = model.num_timesteps
         seeds = [EVAL_SEED_BASE + i for i in range(spec.curve_episodes)]
-        scores = evaluate(_acting(model, env), env_id, seeds, seen=seen_kwargs(entry))
+        scores = evaluate(_acting(model, env), env_id, seeds, seen=seen)
         curve.append({"env_steps": done_steps, "wall_s": time.perf_counter() - start, "train_s": trained_s,
                       "score": float(np.mean(scores))})
         write_text(out / "curve.csv", pd.DataFrame(curve).to_csv(index=False))
-    final = evaluate(_acting(model, env), env_id, [EVAL_SEED_BASE + i for i in range(spec.eval_episodes)],
-                     seen=seen_kwargs(entry))
+    final = evaluate(_acting(model, env), env_id, [EVAL_SEED_BASE + i for i in range(spec.eval_episodes)], seen=seen)
     model.save(out / "model.zip")
     if isinstance(env, VecNormalize):
         env.save(str(out / "vecnormalize.pkl"))
