@@ -44,6 +44,8 @@ def test_hyperparameter_files_that_do_not_serve_are_named(tmp_path: Path) -> Non
     ("  learnin_rate: 0.001\n", "ppo on glider_rl/VTailGlider-Stabilise-v0: learnin_rate not a keyword of SB3's PPO"),
     ("  env_kwargs: {stabilise: {level: 2.0}}\n", "env_kwargs refused: curriculum level must be a number in [0, 1]"),
     ("  env_kwargs: {stabilise: {roll: 10}}\n", "env_kwargs refused: StabiliseConfig: "),
+    ("  normalize: {norm_rewards: false}\n", "normalize: norm_rewards not a keyword of VecNormalize"),
+    ("  normalize: 1\n", "normalize must be true, false or a mapping of VecNormalize's keywords, got 1"),
 ])
 def test_an_entry_its_trial_would_fail_on_is_refused_before_any_trial(tmp_path: Path, capsys, entry: str,
                                                                       message: str) -> None:
@@ -53,6 +55,12 @@ def test_an_entry_its_trial_would_fail_on_is_refused_before_any_trial(tmp_path: 
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and message in err[0], err
     assert not out.exists()
+
+
+def test_normalize_takes_rl_zoo3s_mapping_and_the_algorithms_discount() -> None:
+    assert benchmark.normalize_kwargs({"normalize": True}) == {"gamma": 0.99}
+    assert benchmark.normalize_kwargs({"normalize": {"norm_reward": False, "gamma": 0.5}, "gamma": 0.95}) == {
+        "norm_reward": False, "gamma": 0.95}
 
 
 @pytest.mark.parametrize("extra, message", [

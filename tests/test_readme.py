@@ -32,12 +32,19 @@ def table_after(marker: str) -> list[list[str]]:
     return rows
 
 
+DEMO_LAUNCH = "LC2"  # the demo's rows checked by a fresh run: a run's seed is its launch's, condition's and index's
+# (evaluation.scenarios.scenario_seed), so one launch's rows are those of the whole demo, at half the test's time
+
+
 def demo_command(out: Path) -> list[str]:
-    """The Makefile's demo comparison, into ``out`` (its figures left out: they are not in summary.md)."""
+    """The Makefile's demo comparison at ``DEMO_LAUNCH``, into ``out`` (no figures: they are not in summary.md)."""
     recipe = (REPO / "Makefile").read_text().replace("\\\n", " ")
     line = next(row for row in recipe.splitlines() if "glider-compare" in row)
     argv = shlex.split(line.replace("$(BIN)/", ""))
     argv[argv.index("--out") + 1] = str(out)
+    launches = argv.index("--launch")
+    assert DEMO_LAUNCH in argv[launches + 1:launches + 3], argv  # the Makefile's demo still flies it
+    argv[launches + 1:launches + 3] = [DEMO_LAUNCH]
     return [str(Path(sys.executable).parent / argv[0]), *argv[1:], "--figures", "none", "--quiet"]
 
 
@@ -51,7 +58,9 @@ def demo_summary(tmp_path_factory: pytest.TempPathFactory) -> list[list[str]]:
 
 
 def test_the_demo_table_is_what_make_demo_writes(demo_summary) -> None:
-    shown = table_after("What it wrote to `results/demo/summary.md`")
+    table = table_after("What it wrote to `results/demo/summary.md`")
+    assert {row[1] for row in table} == {"LC1", "LC2"} and len(table) == 20  # 5 controllers x 2 launches x 2 conditions
+    shown = [row for row in table if row[1] == DEMO_LAUNCH]
     assert [row[:4] for row in shown] == [row[:4] for row in demo_summary]
     for readme, written in zip(shown, demo_summary, strict=True):
         if readme[0] == "ddpg":  # success and failures as written, % of limit to the tolerance

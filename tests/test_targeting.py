@@ -1,12 +1,15 @@
-"""glider-compare --task target: common aim points, the miss tables, reachability judged apart, resume."""
+"""glider-compare --task target: common aim points, the miss tables, reachability judged apart, resume, ACMI."""
 
 from __future__ import annotations
 
 import pandas as pd
 import pytest
+from geographiclib.geodesic import Geodesic
+from pyacmi import Acmi
 
 from glider_rl.cli import compare_main
 from glider_rl.evaluation.targeting import TARGET_COLUMNS, grid, markdown, per_cell
+from glider_rl.viz.acmi import AIM_ID
 
 FOOTPRINT = ["--footprint-bearings", "8", "--footprint-nodes", "30"]  # test_footprint's: one solve per session
 
@@ -40,7 +43,7 @@ def test_every_controller_of_a_run_flies_the_same_seed() -> None:
 def test_compare_target_writes_the_miss_table_and_a_figure_and_resumes(tmp_path, capsys) -> None:
     out = tmp_path / "target"
     argv = ["--task", "target", "--controllers", "energy", "--launch", "LC2", "--runs", "2", "--seed", "100",
-            *FOOTPRINT, "--out", str(out), "--jobs", "1", "--quiet"]
+            *FOOTPRINT, "--out", str(out), "--jobs", "1", "--quiet", "--acmi"]
     assert compare_main(argv) == 0
     summary = pd.read_csv(out / "summary.csv")
     assert tuple(summary.columns) == TARGET_COLUMNS and len(summary) == 2
@@ -55,6 +58,15 @@ def test_compare_target_writes_the_miss_table_and_a_figure_and_resumes(tmp_path,
     assert compare_main([*argv, "--resume"]) == 0
     assert "resuming: 2 runs kept, 0 to fly" in capsys.readouterr().err
     assert pd.read_csv(out / "summary.csv").equals(summary)
+    for run in summary.to_dict("records"):  # in Tacview the glide ends its miss away from the aim point on the ground
+        acmi = Acmi()
+        acmi.load_acmi(str(out / "trajectories" / f"cell_LC2_calm_{run['run']}.acmi"))
+        glider, aim = acmi.objects["1"], acmi.objects[AIM_ID]
+        end = run["flight_time_s"]
+        assert aim.get_value("Name", 0.0) == "aim point" and aim.altitude(end) == 0.0
+        miss = Geodesic.WGS84.Inverse(glider.latitude(end), glider.longitude(end), aim.latitude(end),
+                                      aim.longitude(end))["s12"]
+        assert miss == pytest.approx(run["miss_m"], rel=0.01, abs=2.0), run
 
 
 @pytest.mark.parametrize(("extra", "message"), [

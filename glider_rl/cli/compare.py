@@ -97,7 +97,7 @@ def main(argv: list[str] | None = None) -> int:
     output.add_argument("--figure-run", type=int, default=0, help="the run whose trajectories the figures show")
     output.add_argument("--acmi", action="store_true",
                         help="also write Tacview ACMI: each trajectory (trajectories/*.acmi) and each cell's run with "
-                             "every controller (trajectories/cell_*.acmi)")
+                             "every controller (trajectories/cell_*.acmi); --task target adds the run's aim point")
     output.add_argument("--quiet", action="store_true", help="no progress bar")
     execution = parser.add_argument_group("execution", "where the glides run")
     execution.add_argument("--jobs", type=int, default=available_cores(), help="worker processes (capped at the cores)")
@@ -196,8 +196,6 @@ def _check_task(args: argparse.Namespace) -> None:
             raise CompareError(f"--footprint-bearings must be at least 4, got {args.footprint_bearings}")
         if args.footprint_nodes < 10:
             raise CompareError(f"--footprint-nodes must be at least 10, got {args.footprint_nodes}")
-        if args.acmi:
-            raise CompareError("--acmi is not written for --task target yet")
 
 
 def _learner(args: argparse.Namespace) -> tuple[str, object] | None:
@@ -348,6 +346,8 @@ def _run_target(args: argparse.Namespace, argv: list[str] | None, launches: list
     write_text(args.out / "summary.md", targeting.markdown(stats))
     write_json(args.out / "config.json", {"argv": argv if argv is not None else sys.argv[1:], "task": "target",
                                           "scenarios": len(todo), **run_metadata(args.seed)})
+    if args.acmi:
+        _write_acmi(todo, args.out / "trajectories", _aims_ne_ft(summary))
     drawn = 0
     for launch, condition in args.cells:
         cell = summary[(summary.launch == launch) & (summary.condition == condition)
@@ -359,8 +359,22 @@ def _run_target(args: argparse.Namespace, argv: list[str] | None, launches: list
         drawn += 1
     print(targeting.markdown(stats), end="")
     print(f"glider-compare: wrote {args.out}/: summary.csv, stats.csv, summary.md, trajectories/"
-          f"{f', figures/ ({drawn} cells)' if drawn else ''}")
+          f"{' (with .acmi)' if args.acmi else ''}{f', figures/ ({drawn} cells)' if drawn else ''}")
     return _said_errors(summary)
+
+
+def _aims_ne_ft(summary) -> dict[tuple[str, str, int, str], tuple[float, float]]:
+    """Each run's aim point (common to its controllers), ft north and east of the launch point, by (launch,
+    condition, run, uncertainty): the summary's m along and across the course, the launch's heading (the env's)."""
+    from glider_rl.common.units import M_TO_FT, to_course_frame
+
+    aims = {}
+    for row in summary.to_dict("records"):
+        if math.isfinite(row["aim_downrange_m"]):  # a run that failed before its reset has none
+            course = -math.radians(get_launch(row["launch"]).heading_deg)  # the course frame's inverse
+            aims[(row["launch"], row["condition"], int(row["run"]), row["uncertainty"])] = to_course_frame(
+                row["aim_downrange_m"] * M_TO_FT, row["aim_crossrange_m"] * M_TO_FT, course)
+    return aims
 
 
 def _target_tracks(args: argparse.Namespace, cell) -> dict:
@@ -449,8 +463,9 @@ def _kept_row(path: Path, scenario, columns: tuple[str, ...] | None = None) -> d
         return None
 
 
-def _write_acmi(todo, folder: Path) -> None:
-    """An .acmi beside each trajectory CSV, and per cell and run one with every controller (cell_<...>.acmi)."""
+def _write_acmi(todo, folder: Path, aims: dict[tuple[str, str, int, str], tuple[float, float]] | None = None) -> None:
+    """An .acmi beside each trajectory CSV, and per cell and run one with every controller (cell_<...>.acmi); with
+    ``aims`` (by launch, condition, run and level: ft north and east of the launch), each run's aim point in both."""
     import pandas as pd
 
     from glider_rl.common.records import write_text
@@ -463,16 +478,18 @@ def _write_acmi(todo, folder: Path) -> None:
         csv = folder / f"{scenario.name}.csv"
         if csv.is_file():
             trajectory = pd.read_csv(csv)  # read once, for its own file and its cell's
+            key = (scenario.launch, scenario.condition, scenario.run, scenario.uncertainty)
             write_text(csv.with_suffix(".acmi"), to_acmi(trajectory, get_launch(scenario.launch), scenario.controller,
                                                          title=scenario.name,
-                                                         index=controllers.index(scenario.controller)))
-            key = (scenario.launch, scenario.condition, scenario.run, scenario.uncertainty)
+                                                         index=controllers.index(scenario.controller),
+                                                         aim_ne_ft=(aims or {}).get(key)))
             cells.setdefault(key, {})[scenario.controller] = trajectory
     for (launch, condition, run, level), flown in cells.items():
         stem = cell_name(launch, condition, run, level)
         ordered = {c: flown[c] for c in controllers if c in flown}
         write_text(folder / f"cell_{stem}.acmi", cell_acmi(ordered, get_launch(launch), title=f"cell {stem}",
-                                                          indices={c: controllers.index(c) for c in ordered}))
+                                                          indices={c: controllers.index(c) for c in ordered},
+                                                          aim_ne_ft=(aims or {}).get((launch, condition, run, level))))
 
 
 def _compare_figures(args: argparse.Namespace, summary, out: Path, plots) -> int:

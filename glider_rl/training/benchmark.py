@@ -96,15 +96,30 @@ def check_entry(algo: str, env_id: str, entry: dict[str, Any]) -> None:
 
     import gymnasium as gym
     import stable_baselines3 as sb3
+    from stable_baselines3.common.vec_env import VecNormalize
 
     accepted = inspect.signature(getattr(sb3, algo.upper())).parameters
     unknown = sorted(set(_model_kwargs(entry, 2)) - set(accepted))
     if unknown:
         raise BenchmarkError(f"{algo} on {env_id}: {', '.join(unknown)} not a keyword of SB3's {algo.upper()}")
+    normalize = entry.get("normalize")
+    if not isinstance(normalize, bool | Mapping | None):
+        raise BenchmarkError(f"{algo} on {env_id}: normalize must be true, false or a mapping of VecNormalize's "
+                             f"keywords, got {normalize!r}")
+    unknown = sorted(set(normalize_kwargs(entry)) - set(inspect.signature(VecNormalize).parameters))
+    if unknown:
+        raise BenchmarkError(f"{algo} on {env_id}: normalize: {', '.join(unknown)} not a keyword of VecNormalize")
     try:
         gym.make(env_id, **(entry.get("env_kwargs") or {})).close()
     except (TypeError, ValueError) as error:
         raise BenchmarkError(f"{algo} on {env_id}: env_kwargs refused: {error}") from None
+
+
+def normalize_kwargs(entry: Mapping[str, Any]) -> dict[str, Any]:
+    """VecNormalize's keywords for a zoo entry: ``normalize: true`` gives its defaults, a mapping (rl-zoo3's form,
+    e.g. ``{norm_reward: false}``) those keywords; the discount is the algorithm's, as rl-zoo3 sets it."""
+    given = entry.get("normalize")
+    return {**(given if isinstance(given, Mapping) else {}), "gamma": entry.get("gamma", 0.99)}
 
 
 def seen_kwargs(entry: Mapping[str, Any]) -> dict[str, Any]:
@@ -174,7 +189,7 @@ def train_trial(trial: dict[str, Any], run_dir: str, folder: str) -> dict[str, A
     entry = hyperparams(spec.algo, env_id, Path(folder))
     env = make_vec_env(env_id, n_envs=entry.get("n_envs", 1), seed=spec.seed, env_kwargs=entry.get("env_kwargs"))
     if entry.get("normalize"):
-        env = VecNormalize(env, gamma=entry.get("gamma", 0.99))
+        env = VecNormalize(env, **normalize_kwargs(entry))
     model = getattr(sb3, spec.algo.upper())(entry.get("policy", "MlpPolicy"), env, seed=spec.seed, device="cpu",
                                             verbose=0, **_model_kwargs(entry, env.action_space.shape[0]))
     seen = seen_kwargs(entry)

@@ -9,7 +9,8 @@ The CSV holds north and east feet of the launch point; they become latitude and 
 with the WGS84 radii at the launch latitude, as ``GliderSim`` measures them. As the spec has it,
 ``Name`` is the aircraft type (Tacview finds its 3-D model by it) and ``Pilot`` who flies it: the
 controller. Each controller of a comparison gets its own object id and ``Color``, so files
-loaded together tell them apart.
+loaded together tell them apart. A glide to a point (``glider-compare --task target``) adds its
+aim point on the ground as a static waypoint object (id ``AIM_ID``, ``Name=aim point``).
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ REFERENCE_TIME = "2022-04-25T00:00:00Z"  # Din et al.'s publication month; ACMI 
 # ACMI's named colours in the order of the figures' (matplotlib's tab10: blue, orange, green, red, purple, ...)
 COLORS = ("Blue", "Orange", "Green", "Red", "Violet", "Grey", "Yellow", "Cyan")
 NEEDED = ("t_s", "north_ft", "east_ft", "h_ft", "phi_deg", "theta_deg", "psi_deg")
+AIM_ID = "100"  # hexadecimal, as ACMI ids are: above any controller's (index + 1)
 
 
 class ReplayError(ValueError):
@@ -35,16 +37,19 @@ class ReplayError(ValueError):
 
 
 def to_acmi(trajectory: pd.DataFrame, launch: LaunchCondition, pilot: str = "glider-rl", title: str = "glider-rl",
-            aircraft: str = AIRCRAFT_NAME, index: int = 0) -> str:
+            aircraft: str = AIRCRAFT_NAME, index: int = 0, aim_ne_ft: tuple[float, float] | None = None) -> str:
     """The ACMI text of one trajectory flown from ``launch`` (whose latitude and longitude place it) by ``pilot``;
-    ``index`` (the controller's place in a comparison) picks the object id (``index + 1``) and the colour."""
-    return cell_acmi({pilot: trajectory}, launch, title, aircraft, indices={pilot: index})
+    ``index`` (the controller's place in a comparison) picks the object id (``index + 1``) and the colour;
+    ``aim_ne_ft``, the aim point's ft north and east of the launch point, adds it on the ground."""
+    return cell_acmi({pilot: trajectory}, launch, title, aircraft, indices={pilot: index}, aim_ne_ft=aim_ne_ft)
 
 
 def cell_acmi(trajectories: dict[str, pd.DataFrame], launch: LaunchCondition, title: str = "glider-rl",
-              aircraft: str = AIRCRAFT_NAME, indices: dict[str, int] | None = None) -> str:
+              aircraft: str = AIRCRAFT_NAME, indices: dict[str, int] | None = None,
+              aim_ne_ft: tuple[float, float] | None = None) -> str:
     """One ACMI file with every controller's glide of a cell as its own object, the frames merged by time, so
-    Tacview replays them side by side. ``indices`` (default: their order) pick each one's id and colour."""
+    Tacview replays them side by side. ``indices`` (default: their order) pick each one's id and colour;
+    ``aim_ne_ft`` (ft north and east of the launch point) places the cell's aim point on the ground."""
     for trajectory in trajectories.values():
         _check(trajectory)
     lat0, lon0 = launch.latitude_deg, launch.longitude_deg
@@ -59,6 +64,10 @@ def cell_acmi(trajectories: dict[str, pd.DataFrame], launch: LaunchCondition, ti
         for i, (time_s, fields) in enumerate(_object_lines(trajectory, launch)):
             frames.setdefault(f"{time_s:.3f}", []).append(",".join([f"{index + 1:x}", *fields[:1],
                                                                    *(header if i == 0 else []), *fields[1:]]))
+    if aim_ne_ft is not None and frames:
+        d_lon, d_lat = _lon_lat(*aim_ne_ft, ft_per_rad(math.radians(launch.latitude_deg)))
+        frames[min(frames, key=float)].append(f"{AIM_ID},T={d_lon:.8f}|{d_lat:.8f}|0.00,Name=aim point,"
+                                              "Type=Navaid+Static+Waypoint,Color=Red")
     for time_s in sorted(frames, key=float):
         lines += [f"#{time_s}", *frames[time_s]]
     return "\n".join(lines) + "\n"
@@ -77,18 +86,23 @@ def _check(trajectory: pd.DataFrame) -> None:
 
 def _object_lines(trajectory: pd.DataFrame, launch: LaunchCondition) -> list[tuple[float, list[str]]]:
     """Per row: its time and the object's fields (the transform first, then AOA, AOS, Mach where finite)."""
-    north_per_rad, east_per_rad = ft_per_rad(math.radians(launch.latitude_deg))
+    per_rad = ft_per_rad(math.radians(launch.latitude_deg))
     extra = [(c, key) for c, key in (("alpha_deg", "AOA"), ("beta_deg", "AOS"), ("mach", "Mach"))
              if c in trajectory.columns]
     out = []
     for row in trajectory.itertuples(index=False):
-        d_lat = row.north_ft / north_per_rad * RAD_TO_DEG
-        d_lon = row.east_ft / east_per_rad * RAD_TO_DEG
+        d_lon, d_lat = _lon_lat(row.north_ft, row.east_ft, per_rad)
         fields = [f"T={d_lon:.8f}|{d_lat:.8f}|{row.h_ft * FT_TO_M:.2f}|{row.phi_deg:.3f}|"
                   f"{row.theta_deg:.3f}|{row.psi_deg:.3f}"]
         fields += [f"{key}={getattr(row, c):.4f}" for c, key in extra if math.isfinite(getattr(row, c))]
         out.append((float(row.t_s), fields))
     return out
+
+
+def _lon_lat(north_ft: float, east_ft: float, per_rad: tuple[float, float]) -> tuple[float, float]:
+    """Degrees of longitude and latitude off the launch point (the reference) of a point ft north and east of it;
+    ``per_rad``: the ft per radian of latitude and of longitude there (``ft_per_rad``)."""
+    return east_ft / per_rad[1] * RAD_TO_DEG, north_ft / per_rad[0] * RAD_TO_DEG
 
 
 def write_acmi(csv: Path, launch: LaunchCondition, out: Path | None = None, pilot: str | None = None,
