@@ -26,10 +26,10 @@ demo: $(STAMP)
 test: $(STAMP)
 	$(BIN)/python -m pytest -n auto --maxprocesses 4 --dist loadfile
 
-# Two workers at most, each taking the next test (each test starts its own processes and waits on them; a module's
-# tiny training run is flown once per worker): the timed assertions (Ctrl-C within 3 s) hold with both busy.
+# One test at a time: its processes (a comparison's two workers, a training run) already keep the cores busy (two
+# tests at a time on a clean 2-core machine: 321 s against 330 s one at a time), and its timings stay its own.
 faults: $(STAMP)
-	$(BIN)/python -m pytest -m faults tests/test_faults.py -n auto --maxprocesses 2 --dist load
+	$(BIN)/python -m pytest -m faults tests/test_faults.py
 
 lint: $(STAMP)
 	$(BIN)/ruff check glider_rl tests benchmarks

@@ -19,7 +19,7 @@ import pytest
 from glider_rl.cli import compare_main
 from glider_rl.common.pause import ENV_VAR
 
-pytestmark = pytest.mark.faults  # `make faults` (CI runs it after `make test`, two tests at a time): 3-4 minutes
+pytestmark = pytest.mark.faults  # `make faults` (CI runs it after `make test`): 4-6 minutes
 
 TESTS = Path(__file__).resolve().parent
 COMPARE = str(Path(sys.executable).parent / "glider-compare")

@@ -189,7 +189,8 @@ def test_the_readme_sb3_script_trains_as_a_script(tmp_path: Path) -> None:
 
 @pytest.mark.parametrize(("marker", "folder"), [("**From scratch on the first rung**", "ladder"),
                                               ("**PPO from scratch up the ladder**", "ladder/ppo"),
-                                              ("**The glide from scratch**", "ladder/glide")])
+                                              ("**The glide from scratch**", "ladder/glide"),
+                                              ("**The paper's DDPG on every rung**", "ladder/ddpg")])
 def test_the_benchmark_tables_are_their_summary_md(marker: str, folder: str) -> None:
     written = (REPO / "results" / folder / "summary.md").read_text().splitlines()[4:]
     rows = [[cell.strip() for cell in re.split(r"(?<!\\)\|", line.strip())[1:-1]] for line in written]
