@@ -366,14 +366,14 @@ def _run_target(args: argparse.Namespace, argv: list[str] | None, launches: list
 def _aims_ne_ft(summary) -> dict[tuple[str, str, int, str], tuple[float, float]]:
     """Each run's aim point (common to its controllers), ft north and east of the launch point, by (launch,
     condition, run, uncertainty): the summary's m along and across the course, the launch's heading (the env's)."""
-    from glider_rl.common.units import M_TO_FT, to_course_frame
+    from glider_rl.common.units import M_TO_FT, from_course_frame
 
     aims = {}
     for row in summary.to_dict("records"):
         if math.isfinite(row["aim_downrange_m"]):  # a run that failed before its reset has none
-            course = -math.radians(get_launch(row["launch"]).heading_deg)  # the course frame's inverse
-            aims[(row["launch"], row["condition"], int(row["run"]), row["uncertainty"])] = to_course_frame(
-                row["aim_downrange_m"] * M_TO_FT, row["aim_crossrange_m"] * M_TO_FT, course)
+            aims[(row["launch"], row["condition"], int(row["run"]), row["uncertainty"])] = from_course_frame(
+                row["aim_downrange_m"] * M_TO_FT, row["aim_crossrange_m"] * M_TO_FT,
+                math.radians(get_launch(row["launch"]).heading_deg))
     return aims
 
 
@@ -472,6 +472,7 @@ def _write_acmi(todo, folder: Path, aims: dict[tuple[str, str, int, str], tuple[
     from glider_rl.evaluation.scenarios import cell_name
     from glider_rl.viz.acmi import cell_acmi, to_acmi
 
+    aims = aims or {}  # the glide task's runs have none
     controllers = list(dict.fromkeys(s.controller for s in todo))  # in --controllers order: one id, one colour each
     cells: dict[tuple[str, str, int, str], dict[str, pd.DataFrame]] = {}
     for scenario in todo:
@@ -482,14 +483,14 @@ def _write_acmi(todo, folder: Path, aims: dict[tuple[str, str, int, str], tuple[
             write_text(csv.with_suffix(".acmi"), to_acmi(trajectory, get_launch(scenario.launch), scenario.controller,
                                                          title=scenario.name,
                                                          index=controllers.index(scenario.controller),
-                                                         aim_ne_ft=(aims or {}).get(key)))
+                                                         aim_ne_ft=aims.get(key)))
             cells.setdefault(key, {})[scenario.controller] = trajectory
     for (launch, condition, run, level), flown in cells.items():
         stem = cell_name(launch, condition, run, level)
         ordered = {c: flown[c] for c in controllers if c in flown}
         write_text(folder / f"cell_{stem}.acmi", cell_acmi(ordered, get_launch(launch), title=f"cell {stem}",
                                                           indices={c: controllers.index(c) for c in ordered},
-                                                          aim_ne_ft=(aims or {}).get((launch, condition, run, level))))
+                                                          aim_ne_ft=aims.get((launch, condition, run, level))))
 
 
 def _compare_figures(args: argparse.Namespace, summary, out: Path, plots) -> int:

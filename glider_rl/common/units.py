@@ -26,6 +26,11 @@ def to_course_frame(north: float, east: float, course_rad: float) -> tuple[float
     return north * cos_c + east * sin_c, -north * sin_c + east * cos_c
 
 
+def from_course_frame(along: float, across: float, course_rad: float) -> tuple[float, float]:
+    """:func:`to_course_frame`'s inverse: (along the course, across it) as north/east components."""
+    return to_course_frame(along, across, -course_rad)  # the frame's rotation, turned back
+
+
 def ft_per_rad(latitude_rad: float) -> tuple[float, float]:
     """Feet of ground per radian of latitude and of longitude there (WGS84 meridian and prime-vertical radii)."""
     sin2 = math.sin(latitude_rad) ** 2

@@ -14,7 +14,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from glider_rl.common.units import FT_TO_M, M_TO_FT, to_course_frame, wrap_pi
+from glider_rl.common.units import FT_TO_M, M_TO_FT, from_course_frame, wrap_pi
 from glider_rl.dynamics.footprint import Footprint, FootprintConfig, footprint
 from glider_rl.dynamics.optimal import SteadyWind
 from glider_rl.envs.glider_env import EnvConfig, GliderEnv, as_launch
@@ -135,7 +135,7 @@ class TargetEnv(GliderEnv):
         self.active_footprint = calm.drifted(SteadyWind.of(self.active_conditions))
         self.aim, share = self._place(given, calm)
         self._aim_ft = (self.aim.downrange_m * M_TO_FT, self.aim.crossrange_m * M_TO_FT)
-        north, east = to_course_frame(*self._aim_ft, -self._course)  # the course frame's inverse: north, east
+        north, east = from_course_frame(*self._aim_ft, self._course)
         self._aim_geodetic = self.sim.geodetic_of(north, east)
         self._start_ft = max(self._distance_ft(self._flight), 1.0)
         self._launch_energy_ft = self._seen.energy_height_ft
