@@ -66,22 +66,29 @@ def test_unknown_guidance_is_refused() -> None:
         make_guidance("pid", "LC2")
 
 
-@pytest.mark.parametrize(("share", "bearing_deg", "tolerance_m"), [(0.6, 0.0, 150.0), (0.5, 135.0, 200.0)])
-def test_energy_guidance_lands_near_an_aim_point_inside_the_footprint(env, guidance, share, bearing_deg,
-                                                                      tolerance_m) -> None:
-    # 0.6 ahead was among the seven tuning points (59 m there); 135 deg behind to the right was not
+@pytest.mark.parametrize(("share", "bearing_deg"), [(0.6, 0.0), (0.5, 135.0)])
+def test_energy_guidance_lands_on_an_aim_point_inside_the_footprint(env, guidance, share, bearing_deg) -> None:
+    # 0.6 ahead was among the seven tuning points; 135 deg behind to the right was not (both under 1 m here)
     info = _fly_to(env, guidance, share, bearing_deg)
     assert info["termination"] == "ground"
-    assert info["miss_m"] < tolerance_m
+    assert info["miss_m"] < 15.0  # issue 25's CEP50 goal, on one calm glide
     assert guidance.final  # it ended on the straight final approach
     assert math.hypot(*guidance.wind_ne_fps) < 2.0  # calm air, estimated as calm
+
+
+def test_a_glide_short_of_its_aim_point_stretches_it_on_the_final_approach(env, guidance) -> None:
+    aim_m = 0.95 * env.footprint_of().range_at(0.0)  # straight ahead, beyond the inner loop's own glide
+    assert aim_m - guidance.reach_ft(env.launch.altitude_ft) * 0.3048 > 2_000.0
+    info = _fly_to(env, guidance, 0.95, 0.0)  # the last leg starts at its floor, 250 m, and trades speed for range
+    assert info["termination"] == "ground"
+    assert info["miss_m"] < 15.0  # 12 m here
 
 
 def test_model_predictive_guidance_re_plans_warm_and_lands_near_its_aim_point(env) -> None:
     mpc = make_guidance("mpc", "LC2", env.sim)
     info = _fly_to(env, mpc, 0.6, 45.0)  # 60 % of the footprint's range, 45 deg right (not a drawn aim point)
     assert info["termination"] == "ground"
-    assert info["miss_m"] < 100.0
+    assert info["miss_m"] < 15.0  # issue 25's CEP50 goal (1.2 m here)
     assert mpc.final and mpc.failures == 0
     warm = mpc.solve_times_s[1:]  # the first plan starts cold
     assert len(warm) > 40  # every 10 s of a glide of about 570 s, to the final approach

@@ -33,15 +33,23 @@ ratio ``rho = d / R`` moves as
 at ``kappa = 0`` it stays constant (a spiral that runs out of height over the aim point);
 with ``kappa > 0`` it rises to 1, where ``delta`` is 0: the spiral opens into a straight final
 approach with the height it needs. Below ``rho = kappa / (1 + kappa)`` the glide circles at
-a constant distance until it has burnt the surplus. Inside ``final_m`` the course is frozen
-onto the line through the aim point and the LQR holds that line (cross-range and its
-integral), so a crosswind cannot drift the touchdown.
+a constant distance until it has burnt the surplus.
+
+Both laws end on the same last leg (:class:`FinalApproach`), from 1.5 km (``energy``) or 3 km
+(``mpc``), or from 250 m of height wherever the aim point is: the heading pointed at the aim
+point with a lead on the ground track's error and a crab into the estimated wind, and the
+flight path pointed at it through an alpha offset. It is what puts the touchdown on the aim
+point: the plans and the spiral bring the glide to the last leg within a few hundred metres
+of energy, and the speed the inner loop carries to the ground (about 1,700 m of energy
+height) buys that back. Before it, the last leg held the line through the aim point at the
+LQR's trim alpha, and every calm miss was the glide's error at the gate (CEP50 62 m, each
+miss short or long along the line, under 0.3 m across it).
 
 The inner loop is the LQR (``lqr-glide``: best glide speed, course hold with the cross-range
 integral; ``energy-lqg`` flies the same law over ``lqg-glide``, its Kalman-filtered twin, for
-flights that read their sensors), steered through :meth:`LQRController.steer`: in heading mode while the
-guidance turns (the course command is rate-limited to ``turn_rate_dps``), on the line inside
-``final_m``. Everything the law reads is in the target task's observation (``envs.target``):
+flights that read their sensors), steered through :meth:`LQRController.steer` in heading mode (the
+course command is rate-limited to ``turn_rate_dps``) and, on the last leg, through
+:meth:`LQRController.hold_path`. Everything the law reads is in the target task's observation (``envs.target``):
 position, height, body velocities, heading, Mach, course error and the three target channels;
 under ``uncertainty`` it reads what the sensors read, and its reach table is the nominal aircraft's
 (calibrating the table in flight, the air distance flown on straight legs over what the table says
@@ -53,7 +61,7 @@ from __future__ import annotations
 
 import copy
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -74,6 +82,32 @@ _TABLE_STEP_FT = 250.0
 
 
 @dataclass(frozen=True)
+class FinalApproachConfig:
+    """The last leg, flown alike by both laws: the line through the aim point and the path pointed at it."""
+
+    distance_m: float = 1500.0
+    """The last leg starts inside this distance of the aim point."""
+    floor_m: float = 250.0
+    """Or below this height, wherever the aim point is: the glide is short of it, and the speed above the schedule
+    (about 1,700 m of energy height at touchdown) is what can still stretch it."""
+    path_gain: float = 2.0
+    """The alpha offset per radian of path error (:class:`FinalApproach`)."""
+    path_integral_gain: float = 1.0
+    """The alpha offset per radian-second of path error."""
+    alpha_limits_deg: tuple[float, float] = (-2.0, 12.0)
+    """The alpha offsets it may command (trim alpha is about -2 deg, the envelope -10 to 20 deg; a stretched glide
+    slows, and its alpha rises as 1 / V^2)."""
+    alpha_rate_dps: float = 3.0
+    """How fast the alpha offset may move: a step saturated the fins in turbulence."""
+    blind_s: float = 1.0
+    """Over the last this many seconds of flight the commands are held."""
+    lead: float = 2.0
+    """The heading command's lead: this times the ground track's error from the line of sight."""
+    max_heading_error_deg: float = 15.0
+    """The largest heading error handed to the LQR."""
+
+
+@dataclass(frozen=True)
 class EnergyGuidanceConfig:
     """The pilot's energy management: how hard it turns, when it stops turning, how it estimates its glide."""
 
@@ -85,8 +119,8 @@ class EnergyGuidanceConfig:
     Chosen on seven fixed calm LC2 aim points (shares 0.15-0.85 of the footprint, bearings all round), median
     miss: 690 m at 1 (the glide is still turning at the gate), 140 m at 3, 260 m at 6 (it turns hard early,
     where the straight glide's table does not hold)."""
-    final_m: float = 1500.0
-    """Inside this distance the course is frozen onto the line through the aim point."""
+    final: FinalApproachConfig = field(default_factory=FinalApproachConfig)
+    """The last leg (:class:`FinalApproach`)."""
     wind_filter_s: float = 10.0
     """Time constant of the filter on the wind estimate."""
     max_heading_error_deg: float = 15.0
@@ -102,8 +136,8 @@ class PredictiveGuidanceConfig:
     lead_s: float = 7.0
     """The plan's heading is commanded this far ahead of now: the LQR's course hold follows a ramp about this far
     behind (10.5 deg behind a 1.5 deg/s ramp at LC2), so the aircraft flies the plan's heading of now."""
-    final_m: float = 1500.0
-    """Inside this distance the course is frozen onto the line through the aim point (as the energy guidance's)."""
+    final: FinalApproachConfig = field(default_factory=lambda: FinalApproachConfig(distance_m=3000.0))
+    """The last leg (:class:`FinalApproach`), from 3 km: the plan's last re-plan before it is 10 s of flight away."""
     wind_filter_s: float = 10.0
     """Time constant of the filter on the wind estimate."""
     max_heading_error_deg: float = 15.0
@@ -260,6 +294,72 @@ def aim_ne_ft(x: list[float], launch_course_rad: float) -> tuple[float, float]:
     return x[_P_N] + distance_ft * math.cos(sight), x[_P_E] + distance_ft * math.sin(sight)
 
 
+class FinalApproach:
+    """The last leg to the aim point, flown alike by both guidance laws over the LQR.
+
+    Laterally, the heading is pointed at the aim point, ahead of the line of sight by ``lead`` times the ground
+    track's error from it, and crabbed into the estimated wind,
+
+        psi_c = sigma + lead (sigma - chi) - asin(w_cross / V),
+
+    ``sigma`` the aim point's bearing, ``chi`` the ground track, ``w_cross`` the estimated wind across the line of
+    sight (handed to the LQR in heading mode, its error held to ``max_heading_error_deg``). The lead is there
+    because the LQR's heading loop lags a turning command: pointed at the aim point alone (``lead`` 0) the track
+    trailed the line of sight by 2-4 deg, and a line held from the gate through the aim point was 30-300 m off it
+    at touchdown in turbulence (the cross-range integral is too slow for a leg of 10-20 s). Vertically, the flight
+    path is pointed at the aim point (on the ground, 0 ft): the LQR is handed the line of sight's angle ``lambda``
+    below the horizon as its path, and an alpha offset from the path's error (a PI law: the path moves with alpha,
+    through the lift),
+
+        d_alpha = k_p (lambda - gamma) + k_i * integral of (lambda - gamma) dt,    lambda = -atan(h / d),
+
+    ``d`` the aim point's distance and ``gamma`` the path over the ground (the body velocities rotated to
+    north-east-down); the offset is rate-limited and bounded, and its integral stops at a bound. Over the last
+    ``blind_s`` of flight the commands are held: the line of sight turns as ``1 / d`` there, faster than the
+    airframe follows.
+
+    The settings were chosen on tuning runs (seed 300: six calm and ten ``random-wind+turbulence`` runs per launch,
+    ``mpc``): ``lead`` 2 against 1 and 0, a floor of 250 m against 150 and 400 (400 started the last leg while the
+    plan still had height to burn: misses of 2-5 km), the lower alpha bound -2 deg against -4 (-4 left the envelope
+    once in turbulence).
+    """
+
+    def __init__(self, config: FinalApproachConfig, wind: WindEstimator, control_dt_s: float) -> None:
+        self.config, self._wind, self._dt = config, wind, control_dt_s
+        self._limits = tuple(math.radians(a) for a in config.alpha_limits_deg)
+        self._rate = math.radians(config.alpha_rate_dps) * control_dt_s
+        self.reset()
+
+    def reset(self) -> None:
+        self._integral, self._offset = 0.0, 0.0
+
+    def starts(self, x: list[float]) -> bool:
+        """Whether the last leg starts at this observation: inside ``distance_m`` or below ``floor_m``."""
+        return x[-3] < self.config.distance_m * M_TO_FT or x[_H] < self.config.floor_m * M_TO_FT
+
+    def __call__(self, inner: LQRController | LQGController, x: list[float], airspeed_fps: float,
+                 sight_rad: float) -> None:
+        """Steer ``inner`` for this step; ``sight_rad`` is the aim point's bearing from north."""
+        north, east, down = _to_ned(x, x[:3])
+        ground_speed = math.hypot(north, east)
+        if x[-3] < self.config.blind_s * ground_speed:
+            return
+        wind_north, wind_east = self._wind.ne_fps
+        across = -wind_north * math.sin(sight_rad) + wind_east * math.cos(sight_rad)
+        crab = math.asin(min(max(across / max(airspeed_fps, 1.0), -0.5), 0.5))
+        track_error = wrap_pi(sight_rad - math.atan2(east, north))
+        steer_heading(inner, x, sight_rad + self.config.lead * track_error - crab, self.config.max_heading_error_deg)
+        gamma = math.atan2(-down, ground_speed)
+        sight = -math.atan2(max(x[_H], 0.0), x[-3])
+        error = sight - gamma
+        wanted = self.config.path_gain * error + self._integral + self.config.path_integral_gain * error * self._dt
+        low, high = self._limits
+        self._offset = min(max(wanted, low, self._offset - self._rate), high, self._offset + self._rate)
+        if self._offset == wanted:  # no wind-up while the offset is at a bound
+            self._integral += self.config.path_integral_gain * error * self._dt
+        inner.hold_path(sight, self._offset)
+
+
 def steer_heading(inner: LQRController | LQGController, x: list[float], heading_rad: float, limit_deg: float) -> None:
     """Hold ``heading_rad``, with the heading error the LQR sees kept inside what it was designed for."""
     error = wrap_pi(heading_rad - x[_PSI])
@@ -277,6 +377,7 @@ class EnergyGuidance:
         self._launch_course = math.radians(course_deg)
         self._dt = control_dt_s
         self._wind = WindEstimator(self.config.wind_filter_s, control_dt_s)
+        self._final = FinalApproach(self.config.final, self._wind, control_dt_s)
         self._table = table
         self.reset()
 
@@ -284,6 +385,7 @@ class EnergyGuidance:
         self._inner.reset()
         self._inner.steer(self._launch_course, (0.0, 0.0))
         self._wind.reset()
+        self._final.reset()
         self._command: float | None = None  # the course command (ground track), rad
         self._side = 0.0  # which way the spiral turns, fixed once it starts
         self.final = False
@@ -308,6 +410,8 @@ class EnergyGuidance:
         self._wind.update(x, airspeed)
         if not self.final:
             self._guide(x, airspeed)
+        if self.final:
+            self._final(self._inner, x, airspeed, sight_rad(x, self._launch_course))
         return self._inner(obs)
 
     # ----------------------------------------------------------------- internals
@@ -316,8 +420,7 @@ class EnergyGuidance:
         distance_ft, off_track = x[-3], x[-2]
         track = self._launch_course + x[_COURSE_ERROR]
         sight = track + off_track  # the aim point's bearing, from north
-        if distance_ft < self.config.final_m * M_TO_FT:
-            self._inner.steer(sight, aim_ne_ft(x, self._launch_course))  # the line through the aim point, to the ground
+        if self._final.starts(x):
             self.final = True
             return
         reach_ft = self.reach_ft(x[_H], sight)
@@ -343,10 +446,9 @@ class PredictiveGuidance:
     observation says (position, the energy height from the height and the airspeed, Mach times the
     speed of sound, and the heading in the air mass from the ground velocity less the estimated wind),
     to the aim point of the target channels, in the estimated wind, warm-started from the previous
-    plan. Between plans the LQR holds the plan's
-    heading ``lead_s`` ahead; inside ``final_m`` it holds the line through the aim point, as the
-    energy guidance does. A solve that fails keeps the previous plan (``failures`` counts them);
-    ``solve_times_s`` keeps every solve's wall time, for the re-plan timing.
+    plan. Between plans the LQR holds the plan's heading ``lead_s`` ahead; the last leg is
+    :class:`FinalApproach`, as the energy guidance's. A solve that fails keeps the previous plan
+    (``failures`` counts them); ``solve_times_s`` keeps every solve's wall time, for the re-plan timing.
     """
 
     def __init__(self, inner: LQRController | LQGController, planner: GlideToPoint, sound: dict[str, np.ndarray],
@@ -358,6 +460,7 @@ class PredictiveGuidance:
         self._course = math.radians(course_deg)
         self._dt = control_dt_s
         self._wind = WindEstimator(self.config.wind_filter_s, control_dt_s)
+        self._final = FinalApproach(self.config.final, self._wind, control_dt_s)
         self.solve_times_s: list[float] = []
         self.reset()
 
@@ -365,6 +468,7 @@ class PredictiveGuidance:
         self._inner.reset()
         self._inner.steer(self._course, (0.0, 0.0))
         self._wind.reset()
+        self._final.reset()
         self.plan: Plan | None = None
         self._t, self._planned_at, self._next_plan_s = 0.0, 0.0, 0.0
         self._command: float | None = None  # the heading command, rad
@@ -376,14 +480,15 @@ class PredictiveGuidance:
         self._wind.update(x, airspeed)
         if not self.final:
             self._guide(x, airspeed)
+        if self.final:
+            self._final(self._inner, x, airspeed, sight_rad(x, self._course))
         self._t += self._dt
         return self._inner(obs)
 
     # ----------------------------------------------------------------- internals
     def _guide(self, x: list[float], airspeed_fps: float) -> None:
         sight = sight_rad(x, self._course)
-        if x[-3] < self.config.final_m * M_TO_FT:
-            self._inner.steer(sight, aim_ne_ft(x, self._course))
+        if self._final.starts(x):
             self.final = True
             return
         if self._t >= self._next_plan_s - 1e-9:

@@ -85,6 +85,10 @@ class LQGController:
         """:meth:`LQRController.steer` of the LQR inside; the filter sees the new course error as a measurement."""
         self.lqr.steer(course_rad, through_ft)
 
+    def hold_path(self, gamma_rad: float | None, alpha_offset_rad: float = 0.0) -> None:
+        """:meth:`LQRController.hold_path` of the LQR inside (the filter estimates about the moved reference)."""
+        self.lqr.hold_path(gamma_rad, alpha_offset_rad)
+
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         z, value = self.lqr.regulated(obs)
         i, f = self.lqr.segment(value)  # the LQR's own interpolation of its schedule, for its gains and the filter's

@@ -290,6 +290,8 @@ class LQRController:
         self._course, self._origin, self._line = math.radians(course_deg), (0.0, 0.0), True
         self._order = [_Z_INDEX[s] for s in self.states]
         self._integrate, self._dt, self._y_int = "y_int" in self.states, control_dt_s, 0.0
+        self._u, self._w, self._theta = (self.states.index(s) for s in ("U", "W", "theta"))
+        self._path: tuple[float, float] | None = None  # hold_path's flight-path angle and alpha offset, rad
 
     def _schedule_value(self, point: DesignPoint) -> float:
         if not self._energy:
@@ -298,8 +300,9 @@ class LQRController:
         return energy_height_ft(point.trim.altitude_ft, math.hypot(z["U"], z["W"]))
 
     def reset(self) -> None:
-        """Clear the cross-range integral (the only state the controller keeps)."""
+        """Clear the cross-range integral and a flight-path command (the only state the controller keeps)."""
         self._y_int = 0.0
+        self._path = None
 
     def steer(self, course_rad: float, through_ft: tuple[float, float] | None = None) -> None:
         """Hold another course: along the line through ``through_ft`` (P_N, P_E), or, with None, the heading alone.
@@ -315,6 +318,17 @@ class LQRController:
         else:
             self._y_int = 0.0
 
+    def hold_path(self, gamma_rad: float | None, alpha_offset_rad: float = 0.0) -> None:
+        """Fly the flight-path angle ``gamma_rad`` (positive up) at alpha ``alpha0 + alpha_offset_rad``, or with None
+        the schedule's own glide.
+
+        The references become ``theta = gamma + alpha`` and ``W = U0 tan(alpha)``, ``alpha0 = atan(W0 / U0)`` the
+        schedule's trim alpha. The design holds alpha tightly (the short period) and the path loosely (the speed
+        mode), so a path unlike the glide's own is flown by the offset: guidance closes that loop
+        (``controllers.guidance.FinalApproach``).
+        """
+        self._path = None if gamma_rad is None else (gamma_rad, alpha_offset_rad)
+
     def segment(self, value: float) -> tuple[int, float]:
         h = self._h
         if len(h) == 1 or value <= h[0]:
@@ -327,8 +341,13 @@ class LQRController:
         return self.gains_at(*self.segment(value))
 
     def gains_at(self, i: int, f: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """K, z0, u0 at fraction ``f`` of segment ``i`` (:meth:`segment`)."""
-        return self._K[i] + f * self._dK[i], self._z0[i] + f * self._dz0[i], self._u0[i] + f * self._du0[i]
+        """K, z0, u0 at fraction ``f`` of segment ``i`` (:meth:`segment`), z0's pitch moved by :meth:`hold_path`."""
+        z0 = self._z0[i] + f * self._dz0[i]
+        if self._path is not None:
+            gamma, offset = self._path
+            alpha = math.atan2(z0[self._w], z0[self._u]) + offset
+            z0[self._theta], z0[self._w] = gamma + alpha, z0[self._u] * math.tan(alpha)
+        return self._K[i] + f * self._dK[i], z0, self._u0[i] + f * self._du0[i]
 
     def regulated(self, obs: np.ndarray) -> tuple[list[float], float]:
         """The regulated states ``z`` of an observation and the schedule variable; advances the cross-range integral."""
