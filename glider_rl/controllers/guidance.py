@@ -83,7 +83,7 @@ _TABLE_STEP_FT = 250.0
 
 @dataclass(frozen=True)
 class FinalApproachConfig:
-    """The last leg, flown alike by both laws: the line through the aim point and the path pointed at it."""
+    """The last leg, flown alike by both laws: the heading and the flight path pointed at the aim point."""
 
     distance_m: float = 1500.0
     """The last leg starts inside this distance of the aim point."""
@@ -344,20 +344,27 @@ class FinalApproach:
         ground_speed = math.hypot(north, east)
         if x[-3] < self.config.blind_s * ground_speed:
             return
+        self._point_heading(inner, x, airspeed_fps, sight_rad, math.atan2(east, north))
+        self._point_path(inner, x, math.atan2(-down, ground_speed))
+
+    def _point_heading(self, inner: LQRController | LQGController, x: list[float], airspeed_fps: float,
+                       sight_rad: float, track_rad: float) -> None:
         wind_north, wind_east = self._wind.ne_fps
         across = -wind_north * math.sin(sight_rad) + wind_east * math.cos(sight_rad)
         crab = math.asin(min(max(across / max(airspeed_fps, 1.0), -0.5), 0.5))
-        track_error = wrap_pi(sight_rad - math.atan2(east, north))
-        steer_heading(inner, x, sight_rad + self.config.lead * track_error - crab, self.config.max_heading_error_deg)
-        gamma = math.atan2(-down, ground_speed)
-        sight = -math.atan2(max(x[_H], 0.0), x[-3])
-        error = sight - gamma
-        wanted = self.config.path_gain * error + self._integral + self.config.path_integral_gain * error * self._dt
+        lead = self.config.lead * wrap_pi(sight_rad - track_rad)
+        steer_heading(inner, x, sight_rad + lead - crab, self.config.max_heading_error_deg)
+
+    def _point_path(self, inner: LQRController | LQGController, x: list[float], gamma_rad: float) -> None:
+        elevation = -math.atan2(max(x[_H], 0.0), x[-3])  # the line of sight's angle below the horizon, lambda
+        error = elevation - gamma_rad
+        step = self.config.path_integral_gain * error * self._dt
+        wanted = self.config.path_gain * error + self._integral + step
         low, high = self._limits
         self._offset = min(max(wanted, low, self._offset - self._rate), high, self._offset + self._rate)
         if self._offset == wanted:  # no wind-up while the offset is at a bound
-            self._integral += self.config.path_integral_gain * error * self._dt
-        inner.hold_path(sight, self._offset)
+            self._integral += step
+        inner.hold_path(elevation, self._offset)
 
 
 def steer_heading(inner: LQRController | LQGController, x: list[float], heading_rad: float, limit_deg: float) -> None:
