@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from glider_rl.common.units import FT_TO_M
 from glider_rl.controllers.guidance import EnergyGuidance, make_guidance
 from glider_rl.controllers.lqr import make_lqr
 from glider_rl.dynamics.footprint import FootprintConfig
@@ -72,13 +73,13 @@ def test_energy_guidance_lands_on_an_aim_point_inside_the_footprint(env, guidanc
     info = _fly_to(env, guidance, share, bearing_deg)
     assert info["termination"] == "ground"
     assert info["miss_m"] < 15.0  # issue 25's CEP50 goal, on one calm glide
-    assert guidance.final  # it ended on the straight final approach
+    assert guidance.final  # it ended on the last leg
     assert math.hypot(*guidance.wind_ne_fps) < 2.0  # calm air, estimated as calm
 
 
 def test_a_glide_short_of_its_aim_point_stretches_it_on_the_final_approach(env, guidance) -> None:
     aim_m = 0.95 * env.footprint_of().range_at(0.0)  # straight ahead, beyond the inner loop's own glide
-    assert aim_m - guidance.reach_ft(env.launch.altitude_ft) * 0.3048 > 2_000.0
+    assert aim_m - guidance.reach_ft(env.launch.altitude_ft) * FT_TO_M > 2_000.0
     info = _fly_to(env, guidance, 0.95, 0.0)  # the last leg starts at its floor, 250 m, and trades speed for range
     assert info["termination"] == "ground"
     assert info["miss_m"] < 15.0  # 12 m here

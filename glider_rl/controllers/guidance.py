@@ -137,7 +137,9 @@ class PredictiveGuidanceConfig:
     """The plan's heading is commanded this far ahead of now: the LQR's course hold follows a ramp about this far
     behind (10.5 deg behind a 1.5 deg/s ramp at LC2), so the aircraft flies the plan's heading of now."""
     final: FinalApproachConfig = field(default_factory=lambda: FinalApproachConfig(distance_m=3000.0))
-    """The last leg (:class:`FinalApproach`), from 3 km: the plan's last re-plan before it is 10 s of flight away."""
+    """The last leg (:class:`FinalApproach`), from 3 km: on five calm LC2 tuning runs (seed 300) it missed by
+    0.3-2.9 m against 0.7-3.4 m from 1.5 km, and by as little or less on ten turbulent runs per launch (measured
+    before the lead and the floor were added)."""
     wind_filter_s: float = 10.0
     """Time constant of the filter on the wind estimate."""
     max_heading_error_deg: float = 15.0
