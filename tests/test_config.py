@@ -34,6 +34,9 @@ BASE = TrainConfig(launch="LC2", reward="range", episodes=2, exploration_steps=4
     ("handover_share", 0.5, "handover_share needs exploration 'lqr'"),
     ("handover_energy_ft", [9.0, 3.0], "handover_energy_ft must be .low, high. with 0 <= low <= high"),
     ("launches", ["LC1", "LC9"], "unknown launch condition 'LC9'"),
+    ("task", "land", "unknown task 'land'; valid: glide, target"),
+    ("task", "target", "the target task observes 'extended' and its aim point, got observation 'state'"),
+    ("footprint_bearings", 3, "footprint_bearings must be at least 4 and footprint_nodes at least 10, got 3 and 80"),
     ("updates_per_step", -1.0, r"updates_per_step must be > 0, got -1.0"),
     ("agent.policy_delay", 0, "agent.policy_delay must be >= 1, got 0"),
     ("agent.tau", -1.0, r"agent.tau must be in \(0, 1\], got -1.0"),
@@ -50,6 +53,15 @@ def test_a_bad_value_is_refused_naming_its_rule(field: str, value, message: str)
     config = TrainConfig.from_dict(data)  # the types are right: only the value breaks a rule
     with pytest.raises(ValueError, match=message):
         config.validate()
+
+
+def test_the_target_task_is_demonstrated_by_a_guidance_law_not_an_lqr() -> None:
+    target = dataclasses.replace(BASE, task="target", observation="extended", exploration="lqr",
+                                 demonstrator="lqr-optimal")
+    with pytest.raises(ValueError, match="unknown demonstrator 'lqr-optimal'; valid: mpc, energy"):
+        target.validate()
+    dataclasses.replace(target, demonstrator="mpc").validate()
+    dataclasses.replace(target, exploration="random").validate()  # none flies: the glide's default "lqr" is not asked
 
 
 @pytest.mark.parametrize(("data", "message"), [

@@ -77,13 +77,25 @@ def test_navigation_features_end_with_the_integral_and_the_low_altitude(h_ft: fl
     assert x[16:].tolist() == pytest.approx([-1234.5, low_ft])
 
 
+@pytest.mark.parametrize(("h_ft", "low_ft"), [(10_000.0, 2_500.0), (420.0, 420.0)])
+def test_target_features_end_with_the_aim_point_the_low_altitude_and_its_elevation(h_ft: float, low_ft: float) -> None:
+    """The target task's 22 values: "extended" and its three channels; the features add the low altitude and the
+    aim point's angle below the horizon, atan(h / distance)."""
+    obs = np.zeros(22, np.float32)
+    obs[0], obs[9], obs[19:] = 600.0, h_ft, [20_000.0, -0.3, 1_500.0]
+    x = features(obs, 0.0)
+    assert x.shape == (len(feature_names("extended", task="target")),) == (21,)
+    np.testing.assert_array_equal(x[:16], features(obs[:19], 0.0))
+    assert x[16:].tolist() == pytest.approx([20_000.0, -0.3, 1_500.0, low_ft, math.atan(h_ft / 20_000.0)], rel=1e-6)
+
+
 @pytest.mark.parametrize(("observation", "length"), [("extended", 17), ("navigation", 18), ("state", 10)])
 def test_an_observation_without_position_is_refused_not_misread(observation: str, length: int) -> None:
     """exclude_position drops P_N, P_E: the cross-range cannot be formed, and a 17 is not a shorter 19."""
     env = GliderEnv(launch="LC2", observation=observation, exclude_position=True)
     obs, _ = env.reset(seed=0)
     assert obs.shape == (length,)
-    with pytest.raises(ValueError, match=f"features need a full observation of 12, 19, 20 values .*got {length}"):
+    with pytest.raises(ValueError, match=f"features need a full observation of 12, 19, 20, 22 values .*got {length}"):
         features(obs, 0.0)
 
 

@@ -71,7 +71,9 @@ def test_compare_target_writes_the_miss_table_and_a_figure_and_resumes(tmp_path,
 
 @pytest.mark.parametrize(("extra", "message"), [
     (["--controllers", "lqr"],
-     "glider-compare: error: unknown controller 'lqr'; valid: energy, energy-lqg, mpc, mpc-lqg"),
+     "glider-compare: error: unknown controller 'lqr'; valid: learned, ddpg, energy, energy-lqg, mpc, mpc-lqg"),
+    (["--controllers", "learned"], "glider-compare: error: controller 'learned' (or 'ddpg') needs --policy (a "
+                                   "glider-train .pt, an SB3 .zip or module:attr)"),
     (["--footprint-bearings", "2"], "glider-compare: error: --footprint-bearings must be at least 4, got 2"),
 ])
 def test_compare_target_input_errors_are_one_line(tmp_path, capsys, extra, message) -> None:

@@ -240,3 +240,45 @@ def test_range_metric_ranks_successes_first_and_always_keeps_a_best(tmp_path: Pa
     assert (tmp_path / "best.pt").is_file() and (evals.termination != "ground").all()
     assert trainer.best_score == pytest.approx(evals.range_km.max())
     assert (evals.successes == 0).all() and evals.best.sum() >= 1
+
+
+def test_the_target_task_learns_from_guidance_labels_and_flies_in_compare(tmp_path: Path) -> None:
+    """task "target": each episode aims at a point drawn in the footprint, the network reads the 21 target features,
+    the energy guidance labels every state (DAgger), a row's miss_m is the distance to the aim point at the end;
+    glider-compare --task target flies the checkpoint."""
+    from glider_rl.cli import compare_main
+    from glider_rl.controllers.guidance import make_guidance
+    from glider_rl.dynamics.footprint import FootprintConfig
+    from glider_rl.envs.observations import TARGET_FEATURE_NAMES, features
+    from glider_rl.envs.target import TargetConfig, TargetEnv
+
+    config = replace(TINY, episodes=None, steps=120, task="target", observation="extended", exploration="lqr",
+                     demonstrator="energy", demonstrator_labels=True, exploration_steps=40, max_flight_time_s=6.0,
+                     chunk_size=8, updates_per_step=0.1, footprint_bearings=8, footprint_nodes=30)  # test_footprint's
+    trainer = train(tmp_path / "run", config)
+    env = TargetEnv(launch="LC2", reward="range", max_flight_time_s=6.0,
+                    target=TargetConfig(footprint=FootprintConfig(bearings=8, nodes=30)))
+    scale, guidance = trainer.collector.action_scale, make_guidance("energy", "LC2", env.sim)
+    ends, episode, ended = [], 0, True
+    for i in range(120):  # the buffer's states, rebuilt by flying its actions: advice = the reset guidance's there
+        if ended:
+            guidance.reset()
+            obs, _ = env.reset(seed=episode_seed(config.seed, episode))
+            episode += 1
+        np.testing.assert_array_equal(trainer.buffer.obs[i], features(obs, 0.0))
+        np.testing.assert_allclose(trainer.buffer.advice[i], np.clip(guidance(obs) / scale, -1.0, 1.0), atol=1e-6,
+                                   err_msg=f"step {i}")
+        obs, _, terminated, truncated, info = env.step(trainer.buffer.action[i] * scale)
+        ended = terminated or truncated or i == 119  # the budget's last step ends the last episode
+        if ended:
+            ends.append(info["miss_m"])
+    assert trainer.buffer.obs.shape[1] == len(TARGET_FEATURE_NAMES) == 21
+    rows = [r for r in trainer.rows if r["kind"] == "train"]
+    assert [r["miss_m"] for r in rows] == pytest.approx(ends, rel=1e-9)  # 6 s in: still kilometres from the aim
+    assert min(ends) > 1_000.0 and not any(r["successes"] for r in rows)
+    out = tmp_path / "cmp"
+    assert compare_main(["--task", "target", "--controllers", "learned", "--policy", str(tmp_path / "run" / "best.pt"),
+                         "--launch", "LC2", "--runs", "1", "--max-flight-time-s", "5", "--footprint-bearings", "8",
+                         "--footprint-nodes", "30", "--figures", "none", "--quiet", "--out", str(out)]) == 0
+    summary = pd.read_csv(out / "summary.csv")
+    assert list(summary.controller) == ["ddpg"] and summary.miss_m.iloc[0] > 1_000.0

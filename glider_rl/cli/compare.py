@@ -41,7 +41,8 @@ def main(argv: list[str] | None = None) -> int:
     controllers = parser.add_argument_group("controllers", "what flies (a learned --policy and the baselines)")
     controllers.add_argument("--controllers", nargs="+", default=None,
                              help=f"any of {', '.join(scenarios.CONTROLLERS)} ('learned' or 'ddpg' is the --policy); "
-                                  f"--task target: {', '.join(GUIDANCE)} (default: the baselines of the task, "
+                                  f"--task target: {', '.join(GUIDANCE)} or learned (a target policy such as "
+                                  f"target.pt) (default: the baselines of the task, "
                                   f"{' and '.join(GUIDANCE_BASELINES)})")
     controllers.add_argument("--policy", default=None,
                              help="the learned controller: a glider-train checkpoint (.pt), a Stable-Baselines3 model "
@@ -162,7 +163,8 @@ def _check_compare_args(args: argparse.Namespace) -> tuple[str, object] | None:
 
     _check_task(args)
     scenarios.check_inputs(args.controllers, args.launch, args.condition, args.runs, args.policy, args.limit,
-                           args.uncertainty, GUIDANCE if args.task == "target" else scenarios.CONTROLLERS)
+                           args.uncertainty, (*scenarios.LEARNED, *GUIDANCE) if args.task == "target"
+                           else scenarios.CONTROLLERS)
     if not (math.isfinite(args.course_tolerance_km) and args.course_tolerance_km > 0):
         raise scenarios.CompareError(f"--course-tolerance-km must be a positive number, got {args.course_tolerance_km}")
     args.env_kwargs = airframe(args)
@@ -270,7 +272,7 @@ def _run_comparison(args: argparse.Namespace, argv: list[str] | None, learner) -
         torch.set_num_threads(1)  # as in every pool worker: --jobs 1 and --jobs N fly the same numbers
     launches = [a.upper() for a in args.launch]
     if args.task == "target":
-        return _run_target(args, argv, launches)
+        return _run_target(args, argv, launches, learner)
     todo = scenarios.grid(args.controllers, launches, args.condition, args.runs, args.seed, args.uncertainty)
     runs_dir = args.out / "runs"
     done, damaged = _kept_rows(todo, runs_dir)
@@ -312,7 +314,7 @@ def _run_comparison(args: argparse.Namespace, argv: list[str] | None, learner) -
     return _said_errors(summary)
 
 
-def _run_target(args: argparse.Namespace, argv: list[str] | None, launches: list[str]) -> int:
+def _run_target(args: argparse.Namespace, argv: list[str] | None, launches: list[str], learner) -> int:
     """``--task target``: the footprints solved once here, the runs flown (and resumed) as the glide's, the miss
     tables and a figure per cell written."""
     from tqdm import tqdm
@@ -335,7 +337,7 @@ def _run_target(args: argparse.Namespace, argv: list[str] | None, launches: list
     def keep(row: dict) -> None:
         write_json(runs_dir / f"{scenarios.scenario_of(row).name}.json", row)
 
-    summary = runner.run_all(remaining, None, args.out / "trajectories", args.jobs, disperse=not args.no_dispersion,
+    summary = runner.run_all(remaining, learner, args.out / "trajectories", args.jobs, disperse=not args.no_dispersion,
                              progress=lambda it: tqdm(it, total=len(remaining), unit="glide", disable=args.quiet,
                                                       dynamic_ncols=True),
                              env_kwargs=args.env_kwargs, on_row=keep, done=list(done.values()), backend=args.backend,

@@ -121,7 +121,7 @@ def _list_configs() -> int:
 
 
 def _recipes() -> list[str]:
-    """Each shipped recipe as ``name: budget, launches, condition, reward, observation, exploration``."""
+    """Each shipped recipe as ``name: budget, launches, condition, reward, observation, exploration[, task]``."""
     from glider_rl.common.records import read_json
     from glider_rl.sim.assets import configs_dir, shipped_configs
 
@@ -130,9 +130,11 @@ def _recipes() -> list[str]:
         data = read_json(configs_dir() / f"{name}.json", "a shipped recipe")
         budget = f"{data['steps']} steps" if data.get("steps") else f"{data.get('episodes')} episodes"
         launches = "+".join(data.get("launches") or [data.get("launch", "LC1")])
+        target = data.get("task") == "target"  # rewarded by its env: the miss at the aim point
         lines.append(f"{name}: {budget}, {launches}, {data.get('condition', 'calm')}, reward "
-                     f"{data.get('reward', 'paper')}, observation {data.get('observation', 'state')}, exploration "
-                     f"{data.get('exploration', 'random')}")
+                     f"{'target' if target else data.get('reward', 'paper')}, observation "
+                     f"{data.get('observation', 'state')}, exploration {data.get('exploration', 'random')}"
+                     + (", task target" if target else ""))
     return lines
 
 

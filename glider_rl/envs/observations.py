@@ -2,10 +2,11 @@
 
 An observation is the 12-state of eq. (2) (``properties.STATE_NAMES``), to which
 ``"extended"`` appends ``EXTENDED_NAMES`` and ``"navigation"`` appends ``NAVIGATION_NAMES``'s
-last entry too (19 and 20 values). ``INDEX`` names every position, so a reader writes
-``obs[INDEX["h"]]``, never ``obs[9]``. ``features`` turns a full observation into the network
-input of ``glider_rl.rl.ddpg`` (``feature_names``): the course-frame quantities a policy
-needs, none that depend on where the launch was.
+last entry too (19 and 20 values); the target task (``envs.target``) appends ``TARGET_CHANNELS``
+to ``"extended"`` (22). ``INDEX`` names every position, so a reader writes ``obs[INDEX["h"]]``,
+never ``obs[9]``. ``features`` turns a full observation into the network input of
+``glider_rl.rl.ddpg`` (``feature_names``): the course-frame quantities a policy needs, none that
+depend on where the launch was.
 """
 
 from __future__ import annotations
@@ -28,6 +29,8 @@ INDEX = {name: i for i, name in enumerate(_LAYOUTS["navigation"])}  # a full obs
 POSITION = (INDEX["P_N"], INDEX["P_E"])  # what exclude_position drops
 _EXTENDED_LOW = np.array([-math.pi / 2, -math.pi / 2, 0.0, -1.0e6, -math.pi, -1.0, -1.0])
 _EXTENDED_HIGH = np.array([math.pi / 2, math.pi / 2, 3.0, 1.0e6, math.pi, 1.0, 1.0])
+# the target task's channels, appended to "extended": where the aim point is (envs.target documents them)
+TARGET_CHANNELS = ("target_distance_ft", "target_bearing_rad", "energy_margin_ft")
 _INTEGRAL_BOUND_FT_S = 1.0e10  # 1e6 ft (the cross-range bound) for 10^4 s, beyond any glide
 
 
@@ -69,12 +72,21 @@ EXTENDED_FEATURE_NAMES = (*FEATURE_NAMES, "alpha", "beta", "mach", "course_error
 # clipped at a radar altimeter's range: the float below about 500 ft then spans the input, where in h it is 1-2 %
 NAVIGATION_FEATURE_NAMES = (*EXTENDED_FEATURE_NAMES, "crossrange_integral", "low_altitude")
 LOW_ALTITUDE_FT = 2_500.0  # a radar altimeter's range (the bundled terrain is at sea level, so h is above ground)
-_FEATURES = {"state": FEATURE_NAMES, "extended": EXTENDED_FEATURE_NAMES, "navigation": NAVIGATION_FEATURE_NAMES}
-_MODE_OF_LENGTH = {len(names): mode for mode, names in _LAYOUTS.items()}
+# from the target task's observation: its three channels, the low altitude (the flare over the aim point), and the
+# elevation of the aim point below the horizon, atan(h / distance): the flight path that reaches it
+TARGET_FEATURE_NAMES = (*EXTENDED_FEATURE_NAMES, "target_distance", "target_bearing", "energy_margin", "low_altitude",
+                        "aim_elevation")
+_FEATURES = {"state": FEATURE_NAMES, "extended": EXTENDED_FEATURE_NAMES, "navigation": NAVIGATION_FEATURE_NAMES,
+             "target": TARGET_FEATURE_NAMES}
+_MODE_OF_LENGTH = {**{len(names): mode for mode, names in _LAYOUTS.items()},
+                   len(_LAYOUTS["extended"]) + len(TARGET_CHANNELS): "target"}
 
 
-def feature_names(observation: str) -> tuple[str, ...]:
-    """The network inputs for an env observation mode ("state", "extended" or "navigation")."""
+def feature_names(observation: str, task: str = "glide") -> tuple[str, ...]:
+    """The network inputs for an env observation mode ("state", "extended" or "navigation"); ``task="target"``:
+    the target task's, over "extended"."""
+    if task == "target":
+        return _FEATURES["target"]
     return _FEATURES[check_observation(observation)]
 
 
@@ -82,8 +94,8 @@ def features(obs: np.ndarray, course_rad: float) -> np.ndarray:
     """The network input from the env's observation, float32: shape (..., 11) from the 12-state of eq. (2),
     (..., 16) from the 19 of ``observation="extended"`` (alpha, beta, Mach, the course error and the energy
     height appended), (..., 18) from the 20 of ``observation="navigation"`` (the cross-range integral, and
-    ``min(h, LOW_ALTITUDE_FT)``). The mode is the vector's length; an ``exclude_position`` observation has no
-    cross-range to compute and is refused.
+    ``min(h, LOW_ALTITUDE_FT)``), (..., 21) from the target task's 22 (``TARGET_FEATURE_NAMES``). The mode is the
+    vector's length; an ``exclude_position`` observation has no cross-range to compute and is refused.
 
     psi becomes the heading error to the course (wrapped, so north is not split between 0
     and 2 pi), and P_N, P_E become the cross-range; the downrange is left out so the policy
@@ -103,4 +115,7 @@ def features(obs: np.ndarray, course_rad: float) -> np.ndarray:
     if mode == "navigation":
         i = INDEX["crossrange_integral"]
         parts += [x[..., i:i + 1], np.minimum(x[..., INDEX["h"]:INDEX["h"] + 1], LOW_ALTITUDE_FT)]
+    if mode == "target":
+        h, distance = x[..., INDEX["h"]:INDEX["h"] + 1], x[..., -3:-2]
+        parts += [x[..., -3:], np.minimum(h, LOW_ALTITUDE_FT), np.arctan2(h, np.maximum(distance, 1.0))]
     return np.concatenate(parts, axis=-1).astype(np.float32)

@@ -21,8 +21,6 @@ from glider_rl.envs.glider_env import EnvConfig, GliderEnv, as_launch
 from glider_rl.envs.reward import Flight, left_envelope
 from glider_rl.sim.launch import LaunchCondition
 
-TARGET_CHANNELS = ("target_distance_ft", "target_bearing_rad", "energy_margin_ft")
-
 
 @dataclass(frozen=True)
 class Aim:

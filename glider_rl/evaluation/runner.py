@@ -85,7 +85,8 @@ def _lqr(controller: str, launch: str, sim: GliderSim) -> Policy:
     return _CACHE[key]
 
 
-def _learned(source: PolicySource, launch: str) -> Learned:
+def learned_policy(source: PolicySource, launch: str) -> Learned:
+    """The learned controller of ``source`` for a launch's course, loaded once per worker process."""
     key = (source, launch, tuple(source_digests(source).values()))  # a file rewritten in place is another policy
     if key not in _CACHE:
         _CACHE[key] = load(source, get_launch(launch).heading_deg)
@@ -150,7 +151,7 @@ def fly_scenario(args: tuple[Scenario, Learner, str | None, bool, dict[str, Any]
     row = scenario_row(scenario)
     pause_point("compare.fly")
     try:
-        learned = _learned(learner[1], scenario.launch) if learner and scenario.controller == learner[0] else None
+        learned = learned_policy(learner[1], scenario.launch) if learner and scenario.controller == learner[0] else None
         env = GliderEnv(launch=scenario.launch, condition=scenario.condition, uncertainty=scenario.uncertainty,
                         dispersion=Dispersion() if disperse and not nominal else None,
                         **env_kwargs, **(learned.env if learned else {}))

@@ -55,17 +55,19 @@ def _guidance(controller: str, launch: str, env: TargetEnv):
 def fly_target(args: tuple[Scenario, Any, str | None, bool, dict[str, Any], str, int | None, bool]) -> dict[str, Any]:
     """One glide to the run's aim point; writes its trajectory and returns its row (never raises).
 
-    Takes ``runner.fly_scenario``'s arguments, so ``runner.run_all`` dispatches it; the learner and the
-    limit mode are not used.
+    Takes ``runner.fly_scenario``'s arguments, so ``runner.run_all`` dispatches it: the learner (label,
+    PolicySource) flies the runs of its label, a guidance law the others; the limit mode is not used.
     """
-    from glider_rl.evaluation.runner import keep_trajectory
+    from glider_rl.evaluation.runner import keep_trajectory, learned_policy
 
-    scenario, _, trajectory_dir, disperse, env_kwargs, _, parent_pid, ship = args
+    scenario, learner, trajectory_dir, disperse, env_kwargs, _, parent_pid, ship = args
     row = scenario_row(scenario)
     try:
+        learned = learned_policy(learner[1], scenario.launch) if learner and scenario.controller == learner[0] \
+            else None
         env = TargetEnv(launch=scenario.launch, condition=scenario.condition, uncertainty=scenario.uncertainty,
-                        dispersion=Dispersion() if disperse else None, **env_kwargs)
-        policy = _guidance(scenario.controller, scenario.launch, env)
+                        dispersion=Dispersion() if disperse else None, **env_kwargs, **(learned.env if learned else {}))
+        policy = learned.policy if learned else _guidance(scenario.controller, scenario.launch, env)
         episode = fly(env, policy, seed=scenario.seed)
     except Exception as error:  # a broken run is a result, not the end
         return error_row(scenario, error)

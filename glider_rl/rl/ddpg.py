@@ -359,11 +359,13 @@ class DDPGPolicy:
             actor.load_state_dict(agent["actor"])
         except (KeyError, RuntimeError, TypeError, ValueError) as error:
             raise CheckpointError(f"checkpoint {path} does not match this DDPG: {_first_line(error)}") from None
-        if actor.net[0].in_features not in {len(feature_names(mode)) for mode in OBSERVATIONS}:
+        if actor.net[0].in_features not in {*(len(feature_names(mode)) for mode in OBSERVATIONS),
+                                            len(feature_names("extended", task="target"))}:
             raise CheckpointError(f"checkpoint {path} expects {actor.net[0].in_features} inputs, not the "
                                   f"{len(FEATURE_NAMES)} features {FEATURE_NAMES} (or the "
                                   f"{len(EXTENDED_FEATURE_NAMES)} with the extended observation, "
-                                  f"{len(NAVIGATION_FEATURE_NAMES)} with navigation)")
+                                  f"{len(NAVIGATION_FEATURE_NAMES)} with navigation, "
+                                  f"{len(feature_names('extended', task='target'))} for the target task)")
         return cls(actor, course_deg, config.action_scale)
 
     def reset(self) -> None:

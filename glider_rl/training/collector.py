@@ -15,8 +15,10 @@ from typing import TYPE_CHECKING, Any, NamedTuple
 import numpy as np
 
 from glider_rl.common.pause import pause_point
+from glider_rl.dynamics.footprint import FootprintConfig
 from glider_rl.envs.glider_env import Dispersion, GliderEnv
 from glider_rl.envs.observations import energy_height_of, features
+from glider_rl.envs.target import TargetConfig, TargetEnv
 from glider_rl.rl.buffer import Step
 
 if TYPE_CHECKING:
@@ -34,11 +36,16 @@ class EpisodeEnd(NamedTuple):
 
 
 def make_env(config: TrainConfig, launch: str, dispersion: bool | None = None) -> GliderEnv:
-    """A training (``dispersion=None``: the config's dispersions) or evaluation env of a run."""
+    """A training (``dispersion=None``: the config's dispersions) or evaluation env of a run: the glide task's, or
+    the target task's (``envs.target``, which draws an aim point per episode and rewards the miss)."""
     disperse = config.dispersion if dispersion is None else dispersion
-    return GliderEnv(launch=launch, condition=config.condition, reward=config.reward, observation=config.observation,
-                     max_flight_time_s=config.max_flight_time_s, dispersion=Dispersion() if disperse else None,
-                     uncertainty=config.uncertainty)
+    kwargs = dict(launch=launch, condition=config.condition, reward=config.reward, observation=config.observation,
+                  max_flight_time_s=config.max_flight_time_s, dispersion=Dispersion() if disperse else None,
+                  uncertainty=config.uncertainty)
+    if config.task == "target":
+        footprint = FootprintConfig(bearings=config.footprint_bearings, nodes=config.footprint_nodes)
+        return TargetEnv(target=TargetConfig(footprint=footprint), **kwargs)
+    return GliderEnv(**kwargs)
 
 
 def episode_seed(seed: int, episode: int) -> int:
@@ -125,9 +132,18 @@ class Collector:
         alphas = cfg.demo_alpha_deg or (None,)
         key = (self.env_for(episode).launch.name, alphas[episode % len(alphas)])
         if key not in self._demonstrators:
-            from glider_rl.controllers.lqr import LQRConfig, make_lqr
-
-            self._demonstrators[key] = make_lqr(cfg.demonstrator, self.env_for(episode).launch, LQRConfig(
-                alpha_deg=key[1], flare_clearance_ft=cfg.demo_flare_clearance_ft),
-                                                course_deg=math.degrees(self.course_rad))
+            self._demonstrators[key] = self._demonstrator(episode, key[1])
         return np.clip(self._demonstrators[key](obs) / self.action_scale, -1.0, 1.0).astype(np.float32)
+
+    def _demonstrator(self, episode: int, alpha_deg: float | None) -> Any:
+        """The config's demonstrator for an episode's launch: an LQR variant, or the target task's guidance law."""
+        cfg, env = self.config, self.env_for(episode)
+        if cfg.task == "target":
+            from glider_rl.controllers.guidance import make_guidance
+
+            return make_guidance(cfg.demonstrator, env.launch.name, env.sim)
+        from glider_rl.controllers.lqr import LQRConfig, make_lqr
+
+        return make_lqr(cfg.demonstrator, env.launch, LQRConfig(alpha_deg=alpha_deg,
+                                                                flare_clearance_ft=cfg.demo_flare_clearance_ft),
+                        course_deg=math.degrees(self.course_rad))

@@ -20,15 +20,23 @@ from glider_rl.sim.launch import get_launch
 from glider_rl.sim.uncertainty import LEVELS
 
 EXPLORATIONS = ("random", "lqr")
+TASKS = ("glide", "target")
 # LQR variants that demonstrate; "lqr-optimal" tracks the range limit of the nominal launch in calm air (one plan
 # per launch, solved once and cached), whatever the episode's dispersion and wind
 DEMONSTRATORS = ("lqr", "lqr-integral", "lqr-glide", "lqr-optimal")
+# the target task's demonstrators: its guidance laws over lqr-glide (controllers.guidance)
+TARGET_DEMONSTRATORS = ("mpc", "energy")
 
 
 @dataclass(frozen=True)
 class TrainConfig:
     """One training run. Budget: ``episodes`` or ``steps`` (env steps), whichever is given."""
 
+    # "glide": Sec. 3's maximum-range glide; "target": glide to an aim point drawn per episode in the footprint
+    # (envs.target, whose reward replaces `reward`)
+    task: str = "glide"
+    footprint_bearings: int = 36  # the target task: the footprint's bearings (glider-compare's --footprint-bearings)
+    footprint_nodes: int = 80  # the target task: its collocation intervals per bearing (--footprint-nodes)
     launch: str = "LC1"
     launches: tuple[str, ...] = ()  # option: several launches, episode i (training and evaluation) from launches[i % n]
     condition: str = "calm"
@@ -42,7 +50,9 @@ class TrainConfig:
     exploration_steps: int = 10_000  # Sec. 3: random actions before learning; paper gives no count
     exploration: str = "random"  # Sec. 3: "random"; option "lqr": the LQR's glides (plus demo_noise) as demonstrations
     demo_noise: float = 0.02  # Gaussian noise on the LQR's fin commands (env units) during "lqr" exploration
-    demonstrator: str = "lqr"  # "lqr" exploration: which LQR variant demonstrates (DEMONSTRATORS)
+    # "lqr" exploration: which LQR variant demonstrates (DEMONSTRATORS); the target task's: a guidance law
+    # (TARGET_DEMONSTRATORS)
+    demonstrator: str = "lqr"
     demo_alpha_deg: tuple[float, ...] = ()  # "lqr" exploration: one LQR per alpha, in turn (empty: launch trim)
     # demonstrator "lqr-optimal": the floor of its reference altitude (LQRConfig.flare_clearance_ft), so the float
     # that ends the optimal glide is demonstrated at a height a cloned policy can hold without touching the ground
@@ -93,9 +103,13 @@ class TrainConfig:
             raise ValueError(f"the budget must be positive, got {budget}")
 
     def _check_choices(self) -> None:
-        for name, valid in (("best_metric", ("return", "range_km")), ("exploration", EXPLORATIONS),
-                            ("observation", OBSERVATIONS), ("demonstrator", DEMONSTRATORS),
-                            ("uncertainty", tuple(LEVELS))):
+        choices = [("task", TASKS), ("best_metric", ("return", "range_km")), ("exploration", EXPLORATIONS),
+                   ("observation", OBSERVATIONS), ("uncertainty", tuple(LEVELS))]
+        if self.task == "glide":
+            choices.append(("demonstrator", DEMONSTRATORS))
+        elif self.exploration == "lqr":  # the target task has no LQR default: a demonstrator is named when one flies
+            choices.append(("demonstrator", TARGET_DEMONSTRATORS))
+        for name, valid in choices:
             if getattr(self, name) not in valid:
                 raise ValueError(f"unknown {name} {getattr(self, name)!r}; valid: {', '.join(valid)}")
         headings = {get_launch(name).heading_deg for name in self.training_launches()}
@@ -133,15 +147,25 @@ class TrainConfig:
             raise ValueError("privileged_labels needs exploration 'lqr' (the demonstrator that labels)")
         if self.handover_share > 0.0 and self.exploration != "lqr":
             raise ValueError("handover_share needs exploration 'lqr' (the demonstrator that flies the handover)")
+        if self.footprint_bearings < 4 or self.footprint_nodes < 10:  # glider-compare's bounds on its options
+            raise ValueError(f"footprint_bearings must be at least 4 and footprint_nodes at least 10, got "
+                             f"{self.footprint_bearings} and {self.footprint_nodes}")
+        if self.task == "target" and self.observation != "extended":
+            raise ValueError(f"the target task observes 'extended' and its aim point, got observation "
+                             f"{self.observation!r}")
 
     def _check_buffer_fits(self) -> None:
         """A replay buffer larger than half this machine's memory is refused before it is allocated."""
-        inputs = len(feature_names(self.observation))
+        inputs = len(self.feature_names())
         need = ReplayBuffer.bytes_per_transition(inputs, 2) * self.agent.buffer_size
         memory = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
         if need > memory / 2:
             raise ValueError(f"config field agent.buffer_size {self.agent.buffer_size} needs {need / 2**30:.1f} GiB "
                              f"of replay buffer; this machine has {memory / 2**30:.1f} GiB (at most half is allowed)")
+
+    def feature_names(self) -> tuple[str, ...]:
+        """The network's inputs (envs.observations): the observation's, or the target task's."""
+        return feature_names(self.observation, self.task)
 
     def training_launches(self) -> tuple[str, ...]:
         """The launches episodes are flown from, in turn."""

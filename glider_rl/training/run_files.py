@@ -26,7 +26,7 @@ from glider_rl.viz.plots import plot_learning_curve
 
 # successes: of the episode (0 or 1) or of the evaluation's episodes; best: the evaluation that wrote best.pt
 PROGRESS_COLUMNS = ("kind", "episode", "env_steps", "return", "range_km", "crosstrack_km", "flight_time_s",
-                    "termination", "successes", "best", "wall_s")
+                    "termination", "successes", "best", "wall_s", "miss_m")  # miss_m: the target task's, else empty
 
 
 class RunFiles:

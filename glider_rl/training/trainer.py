@@ -43,9 +43,8 @@ import torch
 from glider_rl.common.pause import pause_point
 from glider_rl.common.records import run_metadata
 from glider_rl.envs.glider_env import CONTROL_HZ, GliderEnv
-from glider_rl.envs.observations import feature_names
 from glider_rl.envs.reward import PaperReward
-from glider_rl.evaluation.rollout import fly, succeeded
+from glider_rl.evaluation.rollout import fly, reached_ground, succeeded
 from glider_rl.rl.buffer import Feeder, NStep, ReplayBuffer, Step
 from glider_rl.rl.ddpg import DDPG, DDPGPolicy
 from glider_rl.sim.assets import aircraft_digest
@@ -56,6 +55,7 @@ from glider_rl.training.run_files import RunFiles
 
 _RANGE_RANKS = 1_000.0  # km: more than any glide's range, so one more success outranks any range
 EVAL_SEED = 1_000_000  # evaluation episodes use seeds EVAL_SEED + i, never drawn in training
+TARGET_HIT_M = 200.0  # m: a target glide succeeds on the ground within this of its aim point (issue 25's learned goal)
 
 
 class Interrupted(Exception):
@@ -100,7 +100,7 @@ class Trainer:
         self.collector = Collector(config)
         self.eval_envs = [make_env(config, launch, dispersion=False) for launch in config.training_launches()]
         self.course_rad = self.collector.course_rad
-        inputs = len(feature_names(config.observation))
+        inputs = len(config.feature_names())
         self.agent = DDPG(inputs, 2, config.agent, seed=config.seed)
         self.buffer = ReplayBuffer(config.agent.buffer_size, inputs, 2)
         self.feeder = Feeder(self.buffer, NStep(config.agent.n_step, config.agent.gamma), config.chunk_size,
@@ -233,10 +233,18 @@ class Trainer:
     def _train_row(self, end: EpisodeEnd) -> dict[str, Any]:
         info = end.info
         termination, crosstrack_km = info["termination"] or "truncated", info["crossrange_m"] / 1000.0
+        miss_m = info.get("miss_m", math.nan)
         return {"kind": "train", "episode": self.episode, "env_steps": self.env_steps, "return": end.total_return,
                 "range_km": info["downrange_m"] / 1000.0, "crosstrack_km": crosstrack_km,
                 "flight_time_s": info["time_s"], "termination": termination,
-                "successes": int(succeeded(termination, crosstrack_km)), "best": False}
+                "successes": int(self._succeeded(termination, crosstrack_km, miss_m)), "best": False, "miss_m": miss_m}
+
+    def _succeeded(self, termination: str, crosstrack_km: float, miss_m: float) -> bool:
+        """The glide task's success (on the ground, on course), or the target task's (on the ground, within
+        ``TARGET_HIT_M`` of the aim point)."""
+        if self.config.task == "target":
+            return bool(reached_ground(termination)) and miss_m <= TARGET_HIT_M
+        return bool(succeeded(termination, crosstrack_km))
 
     def _explore(self, advice: np.ndarray | None) -> np.ndarray:
         """An exploration-phase action in the actor's units: uniform random, or the demonstrator's plus noise."""
@@ -309,16 +317,20 @@ class Trainer:
     def _evaluate(self) -> None:
         actor = DDPGPolicy(self.agent.actor, math.degrees(self.course_rad), self.config.agent.action_scale)
         policy = _Stoppable(actor, self._check_stop)
-        envs = self.eval_envs
-        episodes = [fly(envs[i % len(envs)], policy, seed=EVAL_SEED + i) for i in range(self.config.eval_episodes)]
-        s = [e.summary for e in episodes]
+        envs, s, misses = self.eval_envs, [], []
+        for i in range(self.config.eval_episodes):
+            env = envs[i % len(envs)]
+            s.append(fly(env, policy, seed=EVAL_SEED + i).summary)
+            misses.append(env.miss_m() if self.config.task == "target" else math.nan)
         row = {"kind": "eval", "episode": self.episode, "env_steps": self.env_steps,
                "return": float(np.mean([x.episode_return for x in s])),
                "range_km": float(np.mean([x.range_km for x in s])),
                "crosstrack_km": float(np.mean([x.crosstrack_km for x in s])),
                "flight_time_s": float(np.mean([x.flight_time_s for x in s])),
                "termination": "/".join(sorted({x.termination for x in s})),
-               "successes": sum(x.succeeded() for x in s), "best": False, "wall_s": self.wall_s}
+               "successes": sum(self._succeeded(x.termination, x.crosstrack_km, miss)
+                                for x, miss in zip(s, misses, strict=True)),
+               "best": False, "wall_s": self.wall_s, "miss_m": float(np.median(misses))}
         self.rows.append(row)
         score = row[self.config.best_metric]
         if self.config.best_metric == "range_km":  # the most successful evaluation, then the longest
@@ -387,7 +399,7 @@ class Trainer:
             raise ValueError(f"cannot resume {self.files.last}: the aircraft's XML files changed since it was written")
 
     def write_config(self) -> None:
-        names = feature_names(self.config.observation)
+        names = self.config.feature_names()
         self.files.write_config({"train": asdict(self.config), "features": names, "reward_weights": self.reward_weights,
                                  **run_metadata(self.config.seed)})
 

@@ -319,15 +319,19 @@ def robustness(stats: pd.DataFrame, png: Path) -> Path:
 
 
 def plot_learning_curve(progress_csv: Path, png: Path) -> None:
-    """Episode return against episode (the analogue of the paper's Fig. 8), evaluations marked."""
+    """Episode return against episode (the analogue of the paper's Fig. 8), evaluations marked; below it the range,
+    or a target run's miss distance (an evaluation's: the median of its glides)."""
     rows = pd.read_csv(progress_csv)
+    target = "miss_m" in rows and rows.miss_m.notna().any()
     fig, (ax_ret, ax_range) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
     for kind, style in (("train", dict(lw=0.8, alpha=0.7)), ("eval", dict(marker="o", lw=1.5))):
         part = rows[rows.kind == kind]
         ax_ret.plot(part.episode, part["return"], label=kind, **style)
-        ax_range.plot(part.episode, part.range_km, label=kind, **style)
+        ax_range.plot(part.episode, part.miss_m if target else part.range_km, label=kind, **style)
     ax_ret.set_ylabel("episode return")
-    ax_range.set_ylabel("range [km]")
+    ax_range.set_ylabel("miss [m]" if target else "range [km]")
+    if target:
+        ax_range.set_yscale("log")
     ax_range.set_xlabel("episode")
     ax_ret.legend()
     ax_ret.set_title("Learning curve (cf. Fig. 8)")
