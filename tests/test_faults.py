@@ -27,12 +27,15 @@ SMALL = ["--controllers", "lqr", "--launch", "LC2", "--condition", "calm", "--ru
          "--max-flight-time-s", "20", "--limit", "none", "--quiet"]
 
 
-def start(argv: list[str], pause_at: str | None = None, hook_dir: Path | None = None) -> subprocess.Popen:
+def start(argv: list[str], pause_at: str | None = None, hook_dir: Path | None = None,
+          sigint_ignored: bool = False) -> subprocess.Popen:
+    """``glider-compare argv`` in its own session; ``sigint_ignored``: as a script's ``cmd &`` starts it."""
     env = {**os.environ, "PYTHONPATH": str(TESTS), "PYTHONFAULTHANDLER": "1"}  # SIGABRT dumps every thread
     if pause_at is not None:
         env[ENV_VAR] = f"{pause_at}:{hook_dir}"
+    ignore = (lambda: signal.signal(signal.SIGINT, signal.SIG_IGN)) if sigint_ignored else None  # kept across exec
     return subprocess.Popen([COMPARE, *argv], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            start_new_session=True)
+                            start_new_session=True, preexec_fn=ignore)
 
 
 def communicate(proc: subprocess.Popen, timeout: float) -> tuple[str, str]:
@@ -138,12 +141,16 @@ def test_ctrl_c_stops_within_seconds_with_one_line(tmp_path: Path) -> None:
     assert not running(worker)
 
 
-@pytest.mark.parametrize("to_group", [False, True])
-def test_sigterm_stops_as_ctrl_c_does_with_status_143(tmp_path: Path, to_group: bool) -> None:
-    """What Slurm, Kubernetes (the parent alone) and ``timeout`` (the process group) send."""
+@pytest.mark.parametrize(("to_group", "sigint_ignored", "jobs"),
+                         [(False, False, 2), (True, False, 2), (False, True, 1), (False, True, 2)])
+def test_sigterm_stops_as_ctrl_c_does_with_status_143(tmp_path: Path, to_group: bool, sigint_ignored: bool,
+                                                      jobs: int) -> None:
+    """What Slurm, Kubernetes (the parent alone) and ``timeout`` (the process group) send; also to a comparison
+    started in a script's background, with SIGINT ignored: with one job it used to ignore SIGTERM too, and fly on to
+    its end."""
     hook = tmp_path / "hook"
     hook.mkdir()
-    proc = start([*SMALL, "--out", str(tmp_path / "out"), "--jobs", "2"], "compare.fly", hook)
+    proc = start([*SMALL, "--out", str(tmp_path / "out"), "--jobs", str(jobs)], "compare.fly", hook, sigint_ignored)
     worker = int(wait_for(hook / "paused"))
     (os.killpg if to_group else os.kill)(proc.pid, signal.SIGTERM)
     _, err = communicate(proc, timeout=30)

@@ -30,9 +30,16 @@ def _forward(signum: int, frame: FrameType | None) -> None:
 
 
 def sigterm_as_interrupt() -> None:
-    """From now on, SIGTERM in this process acts as Ctrl-C (main thread only; elsewhere a no-op)."""
+    """From now on, SIGTERM in this process acts as Ctrl-C (main thread only; elsewhere a no-op).
+
+    A SIGINT ignored from the start is given Python's default handler first. A POSIX shell without job control
+    starts its background jobs so (``cmd &`` in a script, ``nohup``), and forwarded to that ignore, SIGTERM was
+    ignored too: such a comparison ran on to its end through ``kill`` and ``timeout``.
+    """
     _received.clear()
     if threading.current_thread() is threading.main_thread():
+        if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+            signal.signal(signal.SIGINT, signal.default_int_handler)
         signal.signal(signal.SIGTERM, _forward)
 
 
