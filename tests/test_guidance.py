@@ -7,8 +7,14 @@ import math
 import numpy as np
 import pytest
 
-from glider_rl.common.units import FT_TO_M
-from glider_rl.controllers.guidance import EnergyGuidance, make_guidance
+from glider_rl.common.units import FT_TO_M, wrap_pi
+from glider_rl.controllers.guidance import (
+    EnergyGuidance,
+    FinalApproach,
+    FinalApproachConfig,
+    WindEstimator,
+    make_guidance,
+)
 from glider_rl.controllers.lqr import make_lqr
 from glider_rl.dynamics.footprint import FootprintConfig
 from glider_rl.envs.glider_env import GliderEnv
@@ -52,6 +58,26 @@ def test_a_steered_lqr_holds_a_new_heading_in_heading_mode() -> None:
     assert math.degrees(obs[5]) == pytest.approx(30.0, abs=1.0)
     assert info["crossrange_m"] > 5_000.0  # it really turned away from the course (10 km in 90 s)
     lqr.steer(0.0, (0.0, 0.0))  # back to the design: the course through the launch point
+
+
+def test_the_last_leg_turns_its_heading_command_at_its_rate_from_the_heading_flown(env) -> None:
+    # the floor starts the leg wherever the aim point is: here 90 deg right of the nose (100 km away, so that the
+    # path pointed at it is a glide's). A step of the command to it (clipped to 15 deg) saturated the fins into an
+    # alpha exit in turbulence
+    config = FinalApproachConfig()
+    final = FinalApproach(config, WindEstimator(10.0, 0.1), 0.1)
+    lqr = make_lqr("lqr-glide", "LC2", sim=env.sim)
+    obs, _ = env.reset(seed=0, options={"aim": {"downrange_m": 0.0, "crossrange_m": 100_000.0}})
+    psi0, commands = float(obs[5]), []
+    for _ in range(8):  # 12 deg at 15 deg/s: inside the 15 deg of heading error handed to the LQR
+        x = obs.tolist()
+        final(lqr, x, 600.0, x[5] + x[-2])  # the aim point's bearing: the heading (calm, no crab) plus its channel
+        commands.append(lqr.course_rad)
+        obs, *_ = env.step(lqr(obs))
+    step = math.radians(config.heading_rate_dps) * 0.1
+    turns = wrap_pi(np.diff([psi0, *commands]))
+    assert np.all(np.abs(turns) <= step + 1e-9)
+    assert turns.sum() == pytest.approx(8 * step, rel=1e-6)  # turning right at the rate, toward the aim point
 
 
 def test_the_reach_table_is_the_inner_loops_own_glide(env, guidance) -> None:

@@ -143,7 +143,8 @@ def test_the_footprint_table_is_the_footprint_reports_and_the_limits() -> None:
 
 @pytest.mark.parametrize(("marker", "folder"), [("**Glides to aim points**", "target"),
                                               ("**Model-predictive glides to aim points**", "target/mpc"),
-                                              ("**Model-predictive glides with sensors**", "target/mpc/lqg")])
+                                              ("**Model-predictive glides with sensors**", "target/mpc/lqg"),
+                                              ("**Seed 1's best.pt on ten calm runs**", "target/learned")])
 def test_the_target_tables_are_their_summary_md(marker: str, folder: str) -> None:
     written = (REPO / "results" / folder / "summary.md").read_text().splitlines()[2:]
     rows = [[cell.strip() for cell in re.split(r"(?<!\\)\|", line.strip())[1:-1]] for line in written]

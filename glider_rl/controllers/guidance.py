@@ -103,8 +103,16 @@ class FinalApproachConfig:
     """Over the last this many seconds of flight the commands are held."""
     lead: float = 2.0
     """The heading command's lead: this times the ground track's error from the line of sight."""
+    max_lead_deg: float = 15.0
+    """The largest lead: it corrects the heading loop's lag of a few degrees; unbounded, a track 90 deg off the line
+    of sight led the command 180 deg further, and it turned away from the aim point."""
     max_heading_error_deg: float = 15.0
     """The largest heading error handed to the LQR."""
+    heading_rate_dps: float = 15.0
+    """How fast the heading command may move, from the heading flown when the leg starts: a leg started by the floor
+    with the aim point well off the nose stepped the command by the whole 15 deg, and the fins saturated into an
+    alpha exit. On ten turbulent tuning runs per launch (seed 300, ``mpc``): at 15 deg/s one left the envelope and
+    the largest other miss was 932 m; at 5 deg/s one and 2,396 m; unlimited two and 2,336 m (medians 14-15 m)."""
 
 
 @dataclass(frozen=True)
@@ -330,10 +338,12 @@ class FinalApproach:
         self.config, self._wind, self._dt = config, wind, control_dt_s
         self._limits = tuple(math.radians(a) for a in config.alpha_limits_deg)
         self._rate = math.radians(config.alpha_rate_dps) * control_dt_s
+        self._turn = math.radians(config.heading_rate_dps) * control_dt_s
         self.reset()
 
     def reset(self) -> None:
         self._integral, self._offset = 0.0, 0.0
+        self._heading: float | None = None  # the heading command, rad
 
     def starts(self, x: list[float]) -> bool:
         """Whether the last leg starts at this observation: inside ``distance_m`` or below ``floor_m``."""
@@ -354,8 +364,12 @@ class FinalApproach:
         wind_north, wind_east = self._wind.ne_fps
         across = -wind_north * math.sin(sight_rad) + wind_east * math.cos(sight_rad)
         crab = math.asin(min(max(across / max(airspeed_fps, 1.0), -0.5), 0.5))
-        lead = self.config.lead * wrap_pi(sight_rad - track_rad)
-        steer_heading(inner, x, sight_rad + lead - crab, self.config.max_heading_error_deg)
+        bound = math.radians(self.config.max_lead_deg)
+        lead = min(max(self.config.lead * wrap_pi(sight_rad - track_rad), -bound), bound)
+        if self._heading is None:
+            self._heading = x[_PSI]
+        self._heading += min(max(wrap_pi(sight_rad + lead - crab - self._heading), -self._turn), self._turn)
+        steer_heading(inner, x, self._heading, self.config.max_heading_error_deg)
 
     def _point_path(self, inner: LQRController | LQGController, x: list[float], gamma_rad: float) -> None:
         elevation = -math.atan2(max(x[_H], 0.0), x[-3])  # the line of sight's angle below the horizon, lambda

@@ -304,6 +304,11 @@ class LQRController:
         self._y_int = 0.0
         self._path = None
 
+    @property
+    def course_rad(self) -> float:
+        """The course (heading mode: the heading) the law holds, rad from north (:meth:`steer` moves it)."""
+        return self._course
+
     def steer(self, course_rad: float, through_ft: tuple[float, float] | None = None) -> None:
         """Hold another course: along the line through ``through_ft`` (P_N, P_E), or, with None, the heading alone.
 
