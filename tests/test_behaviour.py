@@ -41,6 +41,8 @@ def test_a_tiny_training_run_writes_the_recorded_progress(tmp_path: Path) -> Non
     Trainer(config, tmp_path).run(progress=False)
     now = pd.read_csv(tmp_path / "progress.csv").drop(columns="wall_s")
     then = pd.read_csv(GOLDEN / "tiny_progress.csv")
+    assert now.miss_m.isna().all()  # the target task's column, empty in a glide run (and not in the golden file)
+    now = now[then.columns]
     exact = ["kind", "episode", "env_steps", "termination", "successes", "best"]
     pd.testing.assert_frame_equal(now[exact], then[exact])
     pd.testing.assert_frame_equal(now.drop(columns=exact), then.drop(columns=exact), check_exact=False,

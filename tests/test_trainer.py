@@ -33,7 +33,7 @@ def test_run_writes_every_file_and_resumes(tmp_path: Path) -> None:
         assert (tmp_path / name).stat().st_size > 0, name
     progress = pd.read_csv(tmp_path / "progress.csv")
     assert list(progress.columns) == ["kind", "episode", "env_steps", "return", "range_km", "crosstrack_km",
-                                      "flight_time_s", "termination", "successes", "best", "wall_s"]
+                                      "flight_time_s", "termination", "successes", "best", "wall_s", "miss_m"]
     assert progress.best.tolist() == [False, False, True]  # the only evaluation wrote best.pt
     assert (progress.kind == "train").sum() == 2 and (progress.kind == "eval").sum() == 1  # the final one, once
     assert isinstance(DDPGPolicy.load(tmp_path / "best.pt"), DDPGPolicy)
@@ -68,6 +68,24 @@ def test_resume_refuses_another_runs_checkpoint(tmp_path: Path) -> None:
                                          r"'paper' now\)"):
         Trainer(replace(TINY, reward="paper"), tmp_path).resume()
     Trainer(replace(TINY, episodes=(TINY.episodes or 0) + 1), tmp_path).resume()  # a longer budget continues it
+
+
+def test_a_run_from_before_a_field_was_added_resumes_with_its_default(tmp_path: Path) -> None:
+    """last.pt of a glider-train older than the target task has no task, footprint_bearings or footprint_nodes: it
+    was a glide run with the default footprint, and it resumes as one (a target run does not)."""
+    import json
+
+    Trainer(TINY, tmp_path).run(progress=False)
+    state = torch.load(tmp_path / "last.pt", weights_only=False)
+    config = json.loads(state["train_config"])
+    for name in ("task", "footprint_bearings", "footprint_nodes"):
+        del config[name]
+    state["train_config"] = json.dumps(config)
+    torch.save(state, tmp_path / "last.pt")
+    Trainer(TINY, tmp_path).resume()
+    with pytest.raises(ValueError, match=r"differs in footprint_bearings \(36 in last.pt, 8 now\)"):
+        Trainer(replace(TINY, task="target", observation="extended", footprint_bearings=8, footprint_nodes=30),
+                tmp_path).resume()
 
 
 def test_lqr_demonstrations_pretrain_the_actor(tmp_path: Path) -> None:

@@ -389,7 +389,9 @@ class Trainer:
         saved = state.get("train_config")
         if saved is None:
             return  # a checkpoint from before the config was stored in it
-        was, now = _flat(json.loads(saved)), _flat(json.loads(json.dumps(asdict(self.config))))
+        # a field added since last.pt was written had its default there (task "glide" before the target task)
+        defaults = _flat(json.loads(json.dumps(asdict(TrainConfig(episodes=1)))))
+        was, now = {**defaults, **_flat(json.loads(saved))}, _flat(json.loads(json.dumps(asdict(self.config))))
         changed = sorted(k for k in {*was, *now} - {"episodes", "steps"} if was.get(k) != now.get(k))
         if changed:
             shown = ", ".join(f"{k} ({was.get(k)!r} in last.pt, {now.get(k)!r} now)" for k in changed[:3])
