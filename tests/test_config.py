@@ -62,6 +62,9 @@ def test_the_target_task_is_demonstrated_by_a_guidance_law_not_an_lqr() -> None:
         target.validate()
     dataclasses.replace(target, demonstrator="mpc").validate()
     dataclasses.replace(target, exploration="random").validate()  # none flies: the glide's default "lqr" is not asked
+    for option in ({"privileged_labels": True}, {"demo_alpha_deg": (2.0,)}):  # a label of the 12-state; an LQR's alpha
+        with pytest.raises(ValueError, match="privileged_labels and demo_alpha_deg are the glide task's"):
+            dataclasses.replace(target, demonstrator="mpc", **option).validate()
 
 
 @pytest.mark.parametrize(("data", "message"), [

@@ -85,11 +85,15 @@ def _lqr(controller: str, launch: str, sim: GliderSim) -> Policy:
     return _CACHE[key]
 
 
-def learned_policy(source: PolicySource, launch: str) -> Learned:
-    """The learned controller of ``source`` for a launch's course, loaded once per worker process."""
-    key = (source, launch, tuple(source_digests(source).values()))  # a file rewritten in place is another policy
+def learned_policy(learner: Learner, scenario: Scenario) -> Learned | None:
+    """The learned controller if it flies ``scenario`` (its label is the run's controller), for the launch's course,
+    loaded once per worker process; else None."""
+    if not learner or scenario.controller != learner[0]:
+        return None
+    source = learner[1]  # keyed on its files' content too: a file rewritten in place is another policy
+    key = (source, scenario.launch, tuple(source_digests(source).values()))
     if key not in _CACHE:
-        _CACHE[key] = load(source, get_launch(launch).heading_deg)
+        _CACHE[key] = load(source, get_launch(scenario.launch).heading_deg)
     return _CACHE[key]
 
 
@@ -151,7 +155,7 @@ def fly_scenario(args: tuple[Scenario, Learner, str | None, bool, dict[str, Any]
     row = scenario_row(scenario)
     pause_point("compare.fly")
     try:
-        learned = learned_policy(learner[1], scenario.launch) if learner and scenario.controller == learner[0] else None
+        learned = learned_policy(learner, scenario)
         env = GliderEnv(launch=scenario.launch, condition=scenario.condition, uncertainty=scenario.uncertainty,
                         dispersion=Dispersion() if disperse and not nominal else None,
                         **env_kwargs, **(learned.env if learned else {}))

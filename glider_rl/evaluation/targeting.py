@@ -63,8 +63,7 @@ def fly_target(args: tuple[Scenario, Any, str | None, bool, dict[str, Any], str,
     scenario, learner, trajectory_dir, disperse, env_kwargs, _, parent_pid, ship = args
     row = scenario_row(scenario)
     try:
-        learned = learned_policy(learner[1], scenario.launch) if learner and scenario.controller == learner[0] \
-            else None
+        learned = learned_policy(learner, scenario)
         env = TargetEnv(launch=scenario.launch, condition=scenario.condition, uncertainty=scenario.uncertainty,
                         dispersion=Dispersion() if disperse else None, **env_kwargs, **(learned.env if learned else {}))
         policy = learned.policy if learned else _guidance(scenario.controller, scenario.launch, env)

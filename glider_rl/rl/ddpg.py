@@ -31,6 +31,7 @@ from glider_rl.envs.observations import (
     FEATURE_NAMES,
     NAVIGATION_FEATURE_NAMES,
     OBSERVATIONS,
+    TARGET_FEATURE_NAMES,
     feature_names,
     features,
 )
@@ -360,12 +361,12 @@ class DDPGPolicy:
         except (KeyError, RuntimeError, TypeError, ValueError) as error:
             raise CheckpointError(f"checkpoint {path} does not match this DDPG: {_first_line(error)}") from None
         if actor.net[0].in_features not in {*(len(feature_names(mode)) for mode in OBSERVATIONS),
-                                            len(feature_names("extended", task="target"))}:
+                                            len(TARGET_FEATURE_NAMES)}:
             raise CheckpointError(f"checkpoint {path} expects {actor.net[0].in_features} inputs, not the "
                                   f"{len(FEATURE_NAMES)} features {FEATURE_NAMES} (or the "
                                   f"{len(EXTENDED_FEATURE_NAMES)} with the extended observation, "
                                   f"{len(NAVIGATION_FEATURE_NAMES)} with navigation, "
-                                  f"{len(feature_names('extended', task='target'))} for the target task)")
+                                  f"{len(TARGET_FEATURE_NAMES)} for the target task)")
         return cls(actor, course_deg, config.action_scale)
 
     def reset(self) -> None:

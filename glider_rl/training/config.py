@@ -153,6 +153,9 @@ class TrainConfig:
         if self.task == "target" and self.observation != "extended":
             raise ValueError(f"the target task observes 'extended' and its aim point, got observation "
                              f"{self.observation!r}")
+        if self.task == "target" and (self.privileged_labels or self.demo_alpha_deg):
+            raise ValueError("the target task's guidance reads the aim point from the student's observation and "
+                             "flies its own alpha: privileged_labels and demo_alpha_deg are the glide task's")
 
     def _check_buffer_fits(self) -> None:
         """A replay buffer larger than half this machine's memory is refused before it is allocated."""

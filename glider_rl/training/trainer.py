@@ -390,8 +390,7 @@ class Trainer:
         if saved is None:
             return  # a checkpoint from before the config was stored in it
         # a field added since last.pt was written had its default there (task "glide" before the target task)
-        defaults = _flat(json.loads(json.dumps(asdict(TrainConfig(episodes=1)))))
-        was, now = {**defaults, **_flat(json.loads(saved))}, _flat(json.loads(json.dumps(asdict(self.config))))
+        was, now = {**_flat_config(TrainConfig(episodes=1)), **_flat(json.loads(saved))}, _flat_config(self.config)
         changed = sorted(k for k in {*was, *now} - {"episodes", "steps"} if was.get(k) != now.get(k))
         if changed:
             shown = ", ".join(f"{k} ({was.get(k)!r} in last.pt, {now.get(k)!r} now)" for k in changed[:3])
@@ -404,6 +403,11 @@ class Trainer:
         names = self.config.feature_names()
         self.files.write_config({"train": asdict(self.config), "features": names, "reward_weights": self.reward_weights,
                                  **run_metadata(self.config.seed)})
+
+
+def _flat_config(config: TrainConfig) -> dict[str, Any]:
+    """A config as its JSON reads back, flattened to dotted keys."""
+    return _flat(json.loads(json.dumps(asdict(config))))
 
 
 def _flat(record: dict[str, Any], prefix: str = "") -> dict[str, Any]:
