@@ -65,6 +65,14 @@ def test_the_target_task_is_demonstrated_by_a_guidance_law_not_an_lqr() -> None:
     for option in ({"privileged_labels": True}, {"demo_alpha_deg": (2.0,)}):  # a label of the 12-state; an LQR's alpha
         with pytest.raises(ValueError, match="privileged_labels and demo_alpha_deg are the glide task's"):
             dataclasses.replace(target, demonstrator="mpc", **option).validate()
+    commanding = dataclasses.replace(target, demonstrator="mpc", action="commands")
+    commanding.validate()
+    with pytest.raises(ValueError, match=r"action 'commands' is the target task's, at agent\.action_scale 1"):
+        dataclasses.replace(commanding, task="glide", demonstrator="lqr").validate()
+    with pytest.raises(ValueError, match=r"got task 'target' and action_scale 0\.5"):
+        dataclasses.replace(commanding, agent=DDPGConfig(action_scale=0.5)).validate()
+    with pytest.raises(ValueError, match="unknown action 'heading'; valid: fins, commands"):
+        dataclasses.replace(commanding, action="heading").validate()
 
 
 @pytest.mark.parametrize(("data", "message"), [

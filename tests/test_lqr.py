@@ -129,12 +129,16 @@ def test_lqr_optimal_reaches_97_percent_of_the_limit(launch: str) -> None:
     assert episode.trajectory.downrange_m.iloc[-1] / 1000.0 > flare_km + 0.7 * (optimum.range_km - flare_km)
 
 
-def _alphas_deg(env: GliderEnv, lqr, offset_deg: float | None, steps: int = 150) -> np.ndarray:
+def _alphas_deg(env: GliderEnv, lqr, offset_deg: float | None, steps: int = 150, scheduled: bool = False
+                ) -> np.ndarray:
     """Alpha (deg) over ``steps`` control steps from the LC2 launch, the path held at the schedule's own with an
-    alpha offset of ``offset_deg`` (None: no path command)."""
+    alpha offset of ``offset_deg`` (None: no path command): the launch's path, or with ``scheduled`` the schedule's
+    path as it goes (``hold_path(None, offset)``)."""
     obs, _ = env.reset(seed=0)
     lqr.reset()
-    if offset_deg is not None:
+    if scheduled:
+        lqr.hold_path(None, np.radians(offset_deg))
+    elif offset_deg is not None:
         _, z0, _ = lqr.gains(float(obs[9]))
         alpha0 = np.arctan2(z0[lqr.states.index("W")], z0[lqr.states.index("U")])
         lqr.hold_path(z0[lqr.states.index("theta")] - alpha0, np.radians(offset_deg))
@@ -154,3 +158,6 @@ def test_a_held_path_moves_alpha_by_the_offset_and_reset_clears_it() -> None:
     # the design holds alpha: 2 deg more is flown within a few seconds (80-90 % of it: the speed mode takes the rest)
     assert np.mean(raised[50:] - free[50:]) == pytest.approx(1.7, abs=0.4)
     assert np.array_equal(_alphas_deg(env, lqr, None), free)  # its reset() dropped the command: the same glide
+    # on the schedule's own path: at offset 0 the schedule's glide itself, and 15 s in, the launch's path with it
+    assert np.array_equal(_alphas_deg(env, lqr, 0.0, scheduled=True), free)
+    np.testing.assert_allclose(_alphas_deg(env, lqr, 2.0, scheduled=True), raised, atol=0.05)

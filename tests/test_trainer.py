@@ -300,3 +300,47 @@ def test_the_target_task_learns_from_guidance_labels_and_flies_in_compare(tmp_pa
                          "--footprint-nodes", "30", "--figures", "none", "--quiet", "--out", str(out)]) == 0
     summary = pd.read_csv(out / "summary.csv")
     assert list(summary.controller) == ["ddpg"] and summary.miss_m.iloc[0] > 1_000.0
+
+
+def test_a_commanding_policy_learns_the_guidance_laws_commands_and_flies_in_compare(tmp_path: Path) -> None:
+    """action "commands": the buffer holds the heading error and alpha offset the network commanded, the labels are
+    the energy guidance's own commands (CommandedFlight.label), lqr-glide flies them; glider-compare loads the
+    checkpoint with its inner loop."""
+    from glider_rl.cli import compare_main
+    from glider_rl.controllers.commanded import commanded_flight
+    from glider_rl.controllers.guidance import make_guidance
+    from glider_rl.dynamics.footprint import FootprintConfig
+    from glider_rl.envs.observations import features
+    from glider_rl.envs.target import TargetConfig, TargetEnv
+
+    config = replace(TINY, episodes=None, steps=56, task="target", action="commands", observation="extended",
+                     exploration="lqr", demonstrator="energy", demonstrator_labels=True, exploration_steps=20,
+                     max_flight_time_s=3.0, chunk_size=8, updates_per_step=0.1, footprint_bearings=8,
+                     footprint_nodes=30)  # test_footprint's
+    trainer = train(tmp_path / "run", config)
+    env = TargetEnv(launch="LC2", reward="range", max_flight_time_s=3.0,
+                    target=TargetConfig(footprint=FootprintConfig(bearings=8, nodes=30)))
+    guidance, flight = make_guidance("energy", "LC2", env.sim), commanded_flight("LC2", env.sim)
+    episode, ended = 0, True
+    for i in range(56):  # the buffer's states (7 whole chunks), rebuilt by flying its commands through the inner loop
+        if ended:
+            guidance.reset()
+            flight.reset()
+            obs, _ = env.reset(seed=episode_seed(config.seed, episode))
+            episode += 1
+        np.testing.assert_array_equal(trainer.buffer.obs[i], features(obs, 0.0))
+        guidance(obs)
+        np.testing.assert_allclose(trainer.buffer.advice[i], flight.label(obs, guidance.commands), atol=1e-6,
+                                   err_msg=f"step {i}")
+        obs, _, terminated, truncated, _ = env.step(flight.fins(obs, trainer.buffer.action[i]))
+        ended = terminated or truncated or i == 55
+    # after exploration the agent flew its own commands, labelled with the law's (a turn toward the aim point)
+    assert not np.allclose(trainer.buffer.action[20:56], trainer.buffer.advice[20:56], atol=0.1)
+    assert np.abs(trainer.buffer.advice[:56, 0]).max() > 0.1
+    assert load_checkpoint(tmp_path / "run" / "best.pt")["action"] == "commands"
+    out = tmp_path / "cmp"
+    assert compare_main(["--task", "target", "--controllers", "learned", "--policy", str(tmp_path / "run" / "best.pt"),
+                         "--launch", "LC2", "--runs", "1", "--max-flight-time-s", "5", "--footprint-bearings", "8",
+                         "--footprint-nodes", "30", "--figures", "none", "--quiet", "--out", str(out)]) == 0
+    summary = pd.read_csv(out / "summary.csv")  # 5 s flown by the LQR in the envelope (as fins: out of it in 0.8 s)
+    assert list(summary.controller) == ["ddpg"] and summary.termination.iloc[0] == "truncated"

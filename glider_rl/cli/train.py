@@ -121,7 +121,8 @@ def _list_configs() -> int:
 
 
 def _recipes() -> list[str]:
-    """Each shipped recipe as ``name: budget, launches, condition, reward, observation, exploration[, task]``."""
+    """Each shipped recipe as ``name: budget, launches, condition, reward, observation, exploration[, task][,
+    action]``."""
     from glider_rl.common.records import read_json
     from glider_rl.sim.assets import configs_dir, shipped_configs
 
@@ -134,7 +135,8 @@ def _recipes() -> list[str]:
         lines.append(f"{name}: {budget}, {launches}, {data.get('condition', 'calm')}, reward "
                      f"{'target' if target else data.get('reward', 'paper')}, observation "
                      f"{data.get('observation', 'state')}, exploration {data.get('exploration', 'random')}"
-                     + (", task target" if target else ""))
+                     + (", task target" if target else "")
+                     + (f", action {data['action']}" if data.get("action", "fins") != "fins" else ""))
     return lines
 
 

@@ -336,18 +336,16 @@ class FinalApproach:
 
     def __init__(self, config: FinalApproachConfig, wind: WindEstimator, control_dt_s: float) -> None:
         self.config, self._wind, self._dt = config, wind, control_dt_s
-        self._limits = tuple(math.radians(a) for a in config.alpha_limits_deg)
-        self._rate = math.radians(config.alpha_rate_dps) * control_dt_s
-        self._turn = math.radians(config.heading_rate_dps) * control_dt_s
+        self.commands = LimitedCommands(config, control_dt_s)
         self.reset()
 
     def reset(self) -> None:
-        self._integral, self._offset = 0.0, 0.0
-        self._heading: float | None = None  # the heading command, rad
+        self._integral = 0.0
+        self.commands.reset()
 
     def starts(self, x: list[float]) -> bool:
         """Whether the last leg starts at this observation: inside ``distance_m`` or below ``floor_m``."""
-        return x[-3] < self.config.distance_m * M_TO_FT or x[_H] < self.config.floor_m * M_TO_FT
+        return final_leg_starts(self.config, x)
 
     def __call__(self, inner: LQRController | LQGController, x: list[float], airspeed_fps: float,
                  sight_rad: float) -> None:
@@ -366,21 +364,59 @@ class FinalApproach:
         crab = math.asin(min(max(across / max(airspeed_fps, 1.0), -0.5), 0.5))
         bound = math.radians(self.config.max_lead_deg)
         lead = min(max(self.config.lead * wrap_pi(sight_rad - track_rad), -bound), bound)
-        if self._heading is None:
-            self._heading = x[_PSI]
-        self._heading += min(max(wrap_pi(sight_rad + lead - crab - self._heading), -self._turn), self._turn)
-        steer_heading(inner, x, self._heading, self.config.max_heading_error_deg)
+        heading = self.commands.turn_toward(sight_rad + lead - crab, x[_PSI])
+        steer_heading(inner, x, heading, self.config.max_heading_error_deg)
 
     def _point_path(self, inner: LQRController | LQGController, x: list[float], gamma_rad: float) -> None:
-        elevation = -math.atan2(max(x[_H], 0.0), x[-3])  # the line of sight's angle below the horizon, lambda
+        elevation = sight_elevation_rad(x)
         error = elevation - gamma_rad
         step = self.config.path_integral_gain * error * self._dt
         wanted = self.config.path_gain * error + self._integral + step
-        low, high = self._limits
-        self._offset = min(max(wanted, low, self._offset - self._rate), high, self._offset + self._rate)
-        if self._offset == wanted:  # no wind-up while the offset is at a bound
+        if self.commands.offset_toward(wanted) == wanted:  # no wind-up while the offset is at a bound
             self._integral += step
-        inner.hold_path(elevation, self._offset)
+        inner.hold_path(elevation, self.commands.alpha_offset_rad)
+
+
+class LimitedCommands:
+    """What a last leg hands the LQR, each step: a heading command that turns at most ``heading_rate_dps`` (from the
+    heading flown when it starts) and an alpha offset that moves at most ``alpha_rate_dps`` inside
+    ``alpha_limits_deg`` (:class:`FinalApproachConfig`)."""
+
+    def __init__(self, config: FinalApproachConfig, control_dt_s: float) -> None:
+        self._limits = tuple(math.radians(a) for a in config.alpha_limits_deg)
+        self._rate = math.radians(config.alpha_rate_dps) * control_dt_s
+        self._turn = math.radians(config.heading_rate_dps) * control_dt_s
+        self.reset()
+
+    def reset(self) -> None:
+        self.heading_rad: float | None = None  # rad from north; None before the first step
+        self.alpha_offset_rad = 0.0
+
+    def turn_toward(self, heading_rad: float, psi_rad: float, step_rad: float | None = None) -> float:
+        """The heading command moved toward ``heading_rad`` (starting from ``psi_rad``, the heading flown), by at most
+        ``step_rad`` (default: ``heading_rate_dps``'s step)."""
+        current = psi_rad if self.heading_rad is None else self.heading_rad
+        turn = self._turn if step_rad is None else step_rad
+        self.heading_rad = current + min(max(wrap_pi(heading_rad - current), -turn), turn)
+        return self.heading_rad
+
+    def offset_toward(self, wanted_rad: float) -> float:
+        """The alpha offset moved toward ``wanted_rad``, inside its bounds."""
+        low, high = self._limits
+        offset = self.alpha_offset_rad
+        self.alpha_offset_rad = min(max(wanted_rad, low, offset - self._rate), high, offset + self._rate)
+        return self.alpha_offset_rad
+
+
+def final_leg_starts(config: FinalApproachConfig, x: list[float]) -> bool:
+    """Whether a last leg of ``config`` starts at the target task's observation ``x``: inside ``distance_m`` of the
+    aim point or below ``floor_m``."""
+    return x[-3] < config.distance_m * M_TO_FT or x[_H] < config.floor_m * M_TO_FT
+
+
+def sight_elevation_rad(x: list[float]) -> float:
+    """The line of sight's angle to the aim point (on the ground) below the horizon, ``lambda`` (negative, rad)."""
+    return -math.atan2(max(x[_H], 0.0), x[-3])
 
 
 def steer_heading(inner: LQRController | LQGController, x: list[float], heading_rad: float, limit_deg: float) -> None:
@@ -390,7 +426,24 @@ def steer_heading(inner: LQRController | LQGController, x: list[float], heading_
     inner.steer(x[_PSI] + min(max(error, -limit), limit))
 
 
-class EnergyGuidance:
+class _Commanding:
+    """What a guidance law last handed its LQR (both laws keep ``final``, ``_final`` and ``_heading``)."""
+
+    final: bool
+    _final: FinalApproach
+    _heading: float | None
+
+    @property
+    def commands(self) -> tuple[float | None, float]:
+        """What it last handed the LQR: the heading (rad from north; None before its first step) and the alpha
+        offset (rad; 0 before the last leg): the labels of a policy that commands the LQR
+        (``controllers.commanded``)."""
+        if self.final:
+            return self._final.commands.heading_rad, self._final.commands.alpha_offset_rad
+        return self._heading, 0.0
+
+
+class EnergyGuidance(_Commanding):
     """Energy-management guidance over an LQR: a :class:`~glider_rl.controllers.policy.Policy` of the target task."""
 
     def __init__(self, inner: LQRController | LQGController, table: dict[str, np.ndarray], course_deg: float,
@@ -410,8 +463,11 @@ class EnergyGuidance:
         self._wind.reset()
         self._final.reset()
         self._command: float | None = None  # the course command (ground track), rad
+        self._heading: float | None = None  # the heading that makes it good, rad
         self._side = 0.0  # which way the spiral turns, fixed once it starts
         self.final = False
+
+
 
     @property
     def wind_ne_fps(self) -> tuple[float, float]:
@@ -458,10 +514,11 @@ class EnergyGuidance:
         step = math.radians(self.config.turn_rate_dps) * self._dt
         self._command += min(max(wrap_pi(wanted - self._command), -step), step)
         crab = wrap_pi(track - x[_PSI])  # the heading that makes good the commanded track
-        steer_heading(self._inner, x, self._command - crab, self.config.max_heading_error_deg)
+        self._heading = self._command - crab
+        steer_heading(self._inner, x, self._heading, self.config.max_heading_error_deg)
 
 
-class PredictiveGuidance:
+class PredictiveGuidance(_Commanding):
     """Model-predictive guidance over an LQR: the glide to the aim point re-planned from the sensed state.
 
     Every ``replan_s`` it solves :class:`~glider_rl.dynamics.glide_to_point.GlideToPoint` (the inner
@@ -494,7 +551,7 @@ class PredictiveGuidance:
         self._final.reset()
         self.plan: Plan | None = None
         self._t, self._planned_at, self._next_plan_s = 0.0, 0.0, 0.0
-        self._command: float | None = None  # the heading command, rad
+        self._heading: float | None = None  # the heading command, rad
         self.final, self.failures = False, 0
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
@@ -508,6 +565,7 @@ class PredictiveGuidance:
         self._t += self._dt
         return self._inner(obs)
 
+
     # ----------------------------------------------------------------- internals
     def _guide(self, x: list[float], airspeed_fps: float) -> None:
         sight = sight_rad(x, self._course)
@@ -520,11 +578,11 @@ class PredictiveGuidance:
             wanted = sight - wrap_pi(self._course + x[_COURSE_ERROR] - x[_PSI])  # less the crab: the heading
         else:
             wanted = self._course + self.plan.heading_at(self._t - self._planned_at + self.config.lead_s)
-        if self._command is None:
-            self._command = x[_PSI]
+        if self._heading is None:
+            self._heading = x[_PSI]
         step = math.radians(self.config.command_rate_dps) * self._dt  # a re-plan's new start does not kick the fins
-        self._command += min(max(wrap_pi(wanted - self._command), -step), step)
-        steer_heading(self._inner, x, self._command, self.config.max_heading_error_deg)
+        self._heading += min(max(wrap_pi(wanted - self._heading), -step), step)
+        steer_heading(self._inner, x, self._heading, self.config.max_heading_error_deg)
 
     def _replan(self, x: list[float], airspeed_fps: float) -> None:
         self._next_plan_s = self._t + self.config.replan_s

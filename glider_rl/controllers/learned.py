@@ -4,6 +4,8 @@ Three kinds of source (a shipped policy by name, e.g. ``ddpg_lc1``, is the first
 
 - a ``glider-train`` checkpoint (``.pt``): the actor, and the observation mode and control rate
   stored with it (older checkpoints: ``state`` at 10 Hz, the only ones ``glider-train`` writes);
+  one trained with ``"action": "commands"`` flies over its inner loop, ``lqr-glide`` for the
+  launch (``controllers.commanded``);
 - a Stable-Baselines3 model (``.zip``): the algorithm is read from the zip's saved data (TD3, SAC,
   DDPG, PPO, A2C), the observation mode from its observation space (the shape and bounds of one
   of GliderEnv's six: ``state``, ``extended`` or ``navigation``, with or without the position), the control
@@ -62,15 +64,16 @@ class Learned:
     env: dict[str, Any] = field(default_factory=dict)  # GliderEnv keywords: observation, control_hz, ...
 
 
-def load(source: PolicySource, course_deg: float) -> Learned:
-    """Load ``source``; raises PolicyError (or CheckpointError for a damaged .pt) naming the problem."""
+def load(source: PolicySource, course_deg: float, launch: str = "LC1") -> Learned:
+    """Load ``source`` to fly from ``launch`` (its course ``course_deg``); raises PolicyError (or CheckpointError for
+    a damaged .pt) naming the problem."""
     spec = source.spec
     if spec in shipped_policies():
         spec = str(policies_dir() / f"{spec}.pt")
     if spec.endswith(".zip"):
         learned = _sb3(source)
     elif spec.endswith(".pt"):
-        learned = _checkpoint(spec, course_deg)
+        learned = _checkpoint(spec, course_deg, launch)
     elif ":" in spec:
         learned = _module(spec)
     else:
@@ -93,11 +96,15 @@ def _check_env_options(options: dict[str, Any]) -> None:
 
 
 # ----------------------------------------------------------------------------- glider-train checkpoints
-def _checkpoint(spec: str, course_deg: float) -> Learned:
+def _checkpoint(spec: str, course_deg: float, launch: str) -> Learned:
     from glider_rl.rl.ddpg import DDPGPolicy, load_checkpoint
 
     state = load_checkpoint(spec)  # read once: the actor and the env it was trained on
-    policy = DDPGPolicy.from_checkpoint(state, spec, course_deg)
+    policy: Policy = DDPGPolicy.from_checkpoint(state, spec, course_deg)
+    if state.get("action", "fins") == "commands":  # a heading and an alpha for the LQR (controllers.commanded)
+        from glider_rl.controllers.commanded import CommandedPolicy, commanded_flight
+
+        policy = CommandedPolicy(policy, commanded_flight(launch))
     env = dict(state.get("env", {"observation": "state", "control_hz": CONTROL_HZ}))
     return Learned(policy, "ddpg", env)  # the agent of glider_rl.rl.ddpg, TD3 options or not
 

@@ -291,7 +291,7 @@ class LQRController:
         self._order = [_Z_INDEX[s] for s in self.states]
         self._integrate, self._dt, self._y_int = "y_int" in self.states, control_dt_s, 0.0
         self._u, self._w, self._theta = (self.states.index(s) for s in ("U", "W", "theta"))
-        self._path: tuple[float, float] | None = None  # hold_path's flight-path angle and alpha offset, rad
+        self._path: tuple[float | None, float] | None = None  # hold_path's flight-path angle and alpha offset, rad
 
     def _schedule_value(self, point: DesignPoint) -> float:
         if not self._energy:
@@ -324,15 +324,15 @@ class LQRController:
             self._y_int = 0.0
 
     def hold_path(self, gamma_rad: float | None, alpha_offset_rad: float = 0.0) -> None:
-        """Fly the flight-path angle ``gamma_rad`` (positive up) at alpha ``alpha0 + alpha_offset_rad``, or with None
-        the schedule's own glide.
+        """Fly the flight-path angle ``gamma_rad`` (positive up) at alpha ``alpha0 + alpha_offset_rad``; with None,
+        the schedule's own path (``theta0 - alpha0``) at that alpha, which at offset 0 is the schedule's own glide.
 
         The references become ``theta = gamma + alpha`` and ``W = U0 tan(alpha)``, ``alpha0 = atan(W0 / U0)`` the
         schedule's trim alpha. The design holds alpha tightly (the short period) and the path loosely (the speed
         mode), so a path unlike the glide's own is flown by the offset: guidance closes that loop
         (``controllers.guidance.FinalApproach``).
         """
-        self._path = None if gamma_rad is None else (gamma_rad, alpha_offset_rad)
+        self._path = None if gamma_rad is None and alpha_offset_rad == 0.0 else (gamma_rad, alpha_offset_rad)
 
     def segment(self, value: float) -> tuple[int, float]:
         h = self._h
@@ -350,8 +350,10 @@ class LQRController:
         z0 = self._z0[i] + f * self._dz0[i]
         if self._path is not None:
             gamma, offset = self._path
-            alpha = math.atan2(z0[self._w], z0[self._u]) + offset
-            z0[self._theta], z0[self._w] = gamma + alpha, z0[self._u] * math.tan(alpha)
+            trim_alpha = math.atan2(z0[self._w], z0[self._u])
+            path = z0[self._theta] - trim_alpha if gamma is None else gamma
+            alpha = trim_alpha + offset
+            z0[self._theta], z0[self._w] = path + alpha, z0[self._u] * math.tan(alpha)
         return self._K[i] + f * self._dK[i], z0, self._u0[i] + f * self._du0[i]
 
     def regulated(self, obs: np.ndarray) -> tuple[list[float], float]:

@@ -93,7 +93,7 @@ def learned_policy(learner: Learner, scenario: Scenario) -> Learned | None:
     source = learner[1]  # keyed on its files' content too: a file rewritten in place is another policy
     key = (source, scenario.launch, tuple(source_digests(source).values()))
     if key not in _CACHE:
-        _CACHE[key] = load(source, get_launch(scenario.launch).heading_deg)
+        _CACHE[key] = load(source, get_launch(scenario.launch).heading_deg, scenario.launch)
     return _CACHE[key]
 
 

@@ -62,6 +62,16 @@ class Collector:
         self.course_rad = self.envs[0].launch.heading_deg * math.pi / 180.0
         self.action_scale = np.float32(config.agent.action_scale)
         self._demonstrators: dict[tuple[str, float | None], Any] = {}
+        self._flights: dict[str, Any] = {}  # action "commands": each launch's CommandedFlight
+
+    def flight_for(self, env: GliderEnv) -> Any:
+        """The inner loop that flies a commanding policy's actions in ``env`` (``controllers.commanded``)."""
+        from glider_rl.controllers.commanded import commanded_flight
+
+        name = env.launch.name
+        if name not in self._flights:
+            self._flights[name] = commanded_flight(name, env.sim)
+        return self._flights[name]
 
     def env_for(self, episode: int) -> GliderEnv:
         return self.envs[episode % len(self.envs)]
@@ -77,9 +87,13 @@ class Collector:
         obs, info = env.reset(seed=episode_seed(cfg.seed, episode))
         for demonstrator in self._demonstrators.values():
             demonstrator.reset()  # its cross-range integral starts each glide at zero, resumed or not
+        commanded = self.flight_for(env) if cfg.action == "commands" else None
+        if commanded is not None:
+            commanded.reset()
         ended = False
         if env_steps >= cfg.exploration_steps:
             obs, info, ended = self._hand_over(episode, obs, info, check)
+            self._take_over(episode, commanded)
         x = features(obs, self.course_rad)
         total = 0.0
         while not ended:
@@ -90,7 +104,8 @@ class Collector:
             if exploring:
                 pause_point("train.explore")
             action = act(x, advice, exploring)
-            obs, reward, terminated, truncated, info = env.step(action * self.action_scale)
+            fins = action * self.action_scale if commanded is None else commanded.fins(obs, action)
+            obs, reward, terminated, truncated, info = env.step(fins)
             x_next = features(obs, self.course_rad)
             env_steps += 1
             truncated = truncated or env_steps == cfg.steps  # a step budget ends on its step, not later
@@ -114,10 +129,17 @@ class Collector:
             check()
             pause_point("train.handover")
             teacher = self._teacher_input(obs, info)
-            obs, _, terminated, truncated, info = env.step(self._demonstrate(episode, teacher) * self.action_scale)
+            obs, _, terminated, truncated, info = env.step(self._teacher_fins(episode, teacher) * self.action_scale)
             if terminated or truncated:
                 return obs, info, True
         return obs, info, False
+
+    def _take_over(self, episode: int, commanded: Any) -> None:
+        """A commanding policy's inner loop starts from the demonstrator's alpha offset and last-leg latch, where a
+        handover left them (after none: the reset law's, 0 and not yet)."""
+        if commanded is not None and self.config.exploration == "lqr":
+            teacher = self._demonstrator_of(episode)
+            commanded.follow(teacher.commands, teacher.final)
 
     def _teacher_input(self, obs: np.ndarray, info: dict[str, Any]) -> np.ndarray:
         """What the demonstrator reads: the true state with ``privileged_labels`` (the LQR reads eq. 2's 12 states
@@ -125,15 +147,26 @@ class Collector:
         return np.asarray(info["state"]) if self.config.privileged_labels else obs
 
     def _demonstrate(self, episode: int, obs: np.ndarray) -> np.ndarray | None:
-        """The demonstrator's noise-free action at ``obs`` in the actor's units (None with random exploration)."""
-        cfg = self.config
-        if cfg.exploration == "random":
+        """The demonstrator's noise-free action at ``obs`` in the actor's units (None with random exploration): its
+        fins, or with action "commands" what it commanded the LQR (``CommandedFlight.label``)."""
+        if self.config.exploration == "random":
             return None
+        fins = self._teacher_fins(episode, obs)
+        if self.config.action == "commands":
+            return self.flight_for(self.env_for(episode)).label(obs, self._demonstrator_of(episode).commands)
+        return fins
+
+    def _teacher_fins(self, episode: int, obs: np.ndarray) -> np.ndarray:
+        """The demonstrator's step at ``obs``: its fin commands in the actor's units."""
+        return np.clip(self._demonstrator_of(episode)(obs) / self.action_scale, -1.0, 1.0).astype(np.float32)
+
+    def _demonstrator_of(self, episode: int) -> Any:
+        cfg = self.config
         alphas = cfg.demo_alpha_deg or (None,)
         key = (self.env_for(episode).launch.name, alphas[episode % len(alphas)])
         if key not in self._demonstrators:
             self._demonstrators[key] = self._demonstrator(episode, key[1])
-        return np.clip(self._demonstrators[key](obs) / self.action_scale, -1.0, 1.0).astype(np.float32)
+        return self._demonstrators[key]
 
     def _demonstrator(self, episode: int, alpha_deg: float | None) -> Any:
         """The config's demonstrator for an episode's launch: an LQR variant, or the target task's guidance law."""

@@ -26,6 +26,8 @@ TASKS = ("glide", "target")
 DEMONSTRATORS = ("lqr", "lqr-integral", "lqr-glide", "lqr-optimal")
 # the target task's demonstrators: its guidance laws over lqr-glide (controllers.guidance)
 TARGET_DEMONSTRATORS = ("mpc", "energy")
+# what the network's two outputs command: the fins, or lqr-glide's heading and alpha (controllers.commanded)
+ACTIONS = ("fins", "commands")
 
 
 @dataclass(frozen=True)
@@ -37,6 +39,9 @@ class TrainConfig:
     task: str = "glide"
     footprint_bearings: int = 36  # the target task: the footprint's bearings (glider-compare's --footprint-bearings)
     footprint_nodes: int = 80  # the target task: its collocation intervals per bearing (--footprint-nodes)
+    # "fins": the network commands the fins (eq. 2's actions); "commands" (the target task): a heading error and an
+    # alpha offset that lqr-glide flies (controllers.commanded), labelled with the guidance law's own commands
+    action: str = "fins"
     launch: str = "LC1"
     launches: tuple[str, ...] = ()  # option: several launches, episode i (training and evaluation) from launches[i % n]
     condition: str = "calm"
@@ -104,7 +109,7 @@ class TrainConfig:
 
     def _check_choices(self) -> None:
         choices = [("task", TASKS), ("best_metric", ("return", "range_km")), ("exploration", EXPLORATIONS),
-                   ("observation", OBSERVATIONS), ("uncertainty", tuple(LEVELS))]
+                   ("observation", OBSERVATIONS), ("uncertainty", tuple(LEVELS)), ("action", ACTIONS)]
         if self.task == "glide":
             choices.append(("demonstrator", DEMONSTRATORS))
         elif self.exploration == "lqr":  # the target task has no LQR default: a demonstrator is named when one flies
@@ -153,6 +158,10 @@ class TrainConfig:
         if self.task == "target" and self.observation != "extended":
             raise ValueError(f"the target task observes 'extended' and its aim point, got observation "
                              f"{self.observation!r}")
+        if self.action == "commands" and (self.task != "target" or self.agent.action_scale != 1.0):
+            raise ValueError(f"action 'commands' is the target task's, at agent.action_scale 1 (the commands' own "
+                             f"scales are controllers.commanded's), got task {self.task!r} and action_scale "
+                             f"{self.agent.action_scale}")
         if self.task == "target" and (self.privileged_labels or self.demo_alpha_deg):
             raise ValueError("the target task's guidance reads the aim point from the student's observation and "
                              "flies its own alpha: privileged_labels and demo_alpha_deg are the glide task's")

@@ -316,11 +316,10 @@ class Trainer:
     # ----------------------------------------------------------------- evaluation and files
     def _evaluate(self) -> None:
         actor = DDPGPolicy(self.agent.actor, math.degrees(self.course_rad), self.config.agent.action_scale)
-        policy = _Stoppable(actor, self._check_stop)
         envs, s, misses = self.eval_envs, [], []
         for i in range(self.config.eval_episodes):
             env = envs[i % len(envs)]
-            s.append(fly(env, policy, seed=EVAL_SEED + i).summary)
+            s.append(fly(env, _Stoppable(self._flown(actor, env), self._check_stop), seed=EVAL_SEED + i).summary)
             misses.append(env.miss_m() if self.config.task == "target" else math.nan)
         row = {"kind": "eval", "episode": self.episode, "env_steps": self.env_steps,
                "return": float(np.mean([x.episode_return for x in s])),
@@ -339,6 +338,14 @@ class Trainer:
             self.best_score, row["best"] = score, True
             self._save_checkpoint(self.files.best, with_optimisers=False)
 
+    def _flown(self, actor: DDPGPolicy, env: GliderEnv) -> Any:
+        """The actor as it flies ``env``: its fin commands, or its commands flown by the LQR (action "commands")."""
+        if self.config.action == "commands":
+            from glider_rl.controllers.commanded import CommandedPolicy
+
+            return CommandedPolicy(actor, self.collector.flight_for(env))
+        return actor
+
     def save(self) -> None:
         """``last.pt`` (the whole run, one atomic file), then ``progress.csv`` as a view of its rows."""
         self._save_checkpoint(self.files.last, with_optimisers=True)
@@ -353,7 +360,8 @@ class Trainer:
                  "reward_weights": self.reward_weights, "wall_s": self.wall_s,
                  "explore_rng": self.explore_rng.bit_generator.state, "course_deg": math.degrees(self.course_rad),
                  "train_config": json.dumps(asdict(self.config)), "aircraft_sha256": aircraft_digest(),
-                 "env": {"observation": self.config.observation, "control_hz": CONTROL_HZ}}  # what it was trained on
+                 "env": {"observation": self.config.observation, "control_hz": CONTROL_HZ},  # what it was trained on
+                 "action": self.config.action}
         if with_optimisers:
             feeder, calibration = self.feeder.state_dict(), self.calibration.state_dict()
             state.update(rows=json.loads(json.dumps(self.rows, default=float)),
