@@ -14,21 +14,23 @@ own path before the last leg and on the line of sight to the aim point on it (th
 3 km, or below 250 m). The heading command turns toward ``sigma + pi a0`` at ``mpc``'s 3 deg/s
 before the last leg and at the last leg's 15 deg/s on it, and the offset is bounded and
 rate-limited as the last leg's is, so a noisy or untrained policy cannot step the fins (white fin
-noise of 0.01-0.08 sent ``mpc`` out of the envelope in 13 of 14 windy glides). At 15 deg/s all
-the way, a cloned policy whose ``a0`` varied by 0.1 (18 deg) from step to step dithered the
-command by 1.5 deg a step, and the LQR's roll loop saturated the fins into an alpha exit, in calm
-air (two seeds: every evaluation from 60,000 to 79,000 steps left the envelope).
+noise of 0.01-0.08 sent ``mpc`` out of the envelope in 13 of 14 windy glides).
 
-The heading is given against the aim point's bearing, which moves with the position only. Given
-against the heading flown (``a0`` the heading error over 15 deg), the cloned policy closed a loop
-on the attitude: on a turbulent LC1 glide its ``a0`` swung with the roll, the fins saturated and
-the bank went 5-63 deg in a second, into an alpha exit (two seeds of ``configs/target-commands.json``
-left the envelope in three of five evaluations).
+Why these choices (two seeds each of ``configs/target-commands.json`` or its variants, evaluated in
+wind and turbulence; the README's "Learned guidance over the LQR"):
 
-The teacher's labels are the same quantities read from the law after its step
-(:meth:`CommandedFlight.label`): ``mpc``'s actions pass through this interface unchanged, so
-cloning them is a regression onto a smooth target, where its fin commands were not (the LQR's
-fins in turbulence are white, and a cloned fin error of a few hundredths left the envelope).
+- the heading is given against the aim point's bearing, which moves with the position only. Given
+  against the heading flown (``a0`` the heading error over 15 deg), the cloned output swung with
+  the roll: on a turbulent LC1 glide the bank went from 3 to 63 deg in 1.5 s, into an alpha exit,
+  and 6 of 12 and 6 of 11 evaluations left the envelope;
+- the 3 deg/s before the last leg: at 15 deg/s all the way, an output that varied by 0.1 (18 deg)
+  between steps dithered the command by 1.5 deg a step, and every evaluation left the envelope.
+
+With both, the cloned heading output still destabilises the lateral loop, and the cloned alpha
+output does not: no learned policy flies this interface to its aim points yet.
+
+The labels are the law's own commands after its step (:meth:`CommandedFlight.label`), and
+``mpc``'s commands pass through this interface unchanged.
 """
 
 from __future__ import annotations
