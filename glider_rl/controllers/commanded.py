@@ -20,9 +20,9 @@ Why these choices (two seeds each of ``configs/target-commands.json`` or its var
 wind and turbulence; the README's "Learned guidance over the LQR"):
 
 - the heading is given against the aim point's bearing, which moves with the position only. Given
-  against the heading flown (``a0`` the heading error over 15 deg), the cloned output swung with
-  the roll: on a turbulent LC1 glide the bank went from 3 to 63 deg in 1.5 s, into an alpha exit,
-  and 6 of 12 and 6 of 11 evaluations left the envelope;
+  against the heading flown (``a0`` the heading error over 15 deg, turned at 15 deg/s), the cloned
+  output swung with the roll: on a turbulent LC1 glide the bank went from 3 to 63 deg in 1.5 s,
+  into an alpha exit, and 2 of 4 and 2 of 3 evaluations left the envelope;
 - the 3 deg/s before the last leg: at 15 deg/s all the way, an output that varied by 0.1 (18 deg)
   between steps dithered the command by 1.5 deg a step, and every evaluation left the envelope.
 
