@@ -13,6 +13,7 @@ from glider_rl.controllers.guidance import make_guidance
 from glider_rl.dynamics.footprint import FootprintConfig
 from glider_rl.envs.observations import INDEX
 from glider_rl.envs.target import TargetConfig, TargetEnv
+from glider_rl.evaluation.rollout import fly
 
 TARGET = TargetConfig(footprint=FootprintConfig(bearings=8, nodes=30))  # test_footprint's: one solve per session
 PSI, COURSE_ERROR = INDEX["psi"], INDEX["course_error"]
@@ -43,28 +44,20 @@ class _Labelled:
         return self.labels[-1]
 
 
-def _glide(env: TargetEnv, policy, aim: dict) -> dict:
-    obs, _ = env.reset(seed=0, options={"aim": aim})
-    policy.reset()
-    while True:
-        obs, _, terminated, truncated, info = env.step(policy(obs))
-        if terminated or truncated:
-            return info
-
-
 def test_a_guidance_laws_commands_flown_through_the_interface_land_where_the_law_lands(env, flight) -> None:
     law = make_guidance("energy", "LC2", env.sim)
     reach = 0.6 * env.footprint_of().range_at(math.radians(45.0))
     aim = {"downrange_m": reach * math.cos(math.radians(45.0)), "crossrange_m": reach * math.sin(math.radians(45.0))}
-    direct = _glide(env, law, aim)
+    direct = fly(env, law, seed=0, options={"aim": aim}).summary.termination
+    direct_miss_m = env.miss_m()
     flight.reset()
     flight.follow(law.commands, law.final)  # a handover where the law touched down: its offset and its latch
     assert flight.final and flight.commands.alpha_offset_rad == law.commands[1] != 0.0
     labelled = _Labelled(law, flight)
-    commanded = _glide(env, CommandedPolicy(labelled, flight), aim)
-    assert direct["termination"] == commanded["termination"] == "ground"
-    assert commanded["miss_m"] == pytest.approx(direct["miss_m"], abs=0.5)  # the same glide: under 15 m (issue 25)
-    assert commanded["miss_m"] < 15.0 and flight.final  # the interface's last leg, latched as the law's
+    commanded = fly(env, CommandedPolicy(labelled, flight), seed=0, options={"aim": aim}).summary.termination
+    assert direct == commanded == "ground"
+    assert env.miss_m() == pytest.approx(direct_miss_m, abs=0.5)  # the same glide: under 15 m (issue 25)
+    assert env.miss_m() < 15.0 and flight.final  # the interface's last leg, latched as the law's
     labels = np.array(labelled.labels)
     assert np.abs(labels).max() <= 1.0 and np.abs(labels[:, 1]).max() > 0.0  # the last leg's offset was labelled
 

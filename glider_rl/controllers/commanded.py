@@ -63,16 +63,13 @@ _PSI = INDEX["psi"]
 class CommandConfig:
     """How a commanding policy's actions map to the LQR's commands (the guidance laws' own bounds)."""
 
-    max_heading_error_deg: float = 15.0
-    """The largest heading error handed to the LQR, as the guidance laws hand it (its Bryson limit is 5 deg; more
-    saturates the fins)."""
     alpha_scale_deg: float = 12.0
     """The alpha offset at a1 = 1."""
     glide_heading_rate_dps: float = PredictiveGuidanceConfig().command_rate_dps
     """How fast the heading command turns before the last leg (``mpc``'s own rate: its commands pass unchanged)."""
     final: FinalApproachConfig = field(default_factory=lambda: PredictiveGuidanceConfig().final)
-    """The last leg: its gate (where the path becomes the line of sight), the heading's rate on it, the offset's
-    bounds and rate."""
+    """The last leg: its gate (where the path becomes the line of sight), the heading's rate on it, the largest
+    heading error handed to the LQR, the offset's bounds and rate."""
 
 
 class CommandedFlight:
@@ -103,7 +100,7 @@ class CommandedFlight:
         self.final = self.final or final_leg_starts(self.config.final, x)
         heading = self.commands.turn_toward(sight_rad(x, self._course) + off_sight, x[_PSI],
                                             None if self.final else self._glide_turn)
-        steer_heading(self._inner, x, heading, self.config.max_heading_error_deg)
+        steer_heading(self._inner, x, heading, self.config.final.max_heading_error_deg)
         self._inner.hold_path(sight_elevation_rad(x) if self.final else None, self.commands.offset_toward(alpha))
         return self._inner(obs)
 

@@ -135,8 +135,8 @@ class Collector:
         return obs, info, False
 
     def _take_over(self, episode: int, commanded: Any) -> None:
-        """A commanding policy's inner loop starts from the demonstrator's alpha offset and last-leg latch, where a
-        handover left them (after none: the reset law's, 0 and not yet)."""
+        """A commanding policy's inner loop starts from the demonstrator's heading and alpha offset commands and its
+        last-leg latch, where a handover left them (after none: the reset law's, none, 0 and not yet)."""
         if commanded is not None and self.config.exploration == "lqr":
             teacher = self._demonstrator_of(episode)
             commanded.follow(teacher.commands, teacher.final)
@@ -151,7 +151,7 @@ class Collector:
         fins, or with action "commands" what it commanded the LQR (``CommandedFlight.label``)."""
         if self.config.exploration == "random":
             return None
-        fins = self._teacher_fins(episode, obs)
+        fins = self._teacher_fins(episode, obs)  # the law's step, which sets its commands of this step too
         if self.config.action == "commands":
             return self.flight_for(self.env_for(episode)).label(obs, self._demonstrator_of(episode).commands)
         return fins

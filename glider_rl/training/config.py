@@ -39,8 +39,9 @@ class TrainConfig:
     task: str = "glide"
     footprint_bearings: int = 36  # the target task: the footprint's bearings (glider-compare's --footprint-bearings)
     footprint_nodes: int = 80  # the target task: its collocation intervals per bearing (--footprint-nodes)
-    # "fins": the network commands the fins (eq. 2's actions); "commands" (the target task): a heading error and an
-    # alpha offset that lqr-glide flies (controllers.commanded), labelled with the guidance law's own commands
+    # "fins": the network commands the fins (eq. 2's actions); "commands" (the target task): a heading off the aim
+    # point's bearing and an alpha offset that lqr-glide flies (controllers.commanded), labelled with the guidance
+    # law's own commands
     action: str = "fins"
     launch: str = "LC1"
     launches: tuple[str, ...] = ()  # option: several launches, episode i (training and evaluation) from launches[i % n]
