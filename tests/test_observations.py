@@ -89,6 +89,30 @@ def test_target_features_end_with_the_aim_point_the_low_altitude_and_its_elevati
     assert x[16:].tolist() == pytest.approx([20_000.0, -0.3, 1_500.0, low_ft, math.atan(h_ft / 20_000.0)], rel=1e-6)
 
 
+def test_guidance_features_read_the_aim_point_the_energy_and_the_velocity_over_the_ground_not_the_attitude() -> None:
+    """A commanding policy's 12 inputs: 600 ft/s over the ground, 60 ft/s of it down (path -0.0997 rad), pitched
+    0.05 rad up and heading 0.2 rad right of a course 0.5 rad from north, its track 0.15 rad right of the course:
+    a drift of -0.05 rad."""
+    obs = np.zeros(22, np.float32)
+    theta, psi = 0.05, 0.7
+    down = (-math.sin(theta), 0.0, math.cos(theta))  # the body axes' down components at zero bank
+    u, w = np.linalg.solve([[math.cos(theta), math.sin(theta)], [down[0], down[2]]], [math.sqrt(600**2 - 60**2), 60.0])
+    obs[[0, 2, 4, 5, 9]] = u, w, theta, psi, 1_000.0
+    obs[[INDEX["mach"], INDEX["course_error"]]] = 0.6, 0.15
+    obs[19:] = 20_000.0, -0.3, 1_500.0
+    x = features(obs, 0.5, guidance=True)
+    names = feature_names("extended", task="target", guidance=True)
+    assert x.shape == (len(names),) == (12,) and x.dtype == np.float32
+    got = dict(zip(names, x.tolist(), strict=True))
+    elevation, path = math.atan(1_000.0 / 20_000.0), -math.atan(60.0 / math.sqrt(600**2 - 60**2))
+    expected = {"target_distance": 20_000.0, "target_bearing": -0.3, "energy_margin": 1_500.0, "low_altitude": 1_000.0,
+                "aim_elevation": elevation, "h": 1_000.0, "energy_height": 1_000.0 + 600.0**2 / (2 * 32.174),
+                "mach": 0.6, "speed": 600.0, "path_angle": path, "path_error": -elevation - path, "drift": -0.05}
+    assert got == pytest.approx(expected, rel=1e-5, abs=1e-6)
+    with pytest.raises(ValueError, match="guidance features need the target task's observation, got 19 values"):
+        features(obs[:19], 0.5, guidance=True)
+
+
 @pytest.mark.parametrize(("observation", "length"), [("extended", 17), ("navigation", 18), ("state", 10)])
 def test_an_observation_without_position_is_refused_not_misread(observation: str, length: int) -> None:
     """exclude_position drops P_N, P_E: the cross-range cannot be formed, and a 17 is not a shorter 19."""

@@ -69,9 +69,22 @@ def test_compare_target_writes_the_miss_table_and_a_figure_and_resumes(tmp_path,
         assert miss == pytest.approx(run["miss_m"], rel=0.01, abs=2.0), run
 
 
+def test_a_law_flown_through_the_commanding_interface_lands_where_the_law_lands(tmp_path) -> None:
+    out = tmp_path / "commanded"
+    assert compare_main(["--task", "target", "--controllers", "energy", "energy-commanded", "--launch", "LC2", "--runs",
+                         "1", "--seed", "100", *FOOTPRINT, "--out", str(out), "--jobs", "1", "--quiet",
+                         "--figures", "none"]) == 0
+    direct, commanded = (row for _, row in pd.read_csv(out / "summary.csv").sort_values("controller").iterrows())
+    assert direct.controller == "energy" and commanded.controller == "energy-commanded"
+    assert direct.aim_downrange_m == commanded.aim_downrange_m  # the same run, the same aim point
+    assert direct.termination == commanded.termination == "ground"
+    assert commanded.miss_m < 15.0 and commanded.miss_m == pytest.approx(direct.miss_m, abs=10.0)  # 1.5 and 3.5 m
+
+
 @pytest.mark.parametrize(("extra", "message"), [
     (["--controllers", "lqr"],
-     "glider-compare: error: unknown controller 'lqr'; valid: learned, ddpg, energy, energy-lqg, mpc, mpc-lqg"),
+     "glider-compare: error: unknown controller 'lqr'; valid: learned, ddpg, energy, energy-lqg, mpc, mpc-lqg, "
+     "energy-commanded, mpc-commanded"),
     (["--controllers", "learned"], "glider-compare: error: controller 'learned' (or 'ddpg') needs --policy (a "
                                    "glider-train .pt, an SB3 .zip or module:attr)"),
     (["--footprint-bearings", "2"], "glider-compare: error: --footprint-bearings must be at least 4, got 2"),

@@ -303,14 +303,14 @@ def test_the_target_task_learns_from_guidance_labels_and_flies_in_compare(tmp_pa
 
 
 def test_a_commanding_policy_learns_the_guidance_laws_commands_and_flies_in_compare(tmp_path: Path) -> None:
-    """action "commands": the buffer holds the heading error and alpha offset the network commanded, the labels are
-    the energy guidance's own commands (CommandedFlight.label), lqr-glide flies them; glider-compare loads the
-    checkpoint with its inner loop."""
+    """action "commands": the buffer holds the guidance features and the heading and alpha offset the network
+    commanded, the labels are the energy guidance's own commands before their limits (its targets, through
+    CommandedFlight.label), lqr-glide flies them; glider-compare loads the checkpoint with its inner loop."""
     from glider_rl.cli import compare_main
     from glider_rl.controllers.commanded import commanded_flight
     from glider_rl.controllers.guidance import make_guidance
     from glider_rl.dynamics.footprint import FootprintConfig
-    from glider_rl.envs.observations import features
+    from glider_rl.envs.observations import GUIDANCE_FEATURE_NAMES, features
     from glider_rl.envs.target import TargetConfig, TargetEnv
 
     config = replace(TINY, episodes=None, steps=56, task="target", action="commands", observation="extended",
@@ -318,6 +318,7 @@ def test_a_commanding_policy_learns_the_guidance_laws_commands_and_flies_in_comp
                      max_flight_time_s=3.0, chunk_size=8, updates_per_step=0.1, footprint_bearings=8,
                      footprint_nodes=30)  # test_footprint's
     trainer = train(tmp_path / "run", config)
+    assert trainer.buffer.obs.shape[1] == len(GUIDANCE_FEATURE_NAMES) == 12  # the guidance state, no attitude
     env = TargetEnv(launch="LC2", reward="range", max_flight_time_s=3.0,
                     target=TargetConfig(footprint=FootprintConfig(bearings=8, nodes=30)))
     guidance, flight = make_guidance("energy", "LC2", env.sim), commanded_flight("LC2", env.sim)
@@ -328,9 +329,9 @@ def test_a_commanding_policy_learns_the_guidance_laws_commands_and_flies_in_comp
             flight.reset()
             obs, _ = env.reset(seed=episode_seed(config.seed, episode))
             episode += 1
-        np.testing.assert_array_equal(trainer.buffer.obs[i], features(obs, 0.0))
+        np.testing.assert_array_equal(trainer.buffer.obs[i], features(obs, 0.0, guidance=True))
         guidance(obs)
-        np.testing.assert_allclose(trainer.buffer.advice[i], flight.label(obs, guidance.commands), atol=1e-6,
+        np.testing.assert_allclose(trainer.buffer.advice[i], flight.label(obs, guidance.targets), atol=1e-6,
                                    err_msg=f"step {i}")
         obs, _, terminated, truncated, _ = env.step(flight.fins(obs, trainer.buffer.action[i]))
         ended = terminated or truncated or i == 55

@@ -11,7 +11,7 @@ from pathlib import Path
 
 from glider_rl.cli.runner import airframe, airframe_arguments, argument_parser, check_folder_and_backend, command, fail
 from glider_rl.common.termination import stopped_by
-from glider_rl.controllers.variants import BASELINES, GUIDANCE, GUIDANCE_BASELINES, VARIANTS
+from glider_rl.controllers.variants import BASELINES, GUIDANCE_BASELINES, TARGET_GUIDANCE, VARIANTS
 from glider_rl.envs.observations import OBSERVATIONS
 from glider_rl.sim.assets import AircraftNotFoundError
 from glider_rl.sim.launch import (
@@ -41,7 +41,7 @@ def main(argv: list[str] | None = None) -> int:
     controllers = parser.add_argument_group("controllers", "what flies (a learned --policy and the baselines)")
     controllers.add_argument("--controllers", nargs="+", default=None,
                              help=f"any of {', '.join(scenarios.CONTROLLERS)} ('learned' or 'ddpg' is the --policy); "
-                                  f"--task target: {', '.join(GUIDANCE)} or learned (a target policy such as "
+                                  f"--task target: {', '.join(TARGET_GUIDANCE)} or learned (a target policy such as "
                                   f"target.pt) (default: the baselines of the task, "
                                   f"{' and '.join(GUIDANCE_BASELINES)})")
     controllers.add_argument("--policy", default=None,
@@ -150,7 +150,7 @@ def _listing() -> str:
     controllers = ", ".join(VARIANTS) + f"; learned (alias ddpg): the --policy ({', '.join(ORACLES)} is told the " \
         "true launch and wind: for analysis, not a baseline)"
     return f"launches:\n{launches}\nconditions: {conditions}\ncontrollers: {controllers}\n" + \
-        f"--task target controllers: {', '.join(GUIDANCE)}\n" + \
+        f"--task target controllers: {', '.join(TARGET_GUIDANCE)}\n" + \
         f"uncertainty: {', '.join(LEVELS)}\nlimits: {', '.join(scenarios.LIMITS)}"
 
 
@@ -163,7 +163,7 @@ def _check_compare_args(args: argparse.Namespace) -> tuple[str, object] | None:
 
     _check_task(args)
     scenarios.check_inputs(args.controllers, args.launch, args.condition, args.runs, args.policy, args.limit,
-                           args.uncertainty, (*scenarios.LEARNED, *GUIDANCE) if args.task == "target"
+                           args.uncertainty, (*scenarios.LEARNED, *TARGET_GUIDANCE) if args.task == "target"
                            else scenarios.CONTROLLERS)
     if not (math.isfinite(args.course_tolerance_km) and args.course_tolerance_km > 0):
         raise scenarios.CompareError(f"--course-tolerance-km must be a positive number, got {args.course_tolerance_km}")

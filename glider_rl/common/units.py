@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 FT_TO_M = 0.3048
 M_TO_FT = 1.0 / FT_TO_M
 RAD_TO_DEG = 180.0 / math.pi
@@ -29,6 +31,14 @@ def to_course_frame(north: float, east: float, course_rad: float) -> tuple[float
 def from_course_frame(along: float, across: float, course_rad: float) -> tuple[float, float]:
     """:func:`to_course_frame`'s inverse: (along the course, across it) as north/east components."""
     return to_course_frame(along, across, -course_rad)  # the frame's rotation, turned back
+
+
+def body_to_ned(phi, theta, psi, u, v, w):
+    """A body-axis vector (u, v, w) as (north, east, down), rotated by the Euler angles (rad): floats or arrays."""
+    cf, sf, ct, st, cp, sp = np.cos(phi), np.sin(phi), np.cos(theta), np.sin(theta), np.cos(psi), np.sin(psi)
+    return (ct * cp * u + (sf * st * cp - cf * sp) * v + (cf * st * cp + sf * sp) * w,
+            ct * sp * u + (sf * st * sp + cf * cp) * v + (cf * st * sp - sf * cp) * w,
+            -st * u + sf * ct * v + cf * ct * w)
 
 
 def ft_per_rad(latitude_rad: float) -> tuple[float, float]:

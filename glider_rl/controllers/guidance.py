@@ -65,7 +65,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from glider_rl.common.units import G0_FT_S2, M_TO_FT, energy_height_ft, to_course_frame, wrap_pi
+from glider_rl.common.units import G0_FT_S2, M_TO_FT, body_to_ned, energy_height_ft, to_course_frame, wrap_pi
 from glider_rl.controllers.lqg import LQGController
 from glider_rl.controllers.lqr import LQRController
 from glider_rl.controllers.variants import GUIDANCE
@@ -283,13 +283,7 @@ def _air_velocity(x: list[float], airspeed_fps: float) -> tuple[float, float, fl
 
 def _to_ned(x: list[float], body: list[float]) -> tuple[float, float, float]:
     """A body-axis vector in north, east, down, by the observation's Euler angles."""
-    phi, theta, psi = x[3], x[4], x[5]
-    cf, sf, ct, st, cp, sp = (math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta), math.cos(psi),
-                              math.sin(psi))
-    u, v, w = body
-    return (ct * cp * u + (sf * st * cp - cf * sp) * v + (cf * st * cp + sf * sp) * w,
-            ct * sp * u + (sf * st * sp + cf * cp) * v + (cf * st * sp - sf * cp) * w,
-            -st * u + sf * ct * v + cf * ct * w)
+    return tuple(float(c) for c in body_to_ned(x[3], x[4], x[5], *body))
 
 
 def sight_rad(x: list[float], launch_course_rad: float) -> float:
@@ -342,6 +336,8 @@ class FinalApproach:
     def reset(self) -> None:
         self._integral = 0.0
         self.commands.reset()
+        self.wanted: tuple[float | None, float] = (None, 0.0)  # the commands before their rate limits
+
 
     def starts(self, x: list[float]) -> bool:
         """Whether the last leg starts at this observation: inside ``distance_m`` or below ``floor_m``."""
@@ -350,12 +346,11 @@ class FinalApproach:
     def __call__(self, inner: LQRController | LQGController, x: list[float], airspeed_fps: float,
                  sight_rad: float) -> None:
         """Steer ``inner`` for this step; ``sight_rad`` is the aim point's bearing from north."""
-        north, east, down = _to_ned(x, x[:3])
-        ground_speed = math.hypot(north, east)
-        if x[-3] < self.config.blind_s * ground_speed:
+        if is_blind(self.config, x):
             return
+        north, east, down = _to_ned(x, x[:3])
         self._point_heading(inner, x, airspeed_fps, sight_rad, math.atan2(east, north))
-        self._point_path(inner, x, math.atan2(-down, ground_speed))
+        self._point_path(inner, x, math.atan2(-down, math.hypot(north, east)))
 
     def _point_heading(self, inner: LQRController | LQGController, x: list[float], airspeed_fps: float,
                        sight_rad: float, track_rad: float) -> None:
@@ -364,7 +359,8 @@ class FinalApproach:
         crab = math.asin(min(max(across / max(airspeed_fps, 1.0), -0.5), 0.5))
         bound = math.radians(self.config.max_lead_deg)
         lead = min(max(self.config.lead * wrap_pi(sight_rad - track_rad), -bound), bound)
-        heading = self.commands.turn_toward(sight_rad + lead - crab, x[_PSI])
+        self.wanted = (sight_rad + lead - crab, self.wanted[1])
+        heading = self.commands.turn_toward(self.wanted[0], x[_PSI])
         steer_heading(inner, x, heading, self.config.max_heading_error_deg)
 
     def _point_path(self, inner: LQRController | LQGController, x: list[float], gamma_rad: float) -> None:
@@ -372,6 +368,7 @@ class FinalApproach:
         error = elevation - gamma_rad
         step = self.config.path_integral_gain * error * self._dt
         wanted = self.config.path_gain * error + self._integral + step
+        self.wanted = (self.wanted[0], wanted)
         if self.commands.offset_toward(wanted) == wanted:  # no wind-up while the offset is at a bound
             self._integral += step
         inner.hold_path(elevation, self.commands.alpha_offset_rad)
@@ -414,6 +411,12 @@ def final_leg_starts(config: FinalApproachConfig, x: list[float]) -> bool:
     return x[-3] < config.distance_m * M_TO_FT or x[_H] < config.floor_m * M_TO_FT
 
 
+def is_blind(config: FinalApproachConfig, x: list[float]) -> bool:
+    """Whether the aim point is within the last ``blind_s`` of flight over the ground, where the commands are held."""
+    north, east, _ = _to_ned(x, x[:3])
+    return x[-3] < config.blind_s * math.hypot(north, east)
+
+
 def sight_elevation_rad(x: list[float]) -> float:
     """The line of sight's angle to the aim point (on the ground) below the horizon, ``lambda`` (negative, rad)."""
     return -math.atan2(max(x[_H], 0.0), x[-3])
@@ -432,6 +435,7 @@ class _Commanding:
     final: bool
     _final: FinalApproach
     _heading: float | None
+    _wanted: float | None
 
     @property
     def commands(self) -> tuple[float | None, float]:
@@ -441,6 +445,16 @@ class _Commanding:
         if self.final:
             return self._final.commands.heading_rad, self._final.commands.alpha_offset_rad
         return self._heading, 0.0
+
+    @property
+    def targets(self) -> tuple[float | None, float]:
+        """The commands it last moved toward, before their rate limits: the labels of a commanding policy, whose
+        inner loop applies the same limits (``controllers.commanded``). A label of the limited command itself is
+        nearly the heading flown, and a policy that clones it copies its own heading back (its heading output
+        destabilised the lateral loop: stop 38's two seeds)."""
+        if self.final:
+            return self._final.wanted
+        return self._wanted, 0.0
 
 
 class EnergyGuidance(_Commanding):
@@ -465,9 +479,10 @@ class EnergyGuidance(_Commanding):
         self._command: float | None = None  # the course command (ground track), rad
         self._heading: float | None = None  # the heading that makes it good, rad
         self._side = 0.0  # which way the spiral turns, fixed once it starts
+        # the heading it wants is its own command: it turns no faster than a commanding policy's limit
+        # (controllers.commanded), so it passes through that limit unchanged
+        self._wanted: float | None = None
         self.final = False
-
-
 
     @property
     def wind_ne_fps(self) -> tuple[float, float]:
@@ -514,7 +529,7 @@ class EnergyGuidance(_Commanding):
         step = math.radians(self.config.turn_rate_dps) * self._dt
         self._command += min(max(wrap_pi(wanted - self._command), -step), step)
         crab = wrap_pi(track - x[_PSI])  # the heading that makes good the commanded track
-        self._heading = self._command - crab
+        self._heading = self._wanted = self._command - crab
         steer_heading(self._inner, x, self._heading, self.config.max_heading_error_deg)
 
 
@@ -552,6 +567,7 @@ class PredictiveGuidance(_Commanding):
         self.plan: Plan | None = None
         self._t, self._planned_at, self._next_plan_s = 0.0, 0.0, 0.0
         self._heading: float | None = None  # the heading command, rad
+        self._wanted: float | None = None  # the plan's heading it turns toward, rad
         self.final, self.failures = False, 0
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
@@ -565,7 +581,6 @@ class PredictiveGuidance(_Commanding):
         self._t += self._dt
         return self._inner(obs)
 
-
     # ----------------------------------------------------------------- internals
     def _guide(self, x: list[float], airspeed_fps: float) -> None:
         sight = sight_rad(x, self._course)
@@ -578,6 +593,7 @@ class PredictiveGuidance(_Commanding):
             wanted = sight - wrap_pi(self._course + x[_COURSE_ERROR] - x[_PSI])  # less the crab: the heading
         else:
             wanted = self._course + self.plan.heading_at(self._t - self._planned_at + self.config.lead_s)
+        self._wanted = wanted
         if self._heading is None:
             self._heading = x[_PSI]
         step = math.radians(self.config.command_rate_dps) * self._dt  # a re-plan's new start does not kick the fins

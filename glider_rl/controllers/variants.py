@@ -18,3 +18,7 @@ GUIDANCE = ("energy", "energy-lqg", "mpc", "mpc-lqg")  # the target task's guida
 # the target task's default --controllers: the model-predictive laws fly two calibration glides per worker and re-plan
 # in IPOPT through every glide (slower than the energy law), so they are flown when named
 GUIDANCE_BASELINES = ("energy", "energy-lqg")
+# a guidance law flown through the commanding interface (controllers.commanded), its targets as the actions: what a
+# learned commanding policy that cloned it perfectly would fly (the interface's ceiling)
+COMMANDED_GUIDANCE = ("energy-commanded", "mpc-commanded")
+TARGET_GUIDANCE = (*GUIDANCE, *COMMANDED_GUIDANCE)

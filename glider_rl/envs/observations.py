@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 
-from glider_rl.common.units import energy_height_ft, to_course_frame, wrap_pi
+from glider_rl.common.units import body_to_ned, energy_height_ft, to_course_frame, wrap_pi
 from glider_rl.sim import properties as prop
 
 OBSERVATIONS = ("state", "extended", "navigation")
@@ -76,26 +76,35 @@ LOW_ALTITUDE_FT = 2_500.0  # a radar altimeter's range (the bundled terrain is a
 # elevation of the aim point below the horizon, atan(h / distance): the flight path that reaches it
 TARGET_FEATURE_NAMES = (*EXTENDED_FEATURE_NAMES, "target_distance", "target_bearing", "energy_margin", "low_altitude",
                         "aim_elevation")
+# a policy that commands the LQR (controllers.commanded) sees the guidance state only: where the aim point is, the
+# energy, and the velocity over the ground (its path angle, and its drift off the heading, which is the crab a wind
+# asks for). No attitude, rate or heading: a commanded heading that reads them closes a second loop around the
+# LQR's own (stop 38's heading output left the envelope in every evaluation of two seeds)
+GUIDANCE_FEATURE_NAMES = ("target_distance", "target_bearing", "energy_margin", "low_altitude", "aim_elevation", "h",
+                          "energy_height", "mach", "speed", "path_angle", "path_error", "drift")
 _FEATURES = {"state": FEATURE_NAMES, "extended": EXTENDED_FEATURE_NAMES, "navigation": NAVIGATION_FEATURE_NAMES,
              "target": TARGET_FEATURE_NAMES}
 _MODE_OF_LENGTH = {**{len(names): mode for mode, names in _LAYOUTS.items()},
                    len(_LAYOUTS["extended"]) + len(TARGET_CHANNELS): "target"}
 
 
-def feature_names(observation: str, task: str = "glide") -> tuple[str, ...]:
+def feature_names(observation: str, task: str = "glide", guidance: bool = False) -> tuple[str, ...]:
     """The network inputs for an env observation mode ("state", "extended" or "navigation"); ``task="target"``:
-    the target task's, over "extended"."""
+    the target task's, over "extended"; ``guidance``: a commanding policy's (``GUIDANCE_FEATURE_NAMES``)."""
+    if guidance:
+        return GUIDANCE_FEATURE_NAMES
     if task == "target":
         return _FEATURES["target"]
     return _FEATURES[check_observation(observation)]
 
 
-def features(obs: np.ndarray, course_rad: float) -> np.ndarray:
+def features(obs: np.ndarray, course_rad: float, guidance: bool = False) -> np.ndarray:
     """The network input from the env's observation, float32: shape (..., 11) from the 12-state of eq. (2),
     (..., 16) from the 19 of ``observation="extended"`` (alpha, beta, Mach, the course error and the energy
     height appended), (..., 18) from the 20 of ``observation="navigation"`` (the cross-range integral, and
-    ``min(h, LOW_ALTITUDE_FT)``), (..., 21) from the target task's 22 (``TARGET_FEATURE_NAMES``). The mode is the
-    vector's length; an ``exclude_position`` observation has no cross-range to compute and is refused.
+    ``min(h, LOW_ALTITUDE_FT)``), (..., 21) from the target task's 22 (``TARGET_FEATURE_NAMES``), or with
+    ``guidance`` its (..., 12) ``GUIDANCE_FEATURE_NAMES`` (:func:`guidance_features`). The mode is the vector's
+    length; an ``exclude_position`` observation has no cross-range to compute and is refused.
 
     psi becomes the heading error to the course (wrapped, so north is not split between 0
     and 2 pi), and P_N, P_E become the cross-range; the downrange is left out so the policy
@@ -106,6 +115,10 @@ def features(obs: np.ndarray, course_rad: float) -> np.ndarray:
     if mode is None:
         raise ValueError(f"features need a full observation of {', '.join(map(str, sorted(_MODE_OF_LENGTH)))} "
                          f"values (P_N, P_E included: no exclude_position), got {x.shape[-1]}")
+    if guidance:
+        if mode != "target":
+            raise ValueError(f"guidance features need the target task's observation, got {x.shape[-1]} values")
+        return guidance_features(obs, course_rad)
     psi_error = wrap_pi(x[..., INDEX["psi"]] - course_rad)
     _, crossrange = to_course_frame(x[..., INDEX["P_N"]], x[..., INDEX["P_E"]], course_rad)
     parts = [x[..., :5], psi_error[..., None], x[..., 6:10], crossrange[..., None]]
@@ -119,3 +132,21 @@ def features(obs: np.ndarray, course_rad: float) -> np.ndarray:
         h, distance = x[..., INDEX["h"]:INDEX["h"] + 1], x[..., -3:-2]
         parts += [x[..., -3:], np.minimum(h, LOW_ALTITUDE_FT), np.arctan2(h, np.maximum(distance, 1.0))]
     return np.concatenate(parts, axis=-1).astype(np.float32)
+
+
+def guidance_features(obs: np.ndarray, course_rad: float) -> np.ndarray:
+    """``GUIDANCE_FEATURE_NAMES`` from the target task's observations (..., 22), float32: the three target channels,
+    ``min(h, LOW_ALTITUDE_FT)``, the aim point's elevation ``atan(h / d)`` below the horizon, h, the energy height,
+    Mach, the speed over the ground, its path angle ``gamma`` (rad, negative descending), the path's error from the
+    line of sight ``-atan(h / d) - gamma`` (what the last leg's path law closes) and the drift: the ground track
+    less the heading (rad)."""
+    full = np.asarray(obs, dtype=np.float64)
+    h, distance = full[..., INDEX["h"]], full[..., -3]
+    north, east, down = body_to_ned(*(full[..., INDEX[k]] for k in ("phi", "theta", "psi", "U", "V", "W")))
+    path = np.arctan2(-down, np.hypot(north, east))
+    elevation = np.arctan2(h, np.maximum(distance, 1.0))
+    drift = wrap_pi(full[..., INDEX["course_error"]] - wrap_pi(full[..., INDEX["psi"]] - course_rad))
+    columns = (distance, full[..., -2], full[..., -1], np.minimum(h, LOW_ALTITUDE_FT), elevation, h,
+               energy_height_of(full), full[..., INDEX["mach"]], np.sqrt((full[..., :3] ** 2).sum(axis=-1)), path,
+               -elevation - path, drift)
+    return np.stack(columns, axis=-1).astype(np.float32)

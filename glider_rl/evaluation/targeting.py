@@ -20,8 +20,9 @@ import numpy as np
 import pandas as pd
 
 from glider_rl.common.units import FT_TO_M, KT_TO_FPS
+from glider_rl.controllers.commanded import commanded_guidance
 from glider_rl.controllers.guidance import make_guidance
-from glider_rl.controllers.variants import GUIDANCE
+from glider_rl.controllers.variants import COMMANDED_GUIDANCE
 from glider_rl.envs.glider_env import Dispersion
 from glider_rl.envs.target import TargetEnv
 from glider_rl.evaluation.rollout import fly, reached_ground
@@ -29,7 +30,6 @@ from glider_rl.evaluation.scenarios import Scenario, scenario_row, scenario_seed
 from glider_rl.sim.assets import aircraft_digest
 from glider_rl.sim.uncertainty import LEVELS
 
-TARGET_CONTROLLERS = GUIDANCE
 TARGET_COLUMNS = ("controller", "launch", "condition", "run", "seed", "uncertainty", "aim_downrange_m",
                   "aim_crossrange_m", "aim_range_share", "aim_reachable", "impact_downrange_m", "impact_crossrange_m",
                   "miss_m", "impact_speed_mps", "flight_time_s", "wind_kt", "wind_from_deg", "termination")
@@ -48,7 +48,8 @@ def grid(controllers: Sequence[str], launches: Sequence[str], conditions: Sequen
 def _guidance(controller: str, launch: str, env: TargetEnv):
     key = (controller, launch, str(env.sim.root), env.sim.aircraft, aircraft_digest(env.sim.root, env.sim.aircraft))
     if key not in _CACHE:
-        _CACHE[key] = make_guidance(controller, launch, env.sim)
+        _CACHE[key] = (commanded_guidance if controller in COMMANDED_GUIDANCE else make_guidance)(controller, launch,
+                                                                                                  env.sim)
     return _CACHE[key]
 
 

@@ -29,6 +29,7 @@ from torch import nn
 from glider_rl.envs.observations import (
     EXTENDED_FEATURE_NAMES,
     FEATURE_NAMES,
+    GUIDANCE_FEATURE_NAMES,
     NAVIGATION_FEATURE_NAMES,
     OBSERVATIONS,
     TARGET_FEATURE_NAMES,
@@ -344,6 +345,7 @@ class DDPGPolicy:
         self.course_rad = math.radians(course_deg)
         self.action_scale = action_scale
         self._obs_t = torch.zeros(1, actor.net[0].in_features)
+        self.guidance = actor.net[0].in_features == len(GUIDANCE_FEATURE_NAMES)  # a commanding policy's inputs
 
     @classmethod
     def load(cls, path: str | Path, course_deg: float = 0.0) -> DDPGPolicy:
@@ -361,12 +363,13 @@ class DDPGPolicy:
         except (KeyError, RuntimeError, TypeError, ValueError) as error:
             raise CheckpointError(f"checkpoint {path} does not match this DDPG: {_first_line(error)}") from None
         if actor.net[0].in_features not in {*(len(feature_names(mode)) for mode in OBSERVATIONS),
-                                            len(TARGET_FEATURE_NAMES)}:
+                                            len(TARGET_FEATURE_NAMES), len(GUIDANCE_FEATURE_NAMES)}:
             raise CheckpointError(f"checkpoint {path} expects {actor.net[0].in_features} inputs, not the "
                                   f"{len(FEATURE_NAMES)} features {FEATURE_NAMES} (or the "
                                   f"{len(EXTENDED_FEATURE_NAMES)} with the extended observation, "
                                   f"{len(NAVIGATION_FEATURE_NAMES)} with navigation, "
-                                  f"{len(TARGET_FEATURE_NAMES)} for the target task)")
+                                  f"{len(TARGET_FEATURE_NAMES)} for the target task, "
+                                  f"{len(GUIDANCE_FEATURE_NAMES)} commanding the LQR)")
         return cls(actor, course_deg, config.action_scale)
 
     def reset(self) -> None:
@@ -374,5 +377,5 @@ class DDPGPolicy:
 
     @torch.no_grad()
     def __call__(self, obs: np.ndarray) -> np.ndarray:
-        self._obs_t[0] = torch.from_numpy(features(obs, self.course_rad))
+        self._obs_t[0] = torch.from_numpy(features(obs, self.course_rad, self.guidance))
         return self.actor(self._obs_t)[0].numpy() * np.float32(self.action_scale)

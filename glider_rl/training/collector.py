@@ -61,6 +61,7 @@ class Collector:
         self.envs = [make_env(config, launch) for launch in config.training_launches()]
         self.course_rad = self.envs[0].launch.heading_deg * math.pi / 180.0
         self.action_scale = np.float32(config.agent.action_scale)
+        self._guidance = config.action == "commands"  # the network reads the guidance state only
         self._demonstrators: dict[tuple[str, float | None], Any] = {}
         self._flights: dict[str, Any] = {}  # action "commands": each launch's CommandedFlight
 
@@ -94,7 +95,7 @@ class Collector:
         if env_steps >= cfg.exploration_steps:
             obs, info, ended = self._hand_over(episode, obs, info, check)
             self._take_over(episode, commanded)
-        x = features(obs, self.course_rad)
+        x = features(obs, self.course_rad, self._guidance)
         total = 0.0
         while not ended:
             check()
@@ -106,7 +107,7 @@ class Collector:
             action = act(x, advice, exploring)
             fins = action * self.action_scale if commanded is None else commanded.fins(obs, action)
             obs, reward, terminated, truncated, info = env.step(fins)
-            x_next = features(obs, self.course_rad)
+            x_next = features(obs, self.course_rad, self._guidance)
             env_steps += 1
             truncated = truncated or env_steps == cfg.steps  # a step budget ends on its step, not later
             total += reward
@@ -148,12 +149,12 @@ class Collector:
 
     def _demonstrate(self, episode: int, obs: np.ndarray) -> np.ndarray | None:
         """The demonstrator's noise-free action at ``obs`` in the actor's units (None with random exploration): its
-        fins, or with action "commands" what it commanded the LQR (``CommandedFlight.label``)."""
+        fins, or with action "commands" the commands it moved toward (its ``targets``: ``CommandedFlight.label``)."""
         if self.config.exploration == "random":
             return None
         fins = self._teacher_fins(episode, obs)  # the law's step, which sets its commands of this step too
         if self.config.action == "commands":
-            return self.flight_for(self.env_for(episode)).label(obs, self._demonstrator_of(episode).commands)
+            return self.flight_for(self.env_for(episode)).label(obs, self._demonstrator_of(episode).targets)
         return fins
 
     def _teacher_fins(self, episode: int, obs: np.ndarray) -> np.ndarray:

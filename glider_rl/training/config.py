@@ -177,8 +177,9 @@ class TrainConfig:
                              f"of replay buffer; this machine has {memory / 2**30:.1f} GiB (at most half is allowed)")
 
     def feature_names(self) -> tuple[str, ...]:
-        """The network's inputs (envs.observations): the observation's, or the target task's."""
-        return feature_names(self.observation, self.task)
+        """The network's inputs (envs.observations): the observation's, the target task's, or with action
+        "commands" the guidance state's."""
+        return feature_names(self.observation, self.task, guidance=self.action == "commands")
 
     def training_launches(self) -> tuple[str, ...]:
         """The launches episodes are flown from, in turn."""
