@@ -137,7 +137,8 @@ class CommandedFlight:
 
     @property
     def asked(self) -> tuple[float, float] | None:
-        """The heading (rad from north) and alpha offset (rad) the actions ask for, filtered; None before a step."""
+        """The heading (rad from north) and alpha offset (rad) the actions ask for, filtered before the last leg; None
+        before a step."""
         return self._asked
 
     def _filtered(self, heading_rad: float, offset_rad: float) -> tuple[float, float]:

@@ -338,7 +338,6 @@ class FinalApproach:
         self.commands.reset()
         self.wanted: tuple[float | None, float] = (None, 0.0)  # the commands before their rate limits
 
-
     def starts(self, x: list[float]) -> bool:
         """Whether the last leg starts at this observation: inside ``distance_m`` or below ``floor_m``."""
         return final_leg_starts(self.config, x)
