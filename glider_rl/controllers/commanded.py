@@ -111,7 +111,7 @@ class CommandedFlight:
         self.commands = LimitedCommands(self.config.final, control_dt_s)
         self._glide_turn = math.radians(self.config.glide_heading_rate_dps) * control_dt_s
         self._scales = (math.pi, math.radians(self.config.alpha_scale_deg))
-        self._gain = 1.0 if self.config.filter_s <= 0.0 else control_dt_s / (self.config.filter_s + control_dt_s)
+        self._gain = control_dt_s / (self.config.filter_s + control_dt_s)  # 1 with no filter
         self.reset()
 
     def reset(self) -> None:
@@ -163,7 +163,7 @@ class CommandedFlight:
         """Take over from a guidance law that has flown so far (a handover): its heading and alpha offset commands
         and its last-leg latch."""
         self.commands.heading_rad, self.commands.alpha_offset_rad = commands
-        self._asked = None if commands[0] is None else (commands[0], commands[1])
+        self._asked = None if commands[0] is None else commands
         self.final = final
 
 

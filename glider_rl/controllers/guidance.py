@@ -345,11 +345,12 @@ class FinalApproach:
     def __call__(self, inner: LQRController | LQGController, x: list[float], airspeed_fps: float,
                  sight_rad: float) -> None:
         """Steer ``inner`` for this step; ``sight_rad`` is the aim point's bearing from north."""
-        if is_blind(self.config, x):
-            return
         north, east, down = _to_ned(x, x[:3])
+        ground_speed = math.hypot(north, east)
+        if _within_blind(self.config, x, ground_speed):
+            return
         self._point_heading(inner, x, airspeed_fps, sight_rad, math.atan2(east, north))
-        self._point_path(inner, x, math.atan2(-down, math.hypot(north, east)))
+        self._point_path(inner, x, math.atan2(-down, ground_speed))
 
     def _point_heading(self, inner: LQRController | LQGController, x: list[float], airspeed_fps: float,
                        sight_rad: float, track_rad: float) -> None:
@@ -413,7 +414,11 @@ def final_leg_starts(config: FinalApproachConfig, x: list[float]) -> bool:
 def is_blind(config: FinalApproachConfig, x: list[float]) -> bool:
     """Whether the aim point is within the last ``blind_s`` of flight over the ground, where the commands are held."""
     north, east, _ = _to_ned(x, x[:3])
-    return x[-3] < config.blind_s * math.hypot(north, east)
+    return _within_blind(config, x, math.hypot(north, east))
+
+
+def _within_blind(config: FinalApproachConfig, x: list[float], ground_speed_fps: float) -> bool:
+    return x[-3] < config.blind_s * ground_speed_fps
 
 
 def sight_elevation_rad(x: list[float]) -> float:
@@ -478,10 +483,13 @@ class EnergyGuidance(_Commanding):
         self._command: float | None = None  # the course command (ground track), rad
         self._heading: float | None = None  # the heading that makes it good, rad
         self._side = 0.0  # which way the spiral turns, fixed once it starts
-        # the heading it wants is its own command: it turns no faster than a commanding policy's limit
-        # (controllers.commanded), so it passes through that limit unchanged
-        self._wanted: float | None = None
         self.final = False
+
+    @property
+    def _wanted(self) -> float | None:
+        """The heading it wants is its own command: it turns no faster than a commanding policy's limit
+        (``controllers.commanded``), so it passes through that limit unchanged."""
+        return self._heading
 
     @property
     def wind_ne_fps(self) -> tuple[float, float]:
@@ -528,7 +536,7 @@ class EnergyGuidance(_Commanding):
         step = math.radians(self.config.turn_rate_dps) * self._dt
         self._command += min(max(wrap_pi(wanted - self._command), -step), step)
         crab = wrap_pi(track - x[_PSI])  # the heading that makes good the commanded track
-        self._heading = self._wanted = self._command - crab
+        self._heading = self._command - crab
         steer_heading(self._inner, x, self._heading, self.config.max_heading_error_deg)
 
 
