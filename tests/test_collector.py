@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from glider_rl.controllers.lqr import make_lqr
+from glider_rl.controllers.lqr import BrysonLimits, LQRConfig, make_lqr, oracle_tracker
 from glider_rl.envs.glider_env import GliderEnv
 from glider_rl.envs.observations import features
 from glider_rl.rl.buffer import Step
@@ -68,3 +68,27 @@ def test_privileged_labels_read_the_truth_the_student_reads_its_sensors() -> Non
         gaps.append(np.abs(step.advice - np.clip(naive(obs), -1.0, 1.0)).max())
         obs, _, _, _, info = env.step(step.action)
     assert max(gaps) > 1e-3  # the observation is not the truth: labels from it would differ
+
+
+def test_the_oracle_demonstrator_is_planned_again_on_each_episodes_truth() -> None:
+    """``lqr-optimal-oracle`` labels each episode as ``oracle_tracker`` planned on that episode's drawn aircraft,
+    launch and wind does (with the config's gentler fin weight); one collector re-plans between episodes."""
+    config = TrainConfig(launch="LC2", reward="range", steps=10_000, exploration_steps=10_000, exploration="lqr",
+                         demonstrator="lqr-optimal-oracle", uncertainty="moderate", privileged_labels=True,
+                         demo_fin_norm=0.1, max_flight_time_s=1.0)
+    collector, design = Collector(config), LQRConfig(flare_clearance_ft=config.demo_flare_clearance_ft,
+                                                     limits=BrysonLimits(fin_norm=0.1))
+    env = GliderEnv(launch="LC2", reward="range", max_flight_time_s=1.0, uncertainty="moderate")
+    first_labels = []
+    for episode in (1, 2):
+        steps: list[Step] = []
+        collector.fly(episode, 0, lambda x, advice, exploring: advice, lambda step, _, kept=steps: kept.append(step),
+                      check=lambda: None)
+        env.reset(seed=episode_seed(config.seed, episode))
+        teacher = oracle_tracker(env, design)
+        _, info = env.reset(seed=episode_seed(config.seed, episode))
+        for step in steps:
+            np.testing.assert_allclose(step.advice, np.clip(teacher(np.asarray(info["state"])), -1.0, 1.0), atol=1e-6)
+            _, _, _, _, info = env.step(step.action)
+        first_labels.append(steps[0].advice)
+    assert np.abs(first_labels[0] - first_labels[1]).max() > 1e-4  # two aircraft, two trims

@@ -357,4 +357,5 @@ def test_uncertainty_axis_same_runs_and_draws_for_every_controller(tmp_path):
 
 def test_an_unknown_uncertainty_level_is_exit_2(tmp_path, capsys):
     assert compare_main(["--controllers", "lqr", "--uncertainty", "extreme", "--out", str(tmp_path / "x")]) == 2
-    assert "unknown --uncertainty 'extreme'; valid: none, light, moderate, severe" in capsys.readouterr().err
+    assert ("--uncertainty: unknown uncertainty level 'extreme'; valid: none, light, moderate, severe, or LEVEL-PART "
+            "with PART one of aero, mass, actuators, aircraft, sensors") in capsys.readouterr().err

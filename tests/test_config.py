@@ -29,7 +29,8 @@ BASE = TrainConfig(launch="LC2", reward="range", episodes=2, exploration_steps=4
     ("demo_flare_clearance_ft", -5.0, "demo_flare_clearance_ft must be >= 0, got -5.0"),
     ("demonstrator_labels", True, "demonstrator_labels needs exploration 'lqr'"),
     ("privileged_labels", True, "privileged_labels needs exploration 'lqr'"),
-    ("uncertainty", "extreme", "unknown uncertainty 'extreme'; valid: none, light, moderate, severe"),
+    ("uncertainty", "extreme", "unknown uncertainty level 'extreme'; valid: none, light, moderate, severe, or "
+                               "LEVEL-PART"),
     ("handover_share", 1.0, r"handover_share must be in \[0, 1\), got 1.0"),
     ("handover_share", 0.5, "handover_share needs exploration 'lqr'"),
     ("handover_energy_ft", [9.0, 3.0], "handover_energy_ft must be .low, high. with 0 <= low <= high"),
@@ -38,6 +39,9 @@ BASE = TrainConfig(launch="LC2", reward="range", episodes=2, exploration_steps=4
     ("task", "target", "the target task observes 'extended' and its aim point, got observation 'state'"),
     ("footprint_bearings", 3, "footprint_bearings must be at least 4 and footprint_nodes at least 10, got 3 and 80"),
     ("updates_per_step", -1.0, r"updates_per_step must be > 0, got -1.0"),
+    ("demo_fin_norm", 0.0, r"demo_fin_norm must be in \(0, 1\], got 0.0"),
+    ("demonstrator", "lqr-optimal-oracle", "demonstrator 'lqr-optimal-oracle' is planned on the truth and labels "
+                                           "from it: it needs privileged_labels"),
     ("agent.policy_delay", 0, "agent.policy_delay must be >= 1, got 0"),
     ("agent.tau", -1.0, r"agent.tau must be in \(0, 1\], got -1.0"),
     ("agent.batch_size", 0, "agent.batch_size must be >= 1, got 0"),

@@ -9,14 +9,25 @@ import pytest
 import scipy.linalg
 from glide_energy import energy_range_km
 
-from glider_rl.controllers.lqr import DECOUPLED_STATES, FULL_STATES, LQRConfig, UnknownControllerError, design, make_lqr
+from glider_rl.controllers.lqr import (
+    DECOUPLED_STATES,
+    FULL_STATES,
+    BrysonLimits,
+    LQRConfig,
+    UnknownControllerError,
+    design,
+    make_lqr,
+    oracle_tracker,
+)
 from glider_rl.controllers.policy import Policy
 from glider_rl.dynamics.optimal import limit
 from glider_rl.dynamics.polar import load_polar
-from glider_rl.envs.glider_env import GliderEnv
+from glider_rl.envs.glider_env import Dispersion, GliderEnv
 from glider_rl.evaluation.rollout import Episode, fly
+from glider_rl.evaluation.runner import range_limit
 from glider_rl.sim.launch import get_launch
 from glider_rl.sim.simulator import GliderSim
+from glider_rl.sim.uncertainty import LEVELS, Level
 
 
 @pytest.mark.parametrize("course_hold", [True, False])
@@ -161,3 +172,44 @@ def test_a_held_path_moves_alpha_by_the_offset_and_reset_clears_it() -> None:
     # on the schedule's own path: at offset 0 the schedule's glide itself, and 15 s in, the launch's path with it
     assert np.array_equal(_alphas_deg(env, lqr, 0.0, scheduled=True), free)
     np.testing.assert_allclose(_alphas_deg(env, lqr, 2.0, scheduled=True), raised, atol=0.05)
+
+
+def _aircraft_only(level: str, *kept: str) -> Level:
+    """``level`` with perfect sensors and only the ``kept`` spreads (None: all of the aircraft's)."""
+    base = LEVELS[level]
+    spreads = ("aero_sd", "damping_sd", "mass_sd", "inertia_sd", "cg_sd_in", "lag_growth", "rate_loss",
+               "fin_bias_sd_deg")
+    return replace(base, name=f"{level}-aircraft", sensor_scale=0.0,
+                   **{name: 0.0 for name in spreads if kept and name not in kept})
+
+
+def _share_of_limit(env: GliderEnv, policy: Policy, seed: int) -> tuple[float, str]:
+    """The glide's range as a share of its own aircraft's limit, and how it ended (perfect sensors: the tracker reads
+    the true state)."""
+    episode = fly(env, policy, seed=seed)
+    optimum = range_limit(env.active_launch, env.active_conditions, env.sim, model=env.active_uncertainty.model)
+    return episode.summary.range_km / optimum.range_km, episode.summary.termination
+
+
+def test_the_oracle_is_planned_and_designed_on_the_drawn_aircraft() -> None:
+    """LC1 calm, dispersed, moderate's aircraft (seed 4: CL x0.97, CD x0.95, fin lag x1.5): the nominal plan falls
+    10 % short of the drawn aircraft's limit; the oracle, planned on that aircraft, flies 99 % of it."""
+    env = GliderEnv(launch="LC1", uncertainty=_aircraft_only("moderate"), dispersion=Dispersion())
+    gentle = LQRConfig(limits=BrysonLimits(fin_norm=0.1))
+    nominal_share, nominal_end = _share_of_limit(env, make_lqr("lqr-optimal", "LC1", gentle), seed=4)
+    env.reset(seed=4)
+    oracle_share, oracle_end = _share_of_limit(env, oracle_tracker(env, gentle), seed=4)
+    assert (nominal_end, oracle_end) == ("ground", "ground")
+    assert nominal_share < 0.93 and oracle_share > 0.99
+
+
+def test_a_gentler_fin_weight_keeps_the_tracker_in_the_envelope_with_a_slow_fin() -> None:
+    """Moderate's fin lag alone (seed 2: the lag x1.6): the Bryson fin limit of 0.25 leaves the envelope in alpha,
+    0.1 flies 99 % of the limit (``TrainConfig.demo_fin_norm``)."""
+    env = GliderEnv(launch="LC1", uncertainty=_aircraft_only("moderate", "lag_growth"))
+    ends = {}
+    for fin_norm in (0.25, 0.1):
+        tracker = make_lqr("lqr-optimal", "LC1", LQRConfig(limits=BrysonLimits(fin_norm=fin_norm)))
+        ends[fin_norm] = _share_of_limit(env, tracker, seed=2)
+    assert ends[0.25][1] == "alpha" and ends[0.25][0] < 0.5
+    assert ends[0.1][1] == "ground" and ends[0.1][0] > 0.99

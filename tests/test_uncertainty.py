@@ -10,7 +10,16 @@ from glider_rl.evaluation.runner import range_limit
 from glider_rl.sim import properties as prop
 from glider_rl.sim.launch import get_launch
 from glider_rl.sim.simulator import GliderSim
-from glider_rl.sim.uncertainty import LEVELS, FinFailure, Level, ModelError, UncertaintyError, draw, get_level
+from glider_rl.sim.uncertainty import (
+    LEVELS,
+    FinFailure,
+    Level,
+    ModelError,
+    UncertaintyError,
+    draw,
+    get_level,
+    level_rank,
+)
 
 
 def test_none_is_the_nominal_aircraft_and_perfect_sensors():
@@ -27,6 +36,24 @@ def test_draws_are_seeded_and_the_levels_share_their_numbers():
         # moderate's sigma is twice light's for these, and both clip at 2 sigma: the same normal, twice as far
         assert getattr(moderate, name) - 1.0 == pytest.approx(2.0 * (getattr(light, name) - 1.0), abs=1e-12)
     assert draw("severe", 7).failure is not None and draw("moderate", 7).failure is None
+
+
+def test_a_levels_part_keeps_that_parts_draws_and_zeroes_the_rest():
+    """``severe-actuators`` is severe's fin lag, rate, biases and failure on the nominal airframe with perfect sensors;
+    ``severe-sensors`` severe's sensors (the same sensor seed) on the nominal aircraft; the parts sort after their
+    level."""
+    whole, actuators, sensors = draw("severe", 7), draw("severe-actuators", 7), draw("severe-sensors", 7)
+    kept = ("fin_lag_scale", "fin_rate_scale", "rcf_bias_deg", "lcf_bias_deg")
+    for name, value in actuators.model.as_dict().items():
+        assert value == (getattr(whole.model, name) if name in kept else ModelError().as_dict()[name]), name
+    assert actuators.failure == whole.failure is not None and actuators.sensor_scale == 0.0
+    assert sensors.model.nominal and sensors.failure is None
+    assert (sensors.sensor_scale, sensors.sensor_seed) == (whole.sensor_scale, whole.sensor_seed)
+    assert sorted(["severe", "moderate-sensors", "none", "moderate", "moderate-aero"], key=level_rank) == [
+        "none", "moderate", "moderate-aero", "moderate-sensors", "severe"]
+    with pytest.raises(UncertaintyError, match="unknown uncertainty level 'moderate-wings'; valid: none, light, "
+                                               "moderate, severe, or LEVEL-PART with PART one of aero, mass"):
+        get_level("moderate-wings")
 
 
 def test_clipped_at_two_sigma_over_many_draws():

@@ -145,13 +145,14 @@ def _listing() -> str:
                          for lc in LAUNCH_CONDITIONS.values())
     conditions = ", ".join(PRESETS) + " (combine with +, e.g. wind+turbulence)"
     from glider_rl.controllers.variants import ORACLES
-    from glider_rl.sim.uncertainty import LEVELS
+    from glider_rl.sim.uncertainty import LEVELS, PARTS
 
     controllers = ", ".join(VARIANTS) + f"; learned (alias ddpg): the --policy ({', '.join(ORACLES)} is told the " \
         "true launch and wind: for analysis, not a baseline)"
     return f"launches:\n{launches}\nconditions: {conditions}\ncontrollers: {controllers}\n" + \
         f"--task target controllers: {', '.join(TARGET_GUIDANCE)}\n" + \
-        f"uncertainty: {', '.join(LEVELS)}\nlimits: {', '.join(scenarios.LIMITS)}"
+        f"uncertainty: {', '.join(LEVELS)}; one part of a level: LEVEL-PART, PART one of {', '.join(PARTS)}\n" + \
+        f"limits: {', '.join(scenarios.LIMITS)}"
 
 
 def _check_compare_args(args: argparse.Namespace) -> tuple[str, object] | None:

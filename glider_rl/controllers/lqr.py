@@ -36,20 +36,25 @@ import bisect
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING
 
 import control
 import numpy as np
 
 from glider_rl.common.units import DEG_TO_RAD, energy_height_ft, to_course_frame, wrap_pi
-from glider_rl.controllers.variants import LQR_VARIANTS, ORACLES, SET_POINTS
+from glider_rl.controllers.variants import LQR_VARIANTS, ORACLE, ORACLES, SET_POINTS
 from glider_rl.dynamics.linearise import LinearModel, linearise, linearise_at
-from glider_rl.dynamics.optimal import OptimalGlide, SteadyWind, limit, reference_body_states
+from glider_rl.dynamics.optimal import OptimalControlError, OptimalGlide, SteadyWind, limit, reference_body_states
 from glider_rl.dynamics.polar import load_polar
 from glider_rl.dynamics.trim import TrimResult, trim_glide
 from glider_rl.envs.observations import INDEX
 from glider_rl.sim import properties as prop
 from glider_rl.sim.launch import LaunchCondition, get_launch
 from glider_rl.sim.simulator import GliderSim, launch_ic
+from glider_rl.sim.uncertainty import ModelError
+
+if TYPE_CHECKING:
+    from glider_rl.envs.glider_env import GliderEnv
 
 FULL_STATES = ("U", "V", "W", "phi", "theta", "psi", "P", "Q", "R", "y")
 DECOUPLED_STATES = ("U", "V", "W", "phi", "theta", "P", "Q", "R")
@@ -186,21 +191,23 @@ def static_pressure_psf(sim: GliderSim, launch: LaunchCondition, altitude_ft: fl
 
 
 def design(launch: str | LaunchCondition, config: LQRConfig | None = None,
-           sim: GliderSim | None = None, wind: SteadyWind | None = None) -> list[DesignPoint]:
+           sim: GliderSim | None = None, wind: SteadyWind | None = None,
+           model: ModelError | None = None) -> list[DesignPoint]:
     """The design points of the schedule, highest first (``optimal``: in the order flown).
 
     ``sim`` names the aircraft (its root and name); the design is trimmed and linearised on a private,
     freshly built sim of it in calm air, so the gains are a function of the aircraft and the
-    arguments alone, never of what a caller's sim has flown.
+    arguments alone, never of what a caller's sim has flown. ``model`` is the aircraft as
+    ``glider_rl.sim.uncertainty`` makes it (default nominal): only an oracle is designed on a drawn one.
     """
     lc, cfg = get_launch(launch), config or LQRConfig()
-    sim = GliderSim(sim.root, sim.aircraft) if sim is not None else GliderSim()
+    sim = GliderSim(sim.root, sim.aircraft, model=model) if sim is not None else GliderSim(model=model)
     if cfg.set_point not in SET_POINTS:
         raise ValueError(f"unknown LQR set_point {cfg.set_point!r}; valid: {', '.join(SET_POINTS)}")
     if cfg.set_point == "optimal":
-        return tracking_design(lc, limit(lc, wind, load_polar(sim)), cfg, sim)
+        return tracking_design(lc, limit(lc, wind, load_polar(sim, model=sim.model)), cfg, sim)
     if cfg.set_point == "best-glide":
-        polar = load_polar(sim)
+        polar = load_polar(sim, model=sim.model)
         altitudes = np.linspace(lc.altitude_ft, cfg.lowest_design_altitude_ft, cfg.glide_schedule_points)
         return [design_point(sim, replace(lc, altitude_ft=float(h), mach=polar.best_glide(float(h)).mach), cfg)
                 for h in altitudes]
@@ -224,7 +231,7 @@ def tracking_design(launch: LaunchCondition, glide: OptimalGlide, config: LQRCon
     ``flare_clearance_ft``, its alpha kept ``reference_alpha_margin_deg`` inside the envelope, and
     it ends where the airspeed falls below ``reference_mach_floor``.
     """
-    polar = load_polar(sim)
+    polar = load_polar(sim, model=sim.model)
     # Below the floor the float's last seconds trade sideslip margin (beta grows as 1/V in turbulence) for
     # little range: the reference ends there and its last point is held to touchdown.
     schedule = glide.schedule[glide.schedule.mach >= config.reference_mach_floor].copy()
@@ -379,16 +386,35 @@ class LQRController:
 
 def make_lqr(name: str, launch: str | LaunchCondition, config: LQRConfig | None = None,
              sim: GliderSim | None = None, course_deg: float | None = None,
-             wind: SteadyWind | None = None) -> LQRController:
+             wind: SteadyWind | None = None, model: ModelError | None = None) -> LQRController:
     """A named LQR variant (``variants.LQR_VARIANTS`` or the oracle) designed for ``launch``.
 
     ``config.alpha_deg`` designs ``lqr`` to hold another angle of attack than the launch's trim;
-    ``wind`` is the steady wind ``lqr-optimal``'s reference glide is optimised for (default calm).
+    ``wind`` is the steady wind ``lqr-optimal``'s reference glide is optimised for (default calm);
+    ``model`` the aircraft it is trimmed, linearised and planned on (default nominal; :func:`design`).
     """
     lc, cfg = get_launch(launch), variant_config(name, config)
-    points = design(lc, cfg, sim, wind)
+    points = design(lc, cfg, sim, wind, model)
     return LQRController(points, cfg.states, lc.heading_deg if course_deg is None else course_deg,
                          schedule_on="energy" if cfg.set_point == "optimal" else "altitude")
+
+
+def oracle_tracker(env: GliderEnv, config: LQRConfig | None = None) -> LQRController:
+    """``lqr-optimal-oracle``: the optimal glide's tracker planned on the truth of the episode ``env`` was just reset
+    to: its true dispersed launch (on the launch's course and alpha), the condition's true steady wind, and the drawn
+    aircraft (``glider_rl.sim.uncertainty``), on which it is also trimmed and linearised.
+
+    For analysis and as a privileged teacher (``TrainConfig.demonstrator``), never a baseline row. Where
+    IPOPT fails on the drawn aircraft, it tracks the nominal aircraft's plan from the same launch.
+    """
+    nominal = env.launch
+    launched = replace(env.active_launch, heading_deg=nominal.heading_deg, alpha_deg=nominal.alpha_deg)
+    wind = SteadyWind.of(env.active_conditions)
+    try:
+        return make_lqr(ORACLE, launched, config, sim=env.sim, course_deg=nominal.heading_deg, wind=wind,
+                        model=env.active_uncertainty.model)
+    except OptimalControlError:
+        return make_lqr(ORACLE, launched, config, sim=env.sim, course_deg=nominal.heading_deg, wind=wind)
 
 
 def variant_config(name: str, config: LQRConfig | None = None) -> LQRConfig:

@@ -9,8 +9,10 @@ from __future__ import annotations
 
 LQR_VARIANTS = ("lqr", "lqr-decoupled", "lqr-integral", "lqr-glide", "lqr-optimal")
 LQG_VARIANTS = ("lqg-glide", "lqg-optimal")  # the LQR of that name behind a Kalman filter (controllers.lqg)
-# Knows what no controller is told (the true dispersed launch and the true steady wind): for analysis, not a baseline
-ORACLES = ("lqr-optimal-oracle",)
+# Knows what no controller is told (the true dispersed launch, the true steady wind and the drawn aircraft): for
+# analysis and as a privileged teacher, not a baseline (controllers.lqr.oracle_tracker)
+ORACLE = "lqr-optimal-oracle"
+ORACLES = (ORACLE,)
 BASELINES = (*LQR_VARIANTS, *LQG_VARIANTS)  # the default --controllers
 VARIANTS = (*BASELINES, *ORACLES)
 SET_POINTS = ("launch", "best-glide", "optimal")

@@ -64,14 +64,13 @@ def text_table(stats: pd.DataFrame) -> str:
 def degradation(stats: pd.DataFrame) -> str:
     """The degradation table (``robustness.md``): a row per controller and uncertainty level, a column per launch x
     condition, each cell ``success · mean % of limit``."""
-    from glider_rl.sim.uncertainty import LEVELS
+    from glider_rl.sim.uncertainty import level_rank
 
     cells = list(dict.fromkeys(zip(stats.launch, stats.condition, strict=True)))
     controllers = {name: i for i, name in enumerate(dict.fromkeys(stats.controller))}  # in the stats' order
-    levels = {name: i for i, name in enumerate(LEVELS)}
     rows = []
     keys = sorted(dict.fromkeys(zip(stats.controller, stats.uncertainty, strict=True)),
-                  key=lambda k: (controllers[k[0]], levels[k[1]]))
+                  key=lambda k: (controllers[k[0]], level_rank(k[1])))
     for controller, level in keys:
         row = [controller, level]
         for launch, condition in cells:
@@ -88,14 +87,50 @@ def degradation(stats: pd.DataFrame) -> str:
     return tabulate(rows, headers=header, tablefmt="github", disable_numparse=True) + "\n"
 
 
+def seed_row(seed: int, wall_min: float, summary: pd.DataFrame) -> dict[str, float]:
+    """One seed of a recipe on the degradation matrix (its ``summary.csv``): per level, the success pooled over the
+    cells' runs, and the mean and least % of each run's own limit over the runs that reached the ground."""
+    from glider_rl.evaluation.statistics import NOMINAL_RUN, judge
+    from glider_rl.sim.uncertainty import level_rank
+
+    runs = judge(summary[summary.run != NOMINAL_RUN])
+    row: dict[str, float] = {"seed": seed, "wall_min": round(wall_min, 1)}
+    for level, group in sorted(runs.groupby("uncertainty"), key=lambda kv: level_rank(kv[0])):
+        landed = group[group.reached_ground].range_pct_of_limit
+        row.update({f"success_{level}": group.success.mean(), f"pct_of_limit_{level}": round(landed.mean(), 2),
+                    f"min_pct_{level}": round(landed.min(), 2)})
+    return row
+
+
+def seed_table(runs: list[tuple[str, str]]) -> pd.DataFrame:
+    """``--seeds RUN_DIR=SUMMARY.csv ...``: a row per training run (its ``config.json`` seed, its wall minutes from
+    the last row of its ``progress.csv``), flown in the comparison whose ``summary.csv`` is paired with it."""
+    import json
+    from pathlib import Path
+
+    rows = []
+    for run_dir, summary in runs:
+        seed = json.loads((Path(run_dir) / "config.json").read_text())["seed"]
+        wall_s = pd.read_csv(Path(run_dir) / "progress.csv").wall_s.iloc[-1]
+        rows.append(seed_row(seed, wall_s / 60.0, pd.read_csv(summary)))
+    return pd.DataFrame(rows)
+
+
 def main(argv: list[str] | None = None) -> int:
     """``python -m glider_rl.evaluation.reports STATS.csv...``: the degradation table of comparisons flown on the same
-    scenarios (the same ``--seed``, ``--runs``, launches, conditions and levels), each adding its controllers."""
+    scenarios (the same ``--seed``, ``--runs``, launches, conditions and levels), each adding its controllers.
+
+    ``... --seeds RUN_DIR=SUMMARY.csv...``: the seed table of a recipe (:func:`seed_table`) as CSV.
+    """
     import sys
 
     paths = sys.argv[1:] if argv is None else argv
-    if not paths:
-        print("usage: python -m glider_rl.evaluation.reports STATS.csv [STATS.csv ...]", file=sys.stderr)
+    if paths[:1] == ["--seeds"] and len(paths) > 1 and all("=" in p for p in paths[1:]):
+        print(seed_table([tuple(p.split("=", 1)) for p in paths[1:]]).to_csv(index=False), end="")
+        return 0
+    if not paths or paths[0].startswith("--"):
+        print("usage: python -m glider_rl.evaluation.reports STATS.csv [STATS.csv ...] | --seeds RUN_DIR=SUMMARY.csv "
+              "[...]", file=sys.stderr)
         return 2
     print(degradation(pd.concat([pd.read_csv(p) for p in paths], ignore_index=True)), end="")
     return 0

@@ -25,9 +25,9 @@ from glider_rl.common.records import write_text
 from glider_rl.common.units import KT_TO_FPS
 from glider_rl.controllers.learned import Learned, PolicySource, SB3Policy, check_label, load, source_digests
 from glider_rl.controllers.lqg import make_controller
-from glider_rl.controllers.lqr import make_lqr
+from glider_rl.controllers.lqr import oracle_tracker
 from glider_rl.controllers.policy import Policy
-from glider_rl.controllers.variants import VARIANTS
+from glider_rl.controllers.variants import ORACLE, VARIANTS
 from glider_rl.dynamics.optimal import OptimalControlError, OptimalGlide, SteadyWind, limit
 from glider_rl.dynamics.polar import load_polar
 from glider_rl.envs.glider_env import Dispersion, GliderEnv
@@ -70,7 +70,6 @@ class UnnormalisedPolicyWarning(UserWarning):
 
 
 _CACHE: dict[tuple, Any] = {}  # per worker process
-ORACLE = "lqr-optimal-oracle"
 PLANNED = ("lqr-optimal", "lqg-optimal", ORACLE)  # planned per run from its launch
 
 
@@ -117,15 +116,12 @@ def _planned(env: GliderEnv, scenario: Scenario) -> Policy:
 
     The env is reset with the scenario's seed to learn the launch (``fly`` resets it again with the same
     seed, so the glide is the same). The oracle, for analysis only, plans from the true dispersed launch
-    in the condition's true steady wind.
+    in the condition's true steady wind, on the run's drawn aircraft (``lqr.oracle_tracker``).
     """
     _, info = env.reset(seed=scenario.seed)
     if scenario.controller != ORACLE:
         return planned_from_sensors(info["sensed_launch"], scenario.launch, env.sim, scenario.controller)
-    nominal = get_launch(scenario.launch)
-    launched = replace(env.active_launch, heading_deg=nominal.heading_deg, alpha_deg=nominal.alpha_deg)
-    return make_lqr("lqr-optimal", launched, sim=env.sim, course_deg=nominal.heading_deg,
-                    wind=SteadyWind.of(env.active_conditions))
+    return oracle_tracker(env)
 
 
 def range_limit(launch: LaunchCondition, condition: str | Conditions,

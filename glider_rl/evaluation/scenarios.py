@@ -18,7 +18,7 @@ import numpy as np
 from glider_rl.controllers.variants import VARIANTS
 from glider_rl.sim.conditions import get_conditions
 from glider_rl.sim.launch import get_launch
-from glider_rl.sim.uncertainty import LEVELS, ModelError
+from glider_rl.sim.uncertainty import ModelError, UncertaintyError, get_level
 
 LEARNED = ("learned", "ddpg")  # names in --controllers for the --policy (rows use its label)
 CONTROLLERS = (*LEARNED, *VARIANTS)
@@ -44,7 +44,7 @@ class Scenario:
     condition: str
     run: int
     seed: int
-    uncertainty: str = "none"  # glider_rl.sim.uncertainty.LEVELS
+    uncertainty: str = "none"  # glider_rl.sim.uncertainty.LEVELS, or a level's part (LEVEL-PART)
 
     @property
     def name(self) -> str:
@@ -83,6 +83,14 @@ def grid(controllers: Sequence[str], launches: Sequence[str], conditions: Sequen
     return out
 
 
+def _check_levels(uncertainties: Sequence[str]) -> None:
+    for level in uncertainties:
+        try:
+            get_level(level)
+        except UncertaintyError as error:
+            raise CompareError(f"--uncertainty: {error}") from None
+
+
 def check_inputs(controllers: Sequence[str], launches: Sequence[str], conditions: Sequence[str], runs: int,
                  policy: str | None, limit_mode: str = "run", uncertainties: Sequence[str] = ("none",),
                  valid: Sequence[str] = CONTROLLERS) -> None:
@@ -99,9 +107,7 @@ def check_inputs(controllers: Sequence[str], launches: Sequence[str], conditions
     unknown = [c for c in controllers if c not in valid]
     if unknown:
         raise CompareError(f"unknown controller {unknown[0]!r}; valid: {', '.join(valid)}")
-    unknown_levels = [u for u in uncertainties if u not in LEVELS]
-    if unknown_levels:
-        raise CompareError(f"unknown --uncertainty {unknown_levels[0]!r}; valid: {', '.join(LEVELS)}")
+    _check_levels(uncertainties)
     if not 1 <= runs <= MAX_RUNS:
         raise CompareError(f"--runs must be between 1 and {MAX_RUNS}, got {runs}")
     for launch in launches:

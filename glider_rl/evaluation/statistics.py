@@ -15,7 +15,7 @@ import pandas as pd
 
 from glider_rl.evaluation.rollout import COURSE_TOLERANCE_KM, on_course, reached_ground, succeeded
 from glider_rl.evaluation.scenarios import NOMINAL_RUN
-from glider_rl.sim.uncertainty import LEVELS
+from glider_rl.sim.uncertainty import level_rank
 
 
 def cep50(points: np.ndarray, center: np.ndarray | None = None) -> float:
@@ -58,10 +58,9 @@ def per_cell(summary: pd.DataFrame, course_tolerance_km: float = COURSE_TOLERANC
     runs = summary[summary.run != NOMINAL_RUN]
     if "uncertainty" not in runs:
         runs = runs.assign(uncertainty="none")
-    level_order = {name: i for i, name in enumerate(LEVELS)}
     keys = ["controller", "launch", "condition", "uncertainty"]
     for (controller, launch, condition, level), group in sorted(runs.groupby(keys, sort=False),
-                                                                 key=lambda kv: (*kv[0][:3], level_order[kv[0][3]])):
+                                                                 key=lambda kv: (*kv[0][:3], level_rank(kv[0][3]))):
         nominal = summary[(summary.controller == controller) & (summary.launch == launch)
                           & (summary.run == NOMINAL_RUN)]
         impacts = group[["impact_north_km", "impact_east_km"]].dropna().to_numpy()

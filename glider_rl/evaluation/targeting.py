@@ -28,7 +28,7 @@ from glider_rl.envs.target import TargetEnv
 from glider_rl.evaluation.rollout import fly, reached_ground
 from glider_rl.evaluation.scenarios import Scenario, scenario_row, scenario_seed
 from glider_rl.sim.assets import aircraft_digest
-from glider_rl.sim.uncertainty import LEVELS
+from glider_rl.sim.uncertainty import level_rank
 
 TARGET_COLUMNS = ("controller", "launch", "condition", "run", "seed", "uncertainty", "aim_downrange_m",
                   "aim_crossrange_m", "aim_range_share", "aim_reachable", "impact_downrange_m", "impact_crossrange_m",
@@ -109,10 +109,9 @@ def per_cell(summary: pd.DataFrame) -> pd.DataFrame:
     """Per controller x launch x condition x uncertainty: CEP50 about the aim point and the shares within
     ``RADII_M``, over the runs whose aim point was reachable; how many were not."""
     rows = []
-    order = {name: i for i, name in enumerate(LEVELS)}
     keys = ["controller", "launch", "condition", "uncertainty"]
     for (controller, launch, condition, level), group in sorted(summary.groupby(keys, sort=False),
-                                                                 key=lambda kv: (*kv[0][:3], order[kv[0][3]])):
+                                                                 key=lambda kv: (*kv[0][:3], level_rank(kv[0][3]))):
         fair = group[group.aim_reachable.astype(bool)]
         landed = fair[reached_ground(fair.termination)]
         miss = landed.miss_m.to_numpy()

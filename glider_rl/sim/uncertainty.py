@@ -22,12 +22,16 @@ them and a failing fin, as Dally and van Kampen's (2022) failure cases (aileron 
 every level (common random numbers: ``severe`` is ``moderate``'s aircraft, further off), and
 nothing from the env's own generator, so the launch dispersions and the turbulence of a seed
 stay as they were.
+
+A level's part, ``LEVEL-PART`` (e.g. ``moderate-actuators``; :data:`PARTS`), keeps only that part's
+spreads at that level and zeroes the rest, on the same numbers: flown beside the whole level, the
+parts say which of what a controller does not know costs it what.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass, fields, replace
 
 import numpy as np
 
@@ -160,12 +164,36 @@ LEVELS: dict[str, Level] = {
 }
 
 
+# the spreads of each part of a level (LEVEL-PART): what it keeps, the rest zeroed
+PARTS: dict[str, tuple[str, ...]] = {
+    "aero": ("aero_sd", "damping_sd"),
+    "mass": ("mass_sd", "inertia_sd", "cg_sd_in"),
+    "actuators": ("lag_growth", "rate_loss", "fin_bias_sd_deg", "fin_failure"),
+    "aircraft": ("aero_sd", "damping_sd", "mass_sd", "inertia_sd", "cg_sd_in", "lag_growth", "rate_loss",
+                 "fin_bias_sd_deg", "fin_failure"),
+    "sensors": ("sensor_scale",),
+}
+_SPREADS = PARTS["aircraft"] + PARTS["sensors"]
+
+
 def get_level(level: str | Level) -> Level:
+    """A level by name: one of :data:`LEVELS`, or ``LEVEL-PART`` (that level's :data:`PARTS` entry only)."""
     if isinstance(level, Level):
         return level
-    if level not in LEVELS:
-        raise UncertaintyError(f"unknown uncertainty level {level!r}; valid: {', '.join(LEVELS)}")
-    return LEVELS[level]
+    if level in LEVELS:
+        return LEVELS[level]
+    base, _, part = level.rpartition("-")
+    if base not in LEVELS or part not in PARTS:
+        raise UncertaintyError(f"unknown uncertainty level {level!r}; valid: {', '.join(LEVELS)}, or LEVEL-PART "
+                               f"with PART one of {', '.join(PARTS)} (e.g. moderate-sensors)")
+    zeroed = {name: None if name == "fin_failure" else 0.0 for name in _SPREADS if name not in PARTS[part]}
+    return replace(LEVELS[base], name=level, **zeroed)
+
+
+def level_rank(level: str) -> tuple[int, int]:
+    """Where a level sorts in a table: by its base level's place in the ladder, each whole level before its parts."""
+    base, _, part = (level, "", "") if level in LEVELS else level.rpartition("-")
+    return list(LEVELS).index(base), list(PARTS).index(part) + 1 if part else 0
 
 
 @dataclass(frozen=True)

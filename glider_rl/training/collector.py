@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Any, NamedTuple
 import numpy as np
 
 from glider_rl.common.pause import pause_point
+from glider_rl.controllers.variants import ORACLE
 from glider_rl.dynamics.footprint import FootprintConfig
 from glider_rl.envs.glider_env import Dispersion, GliderEnv
 from glider_rl.envs.observations import energy_height_of, features
@@ -86,6 +87,8 @@ class Collector:
         """
         cfg, env = self.config, self.env_for(episode)
         obs, info = env.reset(seed=episode_seed(cfg.seed, episode))
+        if cfg.demonstrator == ORACLE:
+            self._demonstrators.clear()  # planned again on this episode's truth when it is first asked
         for demonstrator in self._demonstrators.values():
             demonstrator.reset()  # its cross-range integral starts each glide at zero, resumed or not
         commanded = self.flight_for(env) if cfg.action == "commands" else None
@@ -176,8 +179,10 @@ class Collector:
             from glider_rl.controllers.guidance import make_guidance
 
             return make_guidance(cfg.demonstrator, env.launch.name, env.sim)
-        from glider_rl.controllers.lqr import LQRConfig, make_lqr
+        from glider_rl.controllers.lqr import BrysonLimits, LQRConfig, make_lqr, oracle_tracker
 
-        return make_lqr(cfg.demonstrator, env.launch, LQRConfig(alpha_deg=alpha_deg,
-                                                                flare_clearance_ft=cfg.demo_flare_clearance_ft),
-                        course_deg=math.degrees(self.course_rad))
+        design = LQRConfig(alpha_deg=alpha_deg, flare_clearance_ft=cfg.demo_flare_clearance_ft,
+                           limits=BrysonLimits(fin_norm=cfg.demo_fin_norm))
+        if cfg.demonstrator == ORACLE:
+            return oracle_tracker(env, design)
+        return make_lqr(cfg.demonstrator, env.launch, design, course_deg=math.degrees(self.course_rad))

@@ -17,13 +17,14 @@ from glider_rl.envs.observations import OBSERVATIONS, feature_names
 from glider_rl.rl.buffer import ReplayBuffer
 from glider_rl.rl.ddpg import DDPGConfig, config_from_dict
 from glider_rl.sim.launch import get_launch
-from glider_rl.sim.uncertainty import LEVELS
+from glider_rl.sim.uncertainty import get_level
 
 EXPLORATIONS = ("random", "lqr")
 TASKS = ("glide", "target")
 # LQR variants that demonstrate; "lqr-optimal" tracks the range limit of the nominal launch in calm air (one plan
-# per launch, solved once and cached), whatever the episode's dispersion and wind
-DEMONSTRATORS = ("lqr", "lqr-integral", "lqr-glide", "lqr-optimal")
+# per launch, solved once and cached), whatever the episode's dispersion and wind; "lqr-optimal-oracle" is planned
+# again each episode on its truth: launch, steady wind and drawn aircraft (controllers.lqr.oracle_tracker)
+DEMONSTRATORS = ("lqr", "lqr-integral", "lqr-glide", "lqr-optimal", "lqr-optimal-oracle")
 # the target task's demonstrators: its guidance laws over lqr-glide (controllers.guidance)
 TARGET_DEMONSTRATORS = ("mpc", "energy")
 # what the network's two outputs command: the fins, or lqr-glide's heading and alpha (controllers.commanded)
@@ -63,6 +64,9 @@ class TrainConfig:
     # demonstrator "lqr-optimal": the floor of its reference altitude (LQRConfig.flare_clearance_ft), so the float
     # that ends the optimal glide is demonstrated at a height a cloned policy can hold without touching the ground
     demo_flare_clearance_ft: float = 5.0
+    # the demonstrator LQR's Bryson fin limit (LQRConfig.limits.fin_norm, R = 1/fin^2): a smaller one is a gentler
+    # tracker, which stays inside the envelope with a slower fin (uncertainty "moderate" doubles its lag)
+    demo_fin_norm: float = 0.25
     pretrain_steps: int = 0  # option: behaviour-cloning steps of the actor, then as many critic-only steps
     pretrain_batch_size: int | None = None  # the cloning steps' minibatch (None: agent.batch_size)
     pretrain_lr: float | None = None  # the cloning steps' learning rate, cosine-annealed to 0 (None: agent.actor_lr)
@@ -83,8 +87,8 @@ class TrainConfig:
     checkpoint_interval: int = 10  # episodes between last.pt writes
     max_flight_time_s: float = 1500.0
     dispersion: bool = False  # launch dispersions (env.Dispersion) in training episodes
-    # option: the uncertainty level drawn per training and evaluation episode (glider_rl.sim.uncertainty.LEVELS):
-    # model error, actuators and the sensors the policy reads through
+    # option: the uncertainty level (glider_rl.sim.uncertainty.LEVELS, or one part of one: LEVEL-PART) drawn per
+    # training and evaluation episode: model error, actuators and the sensors the policy reads through
     uncertainty: str = "none"
     # option: the demonstrator labels from the true state, the student learns from what its sensors read (privileged
     # learning, "learning by cheating"); False: the demonstrator reads the student's own observation
@@ -110,7 +114,7 @@ class TrainConfig:
 
     def _check_choices(self) -> None:
         choices = [("task", TASKS), ("best_metric", ("return", "range_km")), ("exploration", EXPLORATIONS),
-                   ("observation", OBSERVATIONS), ("uncertainty", tuple(LEVELS)), ("action", ACTIONS)]
+                   ("observation", OBSERVATIONS), ("action", ACTIONS)]
         if self.task == "glide":
             choices.append(("demonstrator", DEMONSTRATORS))
         elif self.exploration == "lqr":  # the target task has no LQR default: a demonstrator is named when one flies
@@ -118,6 +122,7 @@ class TrainConfig:
         for name, valid in choices:
             if getattr(self, name) not in valid:
                 raise ValueError(f"unknown {name} {getattr(self, name)!r}; valid: {', '.join(valid)}")
+        get_level(self.uncertainty)  # a level or a level's part; UncertaintyError (a ValueError) names the choices
         headings = {get_launch(name).heading_deg for name in self.training_launches()}
         if len(headings) > 1:
             names = ", ".join(self.launches)
@@ -141,6 +146,7 @@ class TrainConfig:
         for name, ok, expected in (("updates_per_step", self.updates_per_step > 0.0, "> 0"),
                                    ("max_flight_time_s", self.max_flight_time_s > 0.0, "> 0"),
                                    ("calibration_share", 0.0 < self.calibration_share <= 1.0, "in (0, 1]"),
+                                   ("demo_fin_norm", 0.0 < self.demo_fin_norm <= 1.0, "in (0, 1]"),
                                    ("demo_noise", self.demo_noise >= 0.0, ">= 0")):
             if not ok:
                 raise ValueError(f"config field {name} must be {expected}, got {getattr(self, name)!r}")
@@ -151,6 +157,9 @@ class TrainConfig:
             raise ValueError("demonstrator_labels needs exploration 'lqr' (the demonstrator it names)")
         if self.privileged_labels and self.exploration != "lqr":
             raise ValueError("privileged_labels needs exploration 'lqr' (the demonstrator that labels)")
+        if self.demonstrator == "lqr-optimal-oracle" and not self.privileged_labels:
+            raise ValueError("demonstrator 'lqr-optimal-oracle' is planned on the truth and labels from it: it needs "
+                             "privileged_labels")
         if self.handover_share > 0.0 and self.exploration != "lqr":
             raise ValueError("handover_share needs exploration 'lqr' (the demonstrator that flies the handover)")
         if self.footprint_bearings < 4 or self.footprint_nodes < 10:  # glider-compare's bounds on its options
