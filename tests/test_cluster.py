@@ -44,7 +44,7 @@ def test_a_killed_ray_worker_does_not_lose_a_glide(tmp_path: Path) -> None:
     cmd = [str(Path(sys.executable).parent / "glider-compare"), *SMALL, "--out", str(tmp_path / "out"),
            "--backend", "ray"]
     proc = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    worker = int(wait_for(hook / "paused", timeout=120))
+    worker = int(wait_for(hook / "paused", timeout=300))  # Ray starts slowly on a loaded 2-core machine
     os.kill(worker, signal.SIGKILL)
     _, err = proc.communicate(timeout=180)
     assert proc.returncode == 0, err

@@ -109,15 +109,19 @@ def test_the_matrix_bullets_are_read_off_matrix_stats_csv() -> None:
     assert f"({min(ddpg):.1f}–{max(ddpg):.1f} % against\n  {min(optimal):.1f}–{max(optimal):.1f} %)" in README
 
 
-def test_the_degradation_table_is_robustness_md() -> None:
-    written = (REPO / "results" / "robustness" / "robustness.md").read_text().splitlines()[2:]
+@pytest.mark.parametrize(("marker", "table"), [("**Degradation**", "robustness.md"),
+                                             ("**Where `moderate` costs", "oracle_teacher/parts.md")])
+def test_the_degradation_tables_are_their_files(marker: str, table: str) -> None:
+    written = (REPO / "results" / "robustness" / table).read_text().splitlines()[2:]
     rows = [[cell.strip() for cell in re.split(r"(?<!\\)\|", line.strip())[1:-1]] for line in written]
-    assert table_after("**Degradation**") == rows
+    assert table_after(marker) == rows
 
 
-def test_the_robust_seed_table_is_seeds_csv() -> None:
-    seeds = pd.read_csv(REPO / "results" / "robustness" / "seeds.csv").set_index("seed")
-    shown = table_after("Four seeds of the recipe on the matrix above")
+@pytest.mark.parametrize(("marker", "table"), [("Four seeds of the recipe on the matrix above", "seeds.csv"),
+                                             ("seeds of `configs/robust-oracle.json`", "oracle_teacher/seeds.csv")])
+def test_the_robust_seed_tables_are_their_csv(marker: str, table: str) -> None:
+    seeds = pd.read_csv(REPO / "results" / "robustness" / table).set_index("seed")
+    shown = table_after(marker)
     assert [int(row[0]) for row in shown] == list(seeds.index)
     for row in shown:
         s = seeds.loc[int(row[0])]
