@@ -118,7 +118,7 @@ def test_the_degradation_tables_are_their_files(marker: str, table: str) -> None
 
 
 @pytest.mark.parametrize(("marker", "table"), [("Four seeds of the recipe on the matrix above", "seeds.csv"),
-                                             ("seeds of `configs/robust-oracle.json`", "oracle_teacher/seeds.csv")])
+                                             ("seeds** of `configs/robust-oracle.json`", "oracle_teacher/seeds.csv")])
 def test_the_robust_seed_tables_are_their_csv(marker: str, table: str) -> None:
     seeds = pd.read_csv(REPO / "results" / "robustness" / table).set_index("seed")
     shown = table_after(marker)
