@@ -27,7 +27,7 @@ from glider_rl.evaluation.rollout import Episode, fly
 from glider_rl.evaluation.runner import range_limit
 from glider_rl.sim.launch import get_launch
 from glider_rl.sim.simulator import GliderSim
-from glider_rl.sim.uncertainty import LEVELS, Level
+from glider_rl.sim.uncertainty import get_level
 
 
 @pytest.mark.parametrize("course_hold", [True, False])
@@ -174,15 +174,6 @@ def test_a_held_path_moves_alpha_by_the_offset_and_reset_clears_it() -> None:
     np.testing.assert_allclose(_alphas_deg(env, lqr, 2.0, scheduled=True), raised, atol=0.05)
 
 
-def _aircraft_only(level: str, *kept: str) -> Level:
-    """``level`` with perfect sensors and only the ``kept`` spreads (None: all of the aircraft's)."""
-    base = LEVELS[level]
-    spreads = ("aero_sd", "damping_sd", "mass_sd", "inertia_sd", "cg_sd_in", "lag_growth", "rate_loss",
-               "fin_bias_sd_deg")
-    return replace(base, name=f"{level}-aircraft", sensor_scale=0.0,
-                   **{name: 0.0 for name in spreads if kept and name not in kept})
-
-
 def _share_of_limit(env: GliderEnv, policy: Policy, seed: int) -> tuple[float, str]:
     """The glide's range as a share of its own aircraft's limit, and how it ended (perfect sensors: the tracker reads
     the true state)."""
@@ -194,7 +185,7 @@ def _share_of_limit(env: GliderEnv, policy: Policy, seed: int) -> tuple[float, s
 def test_the_oracle_is_planned_and_designed_on_the_drawn_aircraft() -> None:
     """LC1 calm, dispersed, moderate's aircraft (seed 4: CL x0.97, CD x0.95, fin lag x1.5): the nominal plan falls
     10 % short of the drawn aircraft's limit; the oracle, planned on that aircraft, flies 99 % of it."""
-    env = GliderEnv(launch="LC1", uncertainty=_aircraft_only("moderate"), dispersion=Dispersion())
+    env = GliderEnv(launch="LC1", uncertainty="moderate-aircraft", dispersion=Dispersion())
     gentle = LQRConfig(limits=BrysonLimits(fin_norm=0.1))
     nominal_share, nominal_end = _share_of_limit(env, make_lqr("lqr-optimal", "LC1", gentle), seed=4)
     env.reset(seed=4)
@@ -206,7 +197,8 @@ def test_the_oracle_is_planned_and_designed_on_the_drawn_aircraft() -> None:
 def test_a_gentler_fin_weight_keeps_the_tracker_in_the_envelope_with_a_slow_fin() -> None:
     """Moderate's fin lag alone (seed 2: the lag x1.6): the Bryson fin limit of 0.25 leaves the envelope in alpha,
     0.1 flies 99 % of the limit (``TrainConfig.demo_fin_norm``)."""
-    env = GliderEnv(launch="LC1", uncertainty=_aircraft_only("moderate", "lag_growth"))
+    lag_only = replace(get_level("moderate-actuators"), rate_loss=0.0, fin_bias_sd_deg=0.0)
+    env = GliderEnv(launch="LC1", uncertainty=lag_only)
     ends = {}
     for fin_norm in (0.25, 0.1):
         tracker = make_lqr("lqr-optimal", "LC1", LQRConfig(limits=BrysonLimits(fin_norm=fin_norm)))

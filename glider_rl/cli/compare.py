@@ -148,7 +148,7 @@ def _listing() -> str:
     from glider_rl.sim.uncertainty import LEVELS, PARTS
 
     controllers = ", ".join(VARIANTS) + f"; learned (alias ddpg): the --policy ({', '.join(ORACLES)} is told the " \
-        "true launch and wind: for analysis, not a baseline)"
+        "true launch, wind and aircraft: for analysis, not a baseline)"
     return f"launches:\n{launches}\nconditions: {conditions}\ncontrollers: {controllers}\n" + \
         f"--task target controllers: {', '.join(TARGET_GUIDANCE)}\n" + \
         f"uncertainty: {', '.join(LEVELS)}; one part of a level: LEVEL-PART, PART one of {', '.join(PARTS)}\n" + \

@@ -165,12 +165,13 @@ LEVELS: dict[str, Level] = {
 
 
 # the spreads of each part of a level (LEVEL-PART): what it keeps, the rest zeroed
+_AERO_PART, _MASS_PART = ("aero_sd", "damping_sd"), ("mass_sd", "inertia_sd", "cg_sd_in")
+_ACTUATOR_PART = ("lag_growth", "rate_loss", "fin_bias_sd_deg", "fin_failure")
 PARTS: dict[str, tuple[str, ...]] = {
-    "aero": ("aero_sd", "damping_sd"),
-    "mass": ("mass_sd", "inertia_sd", "cg_sd_in"),
-    "actuators": ("lag_growth", "rate_loss", "fin_bias_sd_deg", "fin_failure"),
-    "aircraft": ("aero_sd", "damping_sd", "mass_sd", "inertia_sd", "cg_sd_in", "lag_growth", "rate_loss",
-                 "fin_bias_sd_deg", "fin_failure"),
+    "aero": _AERO_PART,
+    "mass": _MASS_PART,
+    "actuators": _ACTUATOR_PART,
+    "aircraft": _AERO_PART + _MASS_PART + _ACTUATOR_PART,
     "sensors": ("sensor_scale",),
 }
 _SPREADS = PARTS["aircraft"] + PARTS["sensors"]
