@@ -92,3 +92,22 @@ def test_the_oracle_demonstrator_is_planned_again_on_each_episodes_truth() -> No
             _, _, _, _, info = env.step(step.action)
         first_labels.append(steps[0].advice)
     assert np.abs(first_labels[0] - first_labels[1]).max() > 1e-4  # two aircraft, two trims
+
+
+def test_an_uncertainty_mix_draws_each_episodes_level_from_its_seed() -> None:
+    """With ``uncertainty_mix`` each episode flies one of its levels, the same one when flown again (a resumed run),
+    and over eight episodes both levels come up; the episode's aircraft is that level's draw."""
+    config = TrainConfig(launch="LC2", reward="range", steps=10_000, exploration_steps=10_000, exploration="lqr",
+                         demonstrator="lqr-glide", uncertainty="moderate", uncertainty_mix=("none", "severe"),
+                         max_flight_time_s=0.2)
+    collector = Collector(config)
+
+    def drawn(episode: int):
+        collector.fly(episode, 0, lambda x, advice, exploring: advice, lambda step, terms: None, check=lambda: None)
+        return collector.env_for(episode).active_uncertainty
+
+    levels = [drawn(e).level for e in range(8)]
+    assert set(levels) == {"none", "severe"}
+    assert drawn(5).level == levels[5]
+    severe = drawn(levels.index("severe"))
+    assert severe.model.fin_lag_scale > 1.0 and severe.failure is not None

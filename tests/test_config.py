@@ -31,6 +31,7 @@ BASE = TrainConfig(launch="LC2", reward="range", episodes=2, exploration_steps=4
     ("privileged_labels", True, "privileged_labels needs exploration 'lqr'"),
     ("uncertainty", "extreme", "unknown uncertainty level 'extreme'; valid: none, light, moderate, severe, or "
                                "LEVEL-PART"),
+    ("uncertainty_mix", ["moderate", "wild"], "unknown uncertainty level 'wild'"),
     ("handover_share", 1.0, r"handover_share must be in \[0, 1\), got 1.0"),
     ("handover_share", 0.5, "handover_share needs exploration 'lqr'"),
     ("handover_energy_ft", [9.0, 3.0], "handover_energy_ft must be .low, high. with 0 <= low <= high"),

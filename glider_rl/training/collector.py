@@ -86,7 +86,7 @@ class Collector:
         receives each step as it is flown; ``check()`` runs before each step (Ctrl-C).
         """
         cfg, env = self.config, self.env_for(episode)
-        obs, info = env.reset(seed=episode_seed(cfg.seed, episode))
+        obs, info = env.reset(seed=episode_seed(cfg.seed, episode), options=self._options(episode))
         if cfg.demonstrator == ORACLE:
             self._demonstrators.clear()  # planned again on this episode's truth when it is first asked
         for demonstrator in self._demonstrators.values():
@@ -119,6 +119,13 @@ class Collector:
             x = x_next
             ended = terminated or truncated
         return EpisodeEnd(total, info)
+
+    def _options(self, episode: int) -> dict[str, str]:
+        """The episode's reset options: its level drawn from ``uncertainty_mix`` (none: the env's own level)."""
+        mix = self.config.uncertainty_mix
+        if not mix:
+            return {}
+        return {"uncertainty": mix[np.random.default_rng([self.config.seed, 3, episode]).integers(len(mix))]}
 
     def _hand_over(self, episode: int, obs: np.ndarray, info: dict[str, Any],
                    check: Callable[[], None]) -> tuple[np.ndarray, dict[str, Any], bool]:

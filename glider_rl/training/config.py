@@ -90,6 +90,10 @@ class TrainConfig:
     # option: the uncertainty level (glider_rl.sim.uncertainty.LEVELS, or one part of one: LEVEL-PART) drawn per
     # training and evaluation episode: model error, actuators and the sensors the policy reads through
     uncertainty: str = "none"
+    # option: levels to train on instead, one per training episode drawn uniformly from the episode's seed (a resumed
+    # run draws the same); evaluation keeps `uncertainty`. ("moderate", "severe"): a severe episode's failing fin and
+    # fourfold lag are then seen in training, which "moderate" alone never shows (it has no fin failure)
+    uncertainty_mix: tuple[str, ...] = ()
     # option: the demonstrator labels from the true state, the student learns from what its sensors read (privileged
     # learning, "learning by cheating"); False: the demonstrator reads the student's own observation
     privileged_labels: bool = False
@@ -122,7 +126,8 @@ class TrainConfig:
         for name, valid in choices:
             if getattr(self, name) not in valid:
                 raise ValueError(f"unknown {name} {getattr(self, name)!r}; valid: {', '.join(valid)}")
-        get_level(self.uncertainty)  # a level or a level's part; UncertaintyError (a ValueError) names the choices
+        for level in (self.uncertainty, *self.uncertainty_mix):
+            get_level(level)  # a level or a level's part; UncertaintyError (a ValueError) names the choices
         headings = {get_launch(name).heading_deg for name in self.training_launches()}
         if len(headings) > 1:
             names = ", ".join(self.launches)
