@@ -10,7 +10,8 @@ import pytest
 from glider_rl.sim import properties as prop
 from glider_rl.sim.assets import AircraftNotFoundError
 from glider_rl.sim.launch import LaunchCondition, UnknownLaunchConditionError
-from glider_rl.sim.simulator import GliderSim
+from glider_rl.sim.conditions import Conditions, Turbulence
+from glider_rl.sim.simulator import TURBULENCE_FLOOR_FT, GliderSim
 
 
 def test_launch_state_matches_the_launch_condition(sim):
@@ -50,6 +51,39 @@ def test_step_returns_false_at_touchdown(sim):
     assert sim.on_ground()
     assert sim.h_agl_ft < 2.0  # the nose contact, 3.8 ft ahead of the cg, touches first nose-down
     assert abs(sim.get("velocities/p-rad_sec")) < 0.1  # stopped at first contact, not spun up by it
+
+
+def turbulent_sim(seed: int) -> GliderSim:
+    sim = GliderSim()
+    sim.reset_models(seed)
+    Conditions("turbulence", turbulence=Turbulence()).set_turbulence(sim)
+    return sim
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_turbulence_is_held_off_in_the_last_feet_where_jsbsims_roll_gust_diverges(seed):
+    """At 670 ft/s JSBSim's Milspec roll gust diverges below about 13 ft (TURBULENCE_FLOOR_FT): a shallow descent
+    to the ground through moderate turbulence touches down with a sane roll rate, and the turbulence is off
+    below the floor only."""
+    sim = turbulent_sim(seed)
+    sim.apply_launch(LaunchCondition("low", altitude_ft=80.0, mach=0.6, alpha_deg=0.0, gamma_deg=-3.0))
+    severities, rates = [], []
+    while sim.step(1):
+        severities.append((sim.h_agl_ft, sim.get(prop.TURB_SEVERITY)))
+        rates.append(abs(sim.get("velocities/p-rad_sec")))
+    assert {sev for h, sev in severities if h < TURBULENCE_FLOOR_FT} == {0.0}
+    assert {sev for h, sev in severities if h >= TURBULENCE_FLOOR_FT} == {Turbulence().severity}
+    assert math.degrees(max(rates)) < 30.0
+
+
+def test_turbulence_comes_back_above_the_floor():
+    """Climbing out of the last feet, the turbulence is on again, at its own severity."""
+    sim = turbulent_sim(4)
+    sim.apply_launch(LaunchCondition("low", altitude_ft=20.0, mach=0.6, alpha_deg=0.0, gamma_deg=5.0))
+    assert sim.step(1) and sim.get(prop.TURB_SEVERITY) == 0.0
+    while sim.h_agl_ft < TURBULENCE_FLOOR_FT:
+        assert sim.step(1)
+    assert sim.get(prop.TURB_SEVERITY) == Turbulence().severity
 
 
 def test_missing_aircraft_names_the_path(tmp_path):

@@ -53,6 +53,8 @@ class Turbulence:
     ``severity`` is JSBSim's probability-of-exceedance index for the high-altitude intensity
     (3: light, 1e-2; 4: moderate, 1e-3; 6: severe, 1e-5); ``w20_fps`` is the wind speed at
     20 ft that sets the low-altitude intensity (MIL-F-8785C: 15/30/45 kt light/moderate/severe).
+    ``GliderSim.step`` holds it off below ``simulator.TURBULENCE_FLOOR_FT``, where JSBSim's Milspec
+    roll gust diverges.
     """
 
     severity: int = 4  # moderate (MIL-F-8785C, probability of exceedance 1e-3)

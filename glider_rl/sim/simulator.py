@@ -17,6 +17,11 @@ from glider_rl.sim.uncertainty import ModelError
 
 SIM_RATE_HZ = 120.0  # Sec. 2.1 leaves it open; JSBSim's customary rate
 NEAR_GROUND_FT = 30.0  # below this, contacts are watched every frame (wing tips are within 1 ft of the cg)
+# below this, JSBSim's Milspec turbulence is held off: its roll gust filter, xi_p = (1 - T/tau_p) xi_p + ... (Yeager
+# 1998 eq. 33, FGWinds::Turbulence), diverges once tau_p = sqrt(L_w b)/(2.6 V) falls under half a frame T/2, and
+# with L_w = max(h, 10 ft) that is below 11 ft at 620 ft/s and below 29 ft at 1,000 ft/s: the roll rate then
+# runs away in the last frames before touchdown (1,941 deg/s at 2.5 ft in one severe glide)
+TURBULENCE_FLOOR_FT = NEAR_GROUND_FT
 MAX_DESCENT_FPS = 3_500.0  # over any speed inside the observation bounds: U, V, W within 2,000 ft/s, 2000 sqrt(3)
 
 
@@ -77,6 +82,8 @@ class GliderSim:
         self._rcf = self._node(prop.RCF_CMD_NORM)
         self._lcf = self._node(prop.LCF_CMD_NORM)
         self._h_agl = self._node(prop.H_AGL_FT)
+        self._severity = self._node(prop.TURB_SEVERITY)
+        self._held_severity: float | None = None  # the turbulence's severity while held off near the ground
         units = int(self.get(prop.CONTACT_UNITS))
         self._wow = [self._node(prop.CONTACT_WOW_FMT.format(i)) for i in range(units)]
         self.model.apply(self)
@@ -161,7 +168,19 @@ class GliderSim:
             run()
             if h_agl() < NEAR_GROUND_FT and self.on_ground():
                 return False
+            self._hold_turbulence_near_ground(h_agl())
         return True
+
+    def _hold_turbulence_near_ground(self, h_agl_ft: float) -> None:
+        """Below :data:`TURBULENCE_FLOOR_FT` the turbulence is off (severity 0 zeroes JSBSim's gusts and freezes its
+        filters); back above it, on as it was."""
+        if h_agl_ft < TURBULENCE_FLOOR_FT:
+            if self._held_severity is None:
+                self._held_severity = self._severity.get_double_value()
+                self._severity.set_double_value(0.0)
+        elif self._held_severity is not None:
+            self._severity.set_double_value(self._held_severity)
+            self._held_severity = None
 
     def on_ground(self) -> bool:
         return self._h_agl.get_double_value() <= 0.0 or any(n.get_double_value() > 0.0 for n in self._wow)
