@@ -12,13 +12,15 @@ from glider_rl.evaluation.reports import main, seed_table
 
 
 def _summary(path: Path) -> Path:
-    """Two cells of two runs at two levels, and the nominal run (-1) that the table leaves out."""
+    """Two cells (calm, then turbulent) of two runs at two levels, and the nominal run (-1) that the table leaves
+    out."""
     rows = [(-1, "none", "alpha", 10.0), (0, "none", "ground", 98.0), (1, "none", "ground", 96.0),
             (0, "none", "ground", 90.0), (1, "none", "ground", 92.0),
             (0, "severe", "ground", 80.0), (1, "severe", "alpha", 30.0), (0, "severe", "ground", 90.0),
             (1, "severe", "ground", 85.0)]
     frame = pd.DataFrame(rows, columns=["run", "uncertainty", "termination", "range_pct_of_limit"])
-    frame.assign(crosstrack_km=0.1).to_csv(path, index=False)
+    condition = ["calm"] * 3 + ["random-wind+turbulence"] * 2 + ["calm"] * 2 + ["random-wind+turbulence"] * 2
+    frame.assign(crosstrack_km=0.1, condition=condition).to_csv(path, index=False)
     return path
 
 
@@ -34,6 +36,7 @@ def test_the_seed_table_pools_the_cells_of_each_level(tmp_path: Path) -> None:
     assert (row.success_none, row.pct_of_limit_none, row.min_pct_none) == (1.0, 94.0, 90.0)
     assert row.success_severe == 0.75 and row.pct_of_limit_severe == pytest.approx(85.0)
     assert row.min_pct_severe == 80.0
+    assert row.pct_of_limit_none_calm == 97.0  # runs 0 and 1 of the calm cell at none
 
 
 def test_a_bare_seeds_option_is_refused_with_its_usage(capsys: pytest.CaptureFixture[str]) -> None:

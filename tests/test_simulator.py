@@ -9,8 +9,8 @@ import pytest
 
 from glider_rl.sim import properties as prop
 from glider_rl.sim.assets import AircraftNotFoundError
-from glider_rl.sim.launch import LaunchCondition, UnknownLaunchConditionError
 from glider_rl.sim.conditions import Conditions, Turbulence
+from glider_rl.sim.launch import LaunchCondition, UnknownLaunchConditionError
 from glider_rl.sim.simulator import TURBULENCE_FLOOR_FT, GliderSim
 
 
