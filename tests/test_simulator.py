@@ -86,6 +86,17 @@ def test_turbulence_comes_back_above_the_floor():
     assert sim.get(prop.TURB_SEVERITY) == Turbulence().severity
 
 
+def test_a_launch_after_a_turbulent_touchdown_flies_in_turbulence_again():
+    """The hold does not outlive its flight: launched again on the same models, the glide has its turbulence."""
+    sim = turbulent_sim(1)
+    sim.apply_launch(LaunchCondition("low", altitude_ft=80.0, mach=0.6, alpha_deg=0.0, gamma_deg=-3.0))
+    while sim.step(1):
+        pass
+    assert sim.get(prop.TURB_SEVERITY) == 0.0
+    sim.apply_launch("LC1")
+    assert sim.get(prop.TURB_SEVERITY) == Turbulence().severity
+
+
 def test_missing_aircraft_names_the_path(tmp_path):
     with pytest.raises(AircraftNotFoundError, match=r"aircraft/vtail_glider/vtail_glider\.xml"):
         GliderSim(root=tmp_path)

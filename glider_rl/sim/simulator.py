@@ -120,8 +120,10 @@ class GliderSim:
         """Apply initial-condition properties and fin commands, run JSBSim's ``run_ic``.
 
         The actuators pass the commands straight through at initialisation (trim status),
-        so the state starts with the fins already at the commanded position.
+        so the state starts with the fins already at the commanded position. A turbulence held off near the
+        ground by the last flight is on again: a flight does not depend on the one before it.
         """
+        self._release_turbulence()
         for name, value in ic.items():
             self.set(name, value)
         self.set_fins(*fins)
@@ -166,19 +168,25 @@ class GliderSim:
             return True
         for _ in range(substeps):
             run()
-            if h_agl() < NEAR_GROUND_FT and self.on_ground():
+            h = h_agl()
+            if h < NEAR_GROUND_FT and self.on_ground():
                 return False
-            self._hold_turbulence_near_ground(h_agl())
+            if h < TURBULENCE_FLOOR_FT:
+                self._hold_turbulence()
+            else:
+                self._release_turbulence()
         return True
 
-    def _hold_turbulence_near_ground(self, h_agl_ft: float) -> None:
-        """Below :data:`TURBULENCE_FLOOR_FT` the turbulence is off (severity 0 zeroes JSBSim's gusts and freezes its
-        filters); back above it, on as it was."""
-        if h_agl_ft < TURBULENCE_FLOOR_FT:
-            if self._held_severity is None:
-                self._held_severity = self._severity.get_double_value()
-                self._severity.set_double_value(0.0)
-        elif self._held_severity is not None:
+    def _hold_turbulence(self) -> None:
+        """Turbulence off below :data:`TURBULENCE_FLOOR_FT`: severity 0 zeroes JSBSim's gusts and freezes its
+        filters."""
+        if self._held_severity is None:
+            self._held_severity = self._severity.get_double_value()
+            self._severity.set_double_value(0.0)
+
+    def _release_turbulence(self) -> None:
+        """Turbulence on again, as it was: back above the floor, or at the start of a new flight."""
+        if self._held_severity is not None:
             self._severity.set_double_value(self._held_severity)
             self._held_severity = None
 
