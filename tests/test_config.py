@@ -22,6 +22,7 @@ BASE = TrainConfig(launch="LC2", reward="range", episodes=2, exploration_steps=4
     ("episodes", None, "give exactly one budget"),
     ("chunk_size", 0, "chunk_size must be positive, got 0"),
     ("eval_episodes", 0, "eval_episodes must be positive, got 0"),
+    ("eval_interval", -1, "eval_interval must be >= 0, got -1"),
     ("demonstrator", "lqr-best", "unknown demonstrator 'lqr-best'; valid: lqr, lqr-integral"),
     ("observation", "pixels", "unknown observation 'pixels'; valid: state, extended, navigation"),
     ("pretrain_batch_size", 0, "pretrain_batch_size must be positive .or null for the agent's own., got 0"),

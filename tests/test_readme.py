@@ -119,18 +119,19 @@ def test_the_degradation_tables_are_their_files(marker: str, table: str) -> None
 
 @pytest.mark.parametrize(("marker", "table"), [("Four seeds of the recipe on the matrix above", "seeds.csv"),
                                              ("seeds** of `configs/robust-oracle.json`", "oracle_teacher/seeds.csv"),
-                                             ("`configs/robust-authority.json`, seeds", "authority/seeds.csv")])
+                                             ("`configs/robust-authority.json`, seeds", "authority/seeds.csv"),
+                                             ("`configs/robust-final.json`, seeds", "final/seeds.csv")])
 def test_the_robust_seed_tables_are_their_csv(marker: str, table: str) -> None:
-    """Each level's success and % of limit, then (where the table has it) calm air at none, then wall minutes."""
+    """Each level flown's success and % of limit, then (where the table has it) calm air at none, then wall minutes."""
     seeds = pd.read_csv(REPO / "results" / "robustness" / table).set_index("seed")
     shown = table_after(marker)
     assert [int(row[0]) for row in shown] == list(seeds.index)
     calm = ["pct_of_limit_none_calm"] if "pct_of_limit_none_calm" in seeds else []
+    levels = [lv for lv in ("none", "light", "moderate", "severe") if f"success_{lv}" in seeds]
     for row in shown:
         s = seeds.loc[int(row[0])]
-        levels = ("none", "light", "moderate", "severe")
-        assert row[1:5] == [f"{s[f'success_{lv}']:.0%} · {s[f'pct_of_limit_{lv}']:.1f}" for lv in levels]
-        assert row[5:] == [f"{s[c]:.1f}" for c in (*calm, "wall_min")]
+        assert row[1:1 + len(levels)] == [f"{s[f'success_{lv}']:.0%} · {s[f'pct_of_limit_{lv}']:.1f}" for lv in levels]
+        assert row[1 + len(levels):] == [f"{s[c]:.1f}" for c in (*calm, "wall_min")]
 
 
 def test_the_footprint_table_is_the_footprint_reports_and_the_limits() -> None:

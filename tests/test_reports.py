@@ -37,6 +37,10 @@ def test_the_seed_table_pools_the_cells_of_each_level(tmp_path: Path) -> None:
     assert row.success_severe == 0.75 and row.pct_of_limit_severe == pytest.approx(85.0)
     assert row.min_pct_severe == 80.0
     assert row.pct_of_limit_none_calm == 97.0  # runs 0 and 1 of the calm cell at none
+    severe = pd.read_csv(tmp_path / "summary.csv").query("uncertainty == 'severe'")
+    severe.to_csv(tmp_path / "severe.csv", index=False)
+    only = seed_table([(str(run), str(tmp_path / "severe.csv"))])
+    assert list(only.columns) == ["seed", "wall_min", "success_severe", "pct_of_limit_severe", "min_pct_severe"]
 
 
 def test_a_bare_seeds_option_is_refused_with_its_usage(capsys: pytest.CaptureFixture[str]) -> None:

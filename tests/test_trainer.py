@@ -260,6 +260,25 @@ def test_range_metric_ranks_successes_first_and_always_keeps_a_best(tmp_path: Pa
     assert (evals.successes == 0).all() and evals.best.sum() >= 1
 
 
+def test_eval_interval_zero_ships_the_last_actor_and_evaluations_do_not_change_training(tmp_path: Path) -> None:
+    """eval_interval 0: one evaluation, at the end, so best.pt is the final actor; and that actor is the one a run
+    evaluated after every episode ends with (evaluation glides touch neither the agent nor the training envs), on
+    a config with the robust recipes' parts: drawn aircraft and sensors, turbulence, dispersion, DAgger labels."""
+    config = replace(TINY, episodes=3, exploration_steps=20, exploration="lqr",
+                     demonstrator="lqr-optimal", demonstrator_labels=True, privileged_labels=True,
+                     uncertainty="moderate", condition="random-wind+turbulence", dispersion=True,
+                     observation="navigation", pretrain_steps=10, max_flight_time_s=3.0, eval_episodes=2)
+    train(tmp_path / "every", config)
+    train(tmp_path / "final", replace(config, eval_interval=0))
+    evals = [pd.read_csv(tmp_path / name / "progress.csv").query("kind == 'eval'") for name in ("every", "final")]
+    assert len(evals[0]) == 3 and evals[1].episode.tolist() == [3]
+    shipped = load_checkpoint(tmp_path / "final" / "best.pt")["agent"]["actor"]
+    for run in ("final", "every"):
+        last = load_checkpoint(tmp_path / run / "last.pt")["agent"]["actor"]
+        assert all(torch.equal(last[key], shipped[key]) for key in shipped), run
+    assert evals[0].iloc[-1]["return"] == evals[1].iloc[-1]["return"]
+
+
 def test_the_target_task_learns_from_guidance_labels_and_flies_in_compare(tmp_path: Path) -> None:
     """task "target": each episode aims at a point drawn in the footprint, the network reads the 21 target features,
     the energy guidance labels every state (DAgger), a row's miss_m is the distance to the aim point at the end;

@@ -90,7 +90,8 @@ def degradation(stats: pd.DataFrame) -> str:
 def seed_row(seed: int, wall_min: float, summary: pd.DataFrame) -> dict[str, float]:
     """One seed of a recipe on the degradation matrix (its ``summary.csv``): per level, the success pooled over the
     cells' runs, and the mean and least % of each run's own limit over the runs that reached the ground; and
-    ``pct_of_limit_none_calm``, that mean over the calm-air runs at ``none`` (issue 24's no-regression figure)."""
+    ``pct_of_limit_none_calm``, that mean over the calm-air runs at ``none`` (issue 24's no-regression figure), where
+    the comparison flew that cell."""
     from glider_rl.evaluation.statistics import NOMINAL_RUN, judge
     from glider_rl.sim.uncertainty import level_rank
 
@@ -101,7 +102,8 @@ def seed_row(seed: int, wall_min: float, summary: pd.DataFrame) -> dict[str, flo
         row.update({f"success_{level}": group.success.mean(), f"pct_of_limit_{level}": round(landed.mean(), 2),
                     f"min_pct_{level}": round(landed.min(), 2)})
     calm = runs[(runs.uncertainty == "none") & (runs.condition == "calm") & runs.reached_ground]
-    row["pct_of_limit_none_calm"] = round(calm.range_pct_of_limit.mean(), 2)
+    if len(calm):
+        row["pct_of_limit_none_calm"] = round(calm.range_pct_of_limit.mean(), 2)
     return row
 
 

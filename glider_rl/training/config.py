@@ -81,7 +81,9 @@ class TrainConfig:
     chunk_size: int = 1_000  # Sec. 2.3: "data ... fed to the neural nets in chunks"; size not given
     updates_per_step: float = 1.0
     calibration_share: float = 0.01  # each eq. (7) term's share of the mean reward after calibration
-    eval_interval: int = 10  # episodes between evaluations (Sec. 2.3: "the best model was saved")
+    # episodes between evaluations (Sec. 2.3: "the best model was saved"); 0: only the final evaluation, so best.pt
+    # is the last actor (no selection, which on a few evaluation glides picks a checkpoint by their chance)
+    eval_interval: int = 10
     eval_episodes: int = 1
     best_metric: str = "return"  # best.pt by evaluation "return", or "range_km": most successes, then range
     checkpoint_interval: int = 10  # episodes between last.pt writes
@@ -146,8 +148,9 @@ class TrainConfig:
             raise ValueError(f"handover_energy_ft must be (low, high) with 0 <= low <= high, got {low}, {high}")
         for name in ("exploration_steps", "pretrain_steps", "chunk_size", "eval_interval", "eval_episodes",
                      "checkpoint_interval", "torch_threads"):
-            if getattr(self, name) < (0 if name in ("exploration_steps", "pretrain_steps") else 1):
-                raise ValueError(f"{name} must be positive, got {getattr(self, name)}")
+            zero_allowed = name in ("exploration_steps", "pretrain_steps", "eval_interval")
+            if getattr(self, name) < (0 if zero_allowed else 1):
+                raise ValueError(f"{name} must be {'>= 0' if zero_allowed else 'positive'}, got {getattr(self, name)}")
         for name, ok, expected in (("updates_per_step", self.updates_per_step > 0.0, "> 0"),
                                    ("max_flight_time_s", self.max_flight_time_s > 0.0, "> 0"),
                                    ("calibration_share", 0.0 < self.calibration_share <= 1.0, "in (0, 1]"),

@@ -10,7 +10,8 @@ flies it with the :class:`~glider_rl.training.collector.Collector`):
 4. **learn**: the agent acts with Gaussian noise (from the launch, or where the demonstrator hands
    the glide over, ``handover_share``); the :class:`~glider_rl.rl.buffer.Feeder` moves its steps into
    the buffer in chunks, each paying for ``updates_per_step`` updates per transition;
-5. **evaluate**: every ``eval_interval`` episodes, noise-free glides decide ``best.pt``.
+5. **evaluate**: every ``eval_interval`` episodes, noise-free glides decide ``best.pt`` (with 0, only
+   the final evaluation: ``best.pt`` is the last actor).
 
 ``last.pt`` is one consistent unit, written atomically at episode boundaries (every
 ``checkpoint_interval`` episodes, at the end and on Ctrl-C; the files are
@@ -144,8 +145,8 @@ class Trainer:
                 bar.update(1 if cfg.episodes else self.env_steps - steps_before)
                 bar.set_postfix_str(f"steps/s {self.env_steps / max(self.wall_s, 1e-9):.0f} "
                                     f"return {row['return']:.4g} range {row['range_km']:.1f} km")
-                if self.episode % cfg.eval_interval == 0 and self.env_steps > cfg.exploration_steps:
-                    self._evaluate()  # not while the actor is still untrained
+                if self._evaluation_due():
+                    self._evaluate()
                 if self.episode % cfg.checkpoint_interval == 0:
                     self.save()
             if not self._evaluated_now():
@@ -170,6 +171,11 @@ class Trainer:
     def finished(self) -> bool:
         """The budget is spent and the final evaluation is in the rows: nothing is left to do."""
         return self._budget_spent() and self._evaluated_now()
+
+    def _evaluation_due(self) -> bool:
+        """Every ``eval_interval`` episodes (never with 0), not while the actor is still untrained."""
+        every = self.config.eval_interval
+        return every > 0 and self.episode % every == 0 and self.env_steps > self.config.exploration_steps
 
     def _evaluated_now(self) -> bool:
         return bool(self.rows) and self.rows[-1]["kind"] == "eval" and self.rows[-1]["episode"] == self.episode
