@@ -90,7 +90,8 @@ def test_glider_train_bad_inputs_are_one_line_exit_2(tmp_path, capsys):
     for argv, message in [(["--launch", "LC1"], "it cannot change --launch (the run has 'LC2')"),
                           (["--reward", "paper"], "it cannot change --reward (the run has 'range')"),
                           (["--seed", "3", "--condition", "wind"],
-                           "it cannot change --condition (the run has 'calm'), --seed (the run has 0)")]:
+                           "it cannot change --condition (the run has 'calm'), --seed (the run has 0)"),
+                          (["--dagger-rounds", "1"], "dagger_rounds needs demonstrator_labels")]:
         assert train_main(["--out", str(out), "--resume", "--quiet", *argv]) == 2
         err = capsys.readouterr().err.strip().splitlines()
         assert len(err) == 1 and message in err[0], (argv, err)

@@ -30,6 +30,10 @@ BASE = TrainConfig(launch="LC2", reward="range", episodes=2, exploration_steps=4
     ("demo_flare_clearance_ft", -5.0, "demo_flare_clearance_ft must be >= 0, got -5.0"),
     ("demonstrator_labels", True, "demonstrator_labels needs exploration 'lqr'"),
     ("privileged_labels", True, "privileged_labels needs exploration 'lqr'"),
+    ("dagger_rounds", 1, "dagger_rounds needs demonstrator_labels"),
+    ("dagger_rounds", -1, "dagger_rounds must be >= 0, got -1"),
+    ("dagger_episodes", 0, "dagger_episodes must be positive, got 0"),
+    ("dagger_lr", 0.0, r"dagger_lr must be > 0, got 0.0"),
     ("uncertainty", "extreme", "unknown uncertainty level 'extreme'; valid: none, light, moderate, severe, or "
                                "LEVEL-PART"),
     ("uncertainty_mix", ["moderate", "wild"], "unknown uncertainty level 'wild'"),

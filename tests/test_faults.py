@@ -269,11 +269,13 @@ def test_jobs_beyond_the_cores_are_capped_once(tmp_path: Path, capsys) -> None:
 TRAIN = str(Path(sys.executable).parent / "glider-train")
 # The buffer wraps (rollback must restore old rows); the integral LQR demonstrates and labels every state (its
 # integral must restart each glide), with 3-step returns (the open window is part of the checkpoint), and half the
-# episodes handed over by the demonstrator (the handover draw must repeat on resume)
+# episodes handed over by the demonstrator (the handover draw must repeat on resume); then two DAgger rounds (a
+# round interrupted is flown again from its start)
 TINY_RUN = {"launch": "LC2", "reward": "range", "steps": 300, "exploration_steps": 60, "chunk_size": 16,
             "eval_interval": 2, "checkpoint_interval": 1, "pretrain_steps": 30, "max_flight_time_s": 10.0,
             "exploration": "lqr", "demonstrator": "lqr-integral", "demonstrator_labels": True,
             "handover_share": 0.5, "handover_energy_ft": [41_700.0, 42_100.0],  # LC2 starts at 42,200 ft
+            "dagger_rounds": 2, "dagger_episodes": 2, "dagger_fit_steps": 20,
             "agent": {"buffer_size": 200, "hidden": [32, 32], "n_step": 3, "bc_weight": 2.5, "td3": True}}
 
 
@@ -314,7 +316,8 @@ def uninterrupted(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]
 @pytest.mark.parametrize(("point", "sig"), [("train.explore", signal.SIGKILL), ("train.pretrain", signal.SIGINT),
                                             ("train.learn", signal.SIGKILL), ("train.learn", signal.SIGINT),
                                             ("train.save", signal.SIGKILL), ("train.evaluate", signal.SIGINT),
-                                            ("train.handover", signal.SIGINT), ("train.learn", signal.SIGTERM)])
+                                            ("train.handover", signal.SIGINT), ("train.learn", signal.SIGTERM),
+                                            ("train.dagger", signal.SIGINT), ("train.refit", signal.SIGKILL)])
 def test_train_resumes_to_the_uninterrupted_result(tmp_path: Path, uninterrupted, point: str, sig: int) -> None:
     import torch
 

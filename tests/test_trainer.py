@@ -279,6 +279,54 @@ def test_eval_interval_zero_ships_the_last_actor_and_evaluations_do_not_change_t
     assert evals[0].iloc[-1]["return"] == evals[1].iloc[-1]["return"]
 
 
+DAGGER = replace(TINY, episodes=3, exploration_steps=20, exploration="lqr", demonstrator="lqr-optimal",
+                 demonstrator_labels=True, pretrain_steps=10, max_flight_time_s=3.0, eval_interval=0,
+                 dagger_rounds=1, dagger_episodes=2, dagger_fit_steps=200, dagger_lr=1e-3)
+
+
+def _actor(state: dict) -> torch.nn.Module:
+    from glider_rl.rl.ddpg import Actor, config_from_dict
+
+    agent = state["agent"]
+    actor = Actor(agent["obs_dim"], agent["act_dim"], config_from_dict(agent["config"]))
+    actor.load_state_dict(agent["actor"])
+    return actor.eval()
+
+
+def test_a_dagger_round_flies_the_final_actor_without_noise_and_refits_it_to_the_labels(tmp_path: Path) -> None:
+    """dagger_rounds: after the budget, the actor's own noise-free glides are labelled and stored, and the refit
+    brings the actor closer to those labels; best.pt (eval_interval 0) is the refitted actor."""
+    before = train(tmp_path / "budget", replace(DAGGER, dagger_rounds=0))
+    actor_before = _actor(load_checkpoint(tmp_path / "budget" / "last.pt"))
+    after = train(tmp_path / "round", DAGGER)
+    rows = pd.read_csv(tmp_path / "round" / "progress.csv")
+    assert rows.kind.tolist() == ["train"] * 3 + ["dagger"] * 2 + ["eval"] and after.dagger_round == 1
+    new = slice(before.buffer.size, after.buffer.size)
+    assert after.buffer.size - before.buffer.size == round(rows.query("kind == 'dagger'").flight_time_s.sum() * 10)
+    obs, advice = torch.from_numpy(after.buffer.obs[new]), torch.from_numpy(after.buffer.advice[new])
+    with torch.no_grad():
+        np.testing.assert_allclose(after.buffer.action[new], actor_before(obs).numpy(), atol=1e-6)
+        refitted = _actor(load_checkpoint(tmp_path / "round" / "best.pt"))
+        error_before = torch.nn.functional.mse_loss(actor_before(obs), advice).item()
+        error_after = torch.nn.functional.mse_loss(refitted(obs), advice).item()
+    assert error_after < 0.5 * error_before, (error_before, error_after)
+
+
+def test_a_finished_run_extended_by_dagger_rounds_equals_one_trained_with_them(tmp_path: Path) -> None:
+    """glider-train --resume --dagger-rounds N: the rounds may be added to a finished run (its budget is spent the
+    same way), and the result is the run trained with them; once a round has run, the budget may not grow."""
+    train(tmp_path / "with", DAGGER)
+    train(tmp_path / "extended", replace(DAGGER, dagger_rounds=0))
+    extended = Trainer(DAGGER, tmp_path / "extended")
+    extended.resume()
+    assert not extended.finished()
+    extended.run(progress=False)
+    actors = [load_checkpoint(tmp_path / name / "last.pt")["agent"]["actor"] for name in ("with", "extended")]
+    assert all(torch.equal(actors[0][key], actors[1][key]) for key in actors[0])
+    with pytest.raises(ValueError, match=r"differs in episodes \(3 in last.pt, 4 now\)"):
+        Trainer(replace(DAGGER, episodes=4), tmp_path / "with").resume()
+
+
 def test_the_target_task_learns_from_guidance_labels_and_flies_in_compare(tmp_path: Path) -> None:
     """task "target": each episode aims at a point drawn in the footprint, the network reads the 21 target features,
     the energy guidance labels every state (DAgger), a row's miss_m is the distance to the aim point at the end;

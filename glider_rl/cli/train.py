@@ -48,6 +48,9 @@ def main(argv: list[str] | None = None) -> int:
     budget.add_argument("--episodes", type=int, default=None,
                         help="training budget in episodes (a budget is required, here or in --config)")
     budget.add_argument("--steps", type=int, default=None, help="training budget in env steps")
+    budget_group.add_argument("--dagger-rounds", type=int, default=None,
+                              help="DAgger rounds after the budget (TrainConfig.dagger_rounds); with --resume, a "
+                                   "finished run is extended by them")
     run = parser.add_argument_group("the run", "where it is written, and how")
     run.add_argument("--out", type=Path, default=None, help="run directory, required (locked while the run writes)")
     run.add_argument("--resume", action="store_true", help="continue the run in --out from its last.pt")
@@ -166,6 +169,8 @@ def _train_config(args: argparse.Namespace):
         overrides["launches"] = ()
     if args.episodes is not None or args.steps is not None:  # a budget given replaces the other kind
         overrides.update(episodes=args.episodes, steps=args.steps)
+    if args.dagger_rounds is not None:
+        overrides["dagger_rounds"] = args.dagger_rounds
     config = dataclasses.replace(base, **overrides)
     for name in config.training_launches():  # name errors first
         get_launch(name)

@@ -232,13 +232,15 @@ class DDPG:
                 net.norm.update(batch)
 
     # ----------------------------------------------------------------- learning
-    def pretrain_actor(self, batch: Batch) -> float:
-        """One behaviour-cloning step: the actor regresses the batch's advice (the demonstrator's actions)."""
+    def pretrain_actor(self, batch: Batch, optimiser: torch.optim.Optimizer | None = None) -> float:
+        """One behaviour-cloning step: the actor regresses the batch's advice (the demonstrator's actions), with
+        ``optimiser`` (default: the actor's own)."""
         self.actor.train()
         loss = nn.functional.mse_loss(self.actor(batch.obs), batch.advice)
-        self.actor_opt.zero_grad(set_to_none=True)
+        optimiser = optimiser or self.actor_opt
+        optimiser.zero_grad(set_to_none=True)
         loss.backward()
-        self.actor_opt.step()
+        optimiser.step()
         polyak_update(self.actor, self.actor_target, 1.0)
         return float(loss.detach())
 

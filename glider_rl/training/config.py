@@ -78,6 +78,14 @@ class TrainConfig:
     # (the pull-up and float of lqr-optimal) is then flown, and labelled, many times per full glide's steps
     handover_share: float = 0.0
     handover_energy_ft: tuple[float, float] = (5_000.0, 15_000.0)
+    # option: after the step budget, rounds of classic DAgger (Ross et al. 2011): the actor flies dagger_episodes
+    # glides without noise, the demonstrator labels every state, and the actor is refitted to all the labels in the
+    # buffer. The learning phase labels the states of the actors it passes through; the final actor's own states are
+    # labelled only by a round (its float, off those labels, ended glides near stall in the robust recipe)
+    dagger_rounds: int = 0
+    dagger_episodes: int = 16  # glides per round, the launches in turn
+    dagger_fit_steps: int = 5_000  # cloning steps per refit, minibatch pretrain_batch_size (or agent.batch_size)
+    dagger_lr: float = 1e-4  # the refit's learning rate, cosine-annealed to 0 in each round
     chunk_size: int = 1_000  # Sec. 2.3: "data ... fed to the neural nets in chunks"; size not given
     updates_per_step: float = 1.0
     calibration_share: float = 0.01  # each eq. (7) term's share of the mean reward after calibration
@@ -147,15 +155,16 @@ class TrainConfig:
         if not 0.0 <= low <= high:
             raise ValueError(f"handover_energy_ft must be (low, high) with 0 <= low <= high, got {low}, {high}")
         for name in ("exploration_steps", "pretrain_steps", "chunk_size", "eval_interval", "eval_episodes",
-                     "checkpoint_interval", "torch_threads"):
-            zero_allowed = name in ("exploration_steps", "pretrain_steps", "eval_interval")
+                     "checkpoint_interval", "torch_threads", "dagger_rounds", "dagger_episodes", "dagger_fit_steps"):
+            zero_allowed = name in ("exploration_steps", "pretrain_steps", "eval_interval", "dagger_rounds")
             if getattr(self, name) < (0 if zero_allowed else 1):
                 raise ValueError(f"{name} must be {'>= 0' if zero_allowed else 'positive'}, got {getattr(self, name)}")
         for name, ok, expected in (("updates_per_step", self.updates_per_step > 0.0, "> 0"),
                                    ("max_flight_time_s", self.max_flight_time_s > 0.0, "> 0"),
                                    ("calibration_share", 0.0 < self.calibration_share <= 1.0, "in (0, 1]"),
                                    ("demo_fin_norm", 0.0 < self.demo_fin_norm <= 1.0, "in (0, 1]"),
-                                   ("demo_noise", self.demo_noise >= 0.0, ">= 0")):
+                                   ("demo_noise", self.demo_noise >= 0.0, ">= 0"),
+                                   ("dagger_lr", self.dagger_lr > 0.0, "> 0")):
             if not ok:
                 raise ValueError(f"config field {name} must be {expected}, got {getattr(self, name)!r}")
 
@@ -170,6 +179,8 @@ class TrainConfig:
                              "privileged_labels")
         if self.handover_share > 0.0 and self.exploration != "lqr":
             raise ValueError("handover_share needs exploration 'lqr' (the demonstrator that flies the handover)")
+        if self.dagger_rounds > 0 and not self.demonstrator_labels:
+            raise ValueError("dagger_rounds needs demonstrator_labels (the labels its refits regress)")
         if self.footprint_bearings < 4 or self.footprint_nodes < 10:  # glider-compare's bounds on its options
             raise ValueError(f"footprint_bearings must be at least 4 and footprint_nodes at least 10, got "
                              f"{self.footprint_bearings} and {self.footprint_nodes}")

@@ -109,6 +109,7 @@ class Trainer:
         self.explore_rng = np.random.default_rng([config.seed, 1])  # random actions of the exploration phase
         self.episode = 0
         self.env_steps = 0
+        self.dagger_round = 0  # the DAgger rounds done (dagger_rounds), after the budget
         self.best_score = -math.inf
         self.reward_weights: list[float] | None = None  # eq. (7) weights after calibration
         self.rows: list[dict[str, Any]] = []
@@ -135,20 +136,11 @@ class Trainer:
         try:
             if not self.files.has_checkpoint():
                 self.save()  # a resume point from the first instant
-            while not self._budget_spent():
+            self._train_to_budget(bar, started)
+            while self.dagger_round < cfg.dagger_rounds:
                 self._snapshot = self._capture()
-                steps_before = self.env_steps
-                row = self._train_episode()
-                self.wall_s = time.perf_counter() - started
-                row["wall_s"] = self.wall_s
-                self.rows.append(row)
-                bar.update(1 if cfg.episodes else self.env_steps - steps_before)
-                bar.set_postfix_str(f"steps/s {self.env_steps / max(self.wall_s, 1e-9):.0f} "
-                                    f"return {row['return']:.4g} range {row['range_km']:.1f} km")
-                if self._evaluation_due():
-                    self._evaluate()
-                if self.episode % cfg.checkpoint_interval == 0:
-                    self.save()
+                self._dagger_round(started)
+                self.save()
             if not self._evaluated_now():
                 self._evaluate()
         except Interrupted:
@@ -168,9 +160,27 @@ class Trainer:
                 signal.signal(signal.SIGINT, previous)
         return "interrupted" if interrupted else "finished"
 
+    def _train_to_budget(self, bar: Any, started: float) -> None:
+        """The learning episodes, each one snapshotted first (Ctrl-C restores it), evaluated and saved on schedule."""
+        cfg = self.config
+        while not self._budget_spent():
+            self._snapshot = self._capture()
+            steps_before = self.env_steps
+            row = self._train_episode()
+            self.wall_s = time.perf_counter() - started
+            row["wall_s"] = self.wall_s
+            self.rows.append(row)
+            bar.update(1 if cfg.episodes else self.env_steps - steps_before)
+            bar.set_postfix_str(f"steps/s {self.env_steps / max(self.wall_s, 1e-9):.0f} "
+                                f"return {row['return']:.4g} range {row['range_km']:.1f} km")
+            if self._evaluation_due():
+                self._evaluate()
+            if self.episode % cfg.checkpoint_interval == 0:
+                self.save()
+
     def finished(self) -> bool:
-        """The budget is spent and the final evaluation is in the rows: nothing is left to do."""
-        return self._budget_spent() and self._evaluated_now()
+        """The budget and the DAgger rounds are spent and the final evaluation is in the rows: nothing is left."""
+        return self._budget_spent() and self.dagger_round >= self.config.dagger_rounds and self._evaluated_now()
 
     def _evaluation_due(self) -> bool:
         """Every ``eval_interval`` episodes (never with 0), not while the actor is still untrained."""
@@ -196,7 +206,7 @@ class Trainer:
         """Everything an episode changes, as it is at the episode's start; the buffer marks its place."""
         self.buffer.mark()
         return {"agent": copy.deepcopy(self.agent.state_dict()), "episode": self.episode,
-                "env_steps": self.env_steps, "best_score": self.best_score,
+                "env_steps": self.env_steps, "dagger_round": self.dagger_round, "best_score": self.best_score,
                 "reward_weights": copy.copy(self.reward_weights),
                 "reward_fns": [env.reward_fn for env in self._all_envs()],
                 "explore_rng": copy.deepcopy(self.explore_rng.bit_generator.state), "rows": len(self.rows),
@@ -205,6 +215,7 @@ class Trainer:
     def _restore(self, snap: dict[str, Any]) -> None:
         self.agent.load_state_dict(snap["agent"])
         self.episode, self.env_steps, self.best_score = snap["episode"], snap["env_steps"], snap["best_score"]
+        self.dagger_round = snap["dagger_round"]
         self.reward_weights = snap["reward_weights"]
         for env, reward_fn in zip(self._all_envs(), snap["reward_fns"], strict=True):
             env.reward_fn = reward_fn
@@ -231,6 +242,45 @@ class Trainer:
     def _act(self, x: np.ndarray, advice: np.ndarray | None, exploring: bool) -> np.ndarray:
         """An action of the trainer's own episodes: the exploration's, or the agent's with its noise."""
         return self._explore(advice) if exploring else self.agent.act(x, explore=True)
+
+    def _dagger_round(self, started: float) -> None:
+        """One DAgger round (``dagger_rounds``): the actor flies ``dagger_episodes`` glides without noise, each state
+        labelled by the demonstrator, the glides go to the buffer and the actor is refitted to every label there.
+
+        Nothing is learned while they are flown (the labels are of this actor's states, not of a moving one);
+        an interruption restores the round's start and a resumed run flies it again.
+        """
+        cfg, nstep, transitions = self.config, NStep(self.config.agent.n_step, self.config.agent.gamma), []
+
+        def own(x: np.ndarray, advice: np.ndarray | None, exploring: bool) -> np.ndarray:
+            return self.agent.act(x, explore=False)
+
+        def label(step: Step, reward_terms: dict[str, float]) -> None:
+            pause_point("train.dagger")
+            transitions.extend(nstep.push(*step))
+
+        for _ in range(cfg.dagger_episodes):
+            end = self.collector.fly(self.episode, self.env_steps, own, label, self._check_stop)
+            self.episode += 1
+            self.wall_s = time.perf_counter() - started
+            self.rows.append({**self._train_row(end), "kind": "dagger", "wall_s": self.wall_s})
+        self.buffer.add_many(transitions)
+        self._refit()
+        self.dagger_round += 1
+        self.wall_s = time.perf_counter() - started
+
+    def _refit(self) -> None:
+        """Clone every label in the buffer into the actor: ``dagger_fit_steps`` steps of a fresh Adam, its learning
+        rate cosine-annealed from ``dagger_lr`` to 0 (the learning phase's optimiser is left as it was)."""
+        cfg, rng = self.config, self.agent.rng
+        optimiser = torch.optim.Adam(self.agent.actor.parameters(), lr=cfg.dagger_lr, betas=cfg.agent.betas)
+        schedule = torch.optim.lr_scheduler.CosineAnnealingLR(optimiser, T_max=cfg.dagger_fit_steps)
+        batch_size = cfg.pretrain_batch_size or cfg.agent.batch_size
+        for _ in range(cfg.dagger_fit_steps):
+            self._check_stop()
+            pause_point("train.refit")
+            self.agent.pretrain_actor(self.buffer.sample(batch_size, rng), optimiser)
+            schedule.step()
 
     def _take(self, step: Step, reward_terms: dict[str, float]) -> None:
         self.env_steps += 1
@@ -362,7 +412,8 @@ class Trainer:
         agent = self.agent.state_dict()
         if not with_optimisers:
             agent = {k: agent[k] for k in ("config", "obs_dim", "act_dim", "actor")}  # what a Policy needs
-        state = {"agent": agent, "episode": self.episode, "env_steps": self.env_steps, "best_score": self.best_score,
+        state = {"agent": agent, "episode": self.episode, "env_steps": self.env_steps,
+                 "dagger_round": self.dagger_round, "best_score": self.best_score,
                  "reward_weights": self.reward_weights, "wall_s": self.wall_s,
                  "explore_rng": self.explore_rng.bit_generator.state, "course_deg": math.degrees(self.course_rad),
                  "train_config": json.dumps(asdict(self.config)), "aircraft_sha256": aircraft_digest(),
@@ -383,6 +434,7 @@ class Trainer:
         self._check_same_run(state)
         self.agent.load_state_dict(state["agent"])
         self.episode, self.env_steps = int(state["episode"]), int(state["env_steps"])
+        self.dagger_round = int(state.get("dagger_round", 0))  # none before the rounds existed
         self.best_score, self.wall_s = float(state["best_score"]), float(state["wall_s"])
         self.explore_rng.bit_generator.state = state["explore_rng"]
         if state["reward_weights"] is not None:
@@ -399,13 +451,15 @@ class Trainer:
                   "resumed run starts from an empty buffer and will not equal an uninterrupted one", file=sys.stderr)
 
     def _check_same_run(self, state: dict[str, Any]) -> None:
-        """ValueError naming what differs between ``last.pt``'s run and this config (the budget may grow)."""
+        """ValueError naming what differs between ``last.pt``'s run and this config (the budget may grow until the
+        DAgger rounds begin, and the rounds may grow: a finished run is extended by rounds)."""
         saved = state.get("train_config")
         if saved is None:
             return  # a checkpoint from before the config was stored in it
         # a field added since last.pt was written had its default there (task "glide" before the target task)
         was, now = {**_flat_config(TrainConfig(episodes=1)), **_flat(json.loads(saved))}, _flat_config(self.config)
-        changed = sorted(k for k in {*was, *now} - {"episodes", "steps"} if was.get(k) != now.get(k))
+        may_grow = {"dagger_rounds"} if state.get("dagger_round", 0) else {"episodes", "steps", "dagger_rounds"}
+        changed = sorted(k for k in {*was, *now} - may_grow if was.get(k) != now.get(k))
         if changed:
             shown = ", ".join(f"{k} ({was.get(k)!r} in last.pt, {now.get(k)!r} now)" for k in changed[:3])
             raise ValueError(f"cannot resume {self.files.last}: it is another run's checkpoint; differs in {shown}")

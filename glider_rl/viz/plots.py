@@ -324,8 +324,12 @@ def plot_learning_curve(progress_csv: Path, png: Path) -> None:
     rows = pd.read_csv(progress_csv)
     target = "miss_m" in rows and rows.miss_m.notna().any()
     fig, (ax_ret, ax_range) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
-    for kind, style in (("train", dict(lw=0.8, alpha=0.7)), ("eval", dict(marker="o", lw=1.5))):
+    styles = (("train", dict(lw=0.8, alpha=0.7)), ("dagger", dict(marker=".", lw=0.8, alpha=0.7)),
+              ("eval", dict(marker="o", lw=1.5)))  # dagger: the DAgger rounds' glides, after the budget
+    for kind, style in styles:
         part = rows[rows.kind == kind]
+        if part.empty:
+            continue
         ax_ret.plot(part.episode, part["return"], label=kind, **style)
         ax_range.plot(part.episode, part.miss_m if target else part.range_km, label=kind, **style)
     ax_ret.set_ylabel("episode return")
