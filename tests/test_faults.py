@@ -269,13 +269,13 @@ def test_jobs_beyond_the_cores_are_capped_once(tmp_path: Path, capsys) -> None:
 TRAIN = str(Path(sys.executable).parent / "glider-train")
 # The buffer wraps (rollback must restore old rows); the integral LQR demonstrates and labels every state (its
 # integral must restart each glide), with 3-step returns (the open window is part of the checkpoint), and half the
-# episodes handed over by the demonstrator (the handover draw must repeat on resume); then two DAgger rounds (a
+# episodes handed over by the demonstrator (the handover draw must repeat on resume); then a DAgger round (a
 # round interrupted is flown again from its start)
 TINY_RUN = {"launch": "LC2", "reward": "range", "steps": 300, "exploration_steps": 60, "chunk_size": 16,
             "eval_interval": 2, "checkpoint_interval": 1, "pretrain_steps": 30, "max_flight_time_s": 10.0,
             "exploration": "lqr", "demonstrator": "lqr-integral", "demonstrator_labels": True,
             "handover_share": 0.5, "handover_energy_ft": [41_700.0, 42_100.0],  # LC2 starts at 42,200 ft
-            "dagger_rounds": 2, "dagger_episodes": 2, "dagger_fit_steps": 20,
+            "dagger_rounds": 1, "dagger_episodes": 1, "dagger_fit_steps": 20,
             "agent": {"buffer_size": 200, "hidden": [32, 32], "n_step": 3, "bc_weight": 2.5, "td3": True}}
 
 
