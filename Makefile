@@ -26,10 +26,11 @@ demo: $(STAMP)
 test: $(STAMP)
 	$(BIN)/python -m pytest -n auto --maxprocesses 4 --dist loadfile
 
-# One test at a time: its processes (a comparison's two workers, a training run) already keep the cores busy (two
-# tests at a time on a clean 2-core machine: 321 s against 330 s one at a time), and its timings stay its own.
+# Two tests at a time: the comparisons and the sweep (two processes each, and limits in seconds) one after another
+# on one worker, the training runs (one thread each) beside them (tests/test_faults.py, BOTH_CORES; on this 2-core
+# machine 211 s against 376 s one test at a time).
 faults: $(STAMP)
-	$(BIN)/python -m pytest -m faults tests/test_faults.py
+	$(BIN)/python -m pytest -m faults tests/test_faults.py -n 2 --dist loadgroup
 
 lint: $(STAMP)
 	$(BIN)/ruff check glider_rl tests benchmarks

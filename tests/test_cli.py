@@ -78,6 +78,7 @@ def test_glider_train_bad_inputs_are_one_line_exit_2(tmp_path, capsys):
         (["--condition", "hail", "--episodes", "1", "--out", str(out)], "unknown condition 'hail'"),
         (["--reward", "fun", "--episodes", "1", "--out", str(out)], "unknown reward 'fun'"),
         (["--episodes", "-3", "--out", str(out)], "budget must be positive"),
+        (["--episodes", "1", "--jobs", "0", "--out", str(out)], "--jobs must be at least 1, got 0"),
         (["--episodes", "1", "--out", str(out), "--resume"], "cannot resume"),
     ]
     for argv, message in cases:

@@ -17,7 +17,7 @@ from glider_rl.evaluation import runner, scenarios
 
 ray = pytest.importorskip("ray")
 SMALL = ["--controllers", "lqr", "--launch", "LC2", "--condition", "calm", "turbulence", "--runs", "2",
-         "--max-flight-time-s", "20", "--limit", "none", "--quiet"]
+         "--max-flight-time-s", "20", "--limit", "none", "--figures", "none", "--quiet"]
 
 
 @pytest.fixture(autouse=True)

@@ -170,7 +170,8 @@ def test_bad_inputs_are_one_line_exit_2(tmp_path, capsys, monkeypatch):
                                                      ("policies_for_tests:NotAFinite", ("error",))])
 def test_failed_runs_are_recorded_not_fatal(tmp_path, policy, termination):
     out = tmp_path / "fail"
-    argv = ["--controllers", "learned", "lqr", "--policy", policy, *SHORT, "--out", str(out), "--jobs", "1"]
+    argv = ["--controllers", "learned", "lqr", "--policy", policy, *SHORT, "--figures", "none", "--out", str(out),
+            "--jobs", "1"]
     assert compare_main(argv) == (1 if termination == ("error",) else 0)  # an error is in the exit status
     summary = pd.read_csv(out / "summary.csv")
     label = policy.split(":")[1].lower()  # module:attr is labelled by its attr
@@ -203,14 +204,16 @@ def test_every_run_is_measured_against_its_own_range_limit(tmp_path):
     assert "% of limit" in markdown_rows(out / "summary.md")[0]
 
     nominal = tmp_path / "nominal"
-    argv = ["--controllers", "lqr", *SHORT, "--out", str(nominal), "--jobs", "1", "--limit", "nominal"]
+    argv = ["--controllers", "lqr", *SHORT, "--figures", "none", "--out", str(nominal), "--jobs", "1",
+            "--limit", "nominal"]
     assert compare_main(argv) == 0
     truncated = pd.read_csv(nominal / "summary.csv")
     assert truncated.limit_km.tolist() == pytest.approx([limit("LC2").range_km] * 3)
     assert (truncated.termination == "truncated").all() and truncated.range_pct_of_limit.isna().all()
     assert pd.read_csv(nominal / "stats.csv").range_pct_of_limit_mean.isna().all()  # "n/a", not "3 % of limit"
     none = tmp_path / "none"
-    assert compare_main(["--controllers", "lqr", *SHORT, "--out", str(none), "--jobs", "1", "--limit", "none"]) == 0
+    assert compare_main(["--controllers", "lqr", *SHORT, "--figures", "none", "--out", str(none), "--jobs", "1",
+                         "--limit", "none"]) == 0
     assert pd.read_csv(none / "summary.csv").limit_km.isna().all()
     header, *rows = markdown_rows(none / "summary.md")
     assert rows[0][header.index("% of limit")] == "n/a"

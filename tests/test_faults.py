@@ -19,12 +19,16 @@ import pytest
 from glider_rl.cli import compare_main
 from glider_rl.common.pause import ENV_VAR
 
-pytestmark = pytest.mark.faults  # `make faults` (CI runs it after `make test`): 4-6 minutes
+pytestmark = pytest.mark.faults  # `make faults` (CI runs it after `make test`)
+# `make faults` runs two tests at a time (--dist loadgroup): the tests marked BOTH_CORES (a comparison's two workers,
+# a sweep's two trials; limits in seconds) one after another on one xdist worker, and the training runs, one thread
+# each, beside them on the other
+BOTH_CORES = pytest.mark.xdist_group("both-cores")
 
 TESTS = Path(__file__).resolve().parent
 COMPARE = str(Path(sys.executable).parent / "glider-compare")
 SMALL = ["--controllers", "lqr", "--launch", "LC2", "--condition", "calm", "--runs", "2",
-         "--max-flight-time-s", "20", "--limit", "none", "--quiet"]
+         "--max-flight-time-s", "20", "--limit", "none", "--figures", "none", "--quiet"]
 
 
 def start(argv: list[str], pause_at: str | None = None, hook_dir: Path | None = None,
@@ -75,6 +79,7 @@ def running(pid: int) -> bool:
     return state != "Z"
 
 
+@BOTH_CORES
 def test_a_killed_worker_is_retried_and_the_run_finishes(tmp_path: Path) -> None:
     hook = tmp_path / "hook"
     hook.mkdir()
@@ -87,6 +92,7 @@ def test_a_killed_worker_is_retried_and_the_run_finishes(tmp_path: Path) -> None
     assert len(summary) == 3 and (summary.termination == "truncated").all()
 
 
+@BOTH_CORES
 def test_a_run_that_kills_every_worker_is_an_error_not_a_hang(tmp_path: Path) -> None:
     argv = ["--controllers", "ddpg", "lqr", "--policy", "policies_for_tests:KillsItsProcess", "--label", "ddpg",
             *SMALL[2:],
@@ -101,6 +107,7 @@ def test_a_run_that_kills_every_worker_is_an_error_not_a_hang(tmp_path: Path) ->
     assert "3 of 6 runs ended in an error" in err and "Traceback" not in err
 
 
+@BOTH_CORES
 def test_workers_stop_and_write_nothing_once_the_parent_is_killed(tmp_path: Path) -> None:
     hook = tmp_path / "hook"
     hook.mkdir()
@@ -126,6 +133,7 @@ def test_workers_stop_and_write_nothing_once_the_parent_is_killed(tmp_path: Path
     assert after == written  # nothing landed after the parent died
 
 
+@BOTH_CORES
 def test_ctrl_c_stops_within_seconds_with_one_line(tmp_path: Path) -> None:
     hook = tmp_path / "hook"
     hook.mkdir()
@@ -141,6 +149,7 @@ def test_ctrl_c_stops_within_seconds_with_one_line(tmp_path: Path) -> None:
     assert not running(worker)
 
 
+@BOTH_CORES
 @pytest.mark.parametrize(("to_group", "sigint_ignored", "jobs"),
                          [(False, False, 2), (True, False, 2), (False, True, 1), (False, True, 2)])
 def test_sigterm_stops_as_ctrl_c_does_with_status_143(tmp_path: Path, to_group: bool, sigint_ignored: bool,
@@ -160,6 +169,7 @@ def test_sigterm_stops_as_ctrl_c_does_with_status_143(tmp_path: Path, to_group: 
     assert not running(worker)
 
 
+@BOTH_CORES
 def test_a_closed_pipe_ends_quietly(tmp_path: Path) -> None:
     """``glider-compare --list | head -0``: the reader is gone before the first line is written."""
     proc = subprocess.Popen([COMPARE, "--list"], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
@@ -168,6 +178,7 @@ def test_a_closed_pipe_ends_quietly(tmp_path: Path) -> None:
     assert proc.wait(timeout=60) == 141 and err == ""
 
 
+@BOTH_CORES
 def test_a_second_run_into_a_busy_out_is_refused(tmp_path: Path, capsys) -> None:
     hook = tmp_path / "hook"
     hook.mkdir()
@@ -183,6 +194,7 @@ def test_a_second_run_into_a_busy_out_is_refused(tmp_path: Path, capsys) -> None
     assert len(pd.read_csv(out / "summary.csv")) == 3
 
 
+@BOTH_CORES
 def test_a_killed_comparison_resumes_to_the_same_summary(tmp_path: Path) -> None:
     whole = tmp_path / "whole"
     assert compare_main([*SMALL, "--out", str(whole), "--jobs", "1"]) == 0
@@ -204,6 +216,7 @@ def test_a_killed_comparison_resumes_to_the_same_summary(tmp_path: Path) -> None
     assert (out / "summary.csv").read_text() == (whole / "summary.csv").read_text()
 
 
+@BOTH_CORES
 @pytest.mark.parametrize("make", ["file", "under_a_file"])
 def test_an_unusable_out_is_refused_before_flying(tmp_path: Path, capsys, make: str) -> None:
     target = tmp_path / "taken"
@@ -215,6 +228,7 @@ def test_an_unusable_out_is_refused_before_flying(tmp_path: Path, capsys, make: 
     assert len(err) == 1 and expected in err[0], err
 
 
+@BOTH_CORES
 def test_force_clears_stale_results_and_resume_refuses_another_comparison(tmp_path: Path, capsys) -> None:
     out = tmp_path / "out"
     out.mkdir()
@@ -247,6 +261,7 @@ def small_disk(tmp_path: Path):
     subprocess.run(["umount", "-l", str(disk)], check=False)
 
 
+@BOTH_CORES
 def test_a_full_disk_is_one_line_exit_1_and_resumes(tmp_path: Path, small_disk, capsys) -> None:
     disk, grow = small_disk
     argv = [*SMALL, "--max-flight-time-s", "60", "--jobs", "1"]
@@ -259,6 +274,7 @@ def test_a_full_disk_is_one_line_exit_1_and_resumes(tmp_path: Path, small_disk, 
     assert (disk / "out" / "summary.csv").read_text() == (tmp_path / "whole" / "summary.csv").read_text()
 
 
+@BOTH_CORES
 def test_jobs_beyond_the_cores_are_capped_once(tmp_path: Path, capsys) -> None:
     assert compare_main([*SMALL, "--out", str(tmp_path / "out"), "--jobs", "1000000000"]) == 0
     err = capsys.readouterr().err
@@ -269,13 +285,13 @@ def test_jobs_beyond_the_cores_are_capped_once(tmp_path: Path, capsys) -> None:
 TRAIN = str(Path(sys.executable).parent / "glider-train")
 # The buffer wraps (rollback must restore old rows); the integral LQR demonstrates and labels every state (its
 # integral must restart each glide), with 3-step returns (the open window is part of the checkpoint), and half the
-# episodes handed over by the demonstrator (the handover draw must repeat on resume); then a DAgger round (a
-# round interrupted is flown again from its start)
+# episodes handed over by the demonstrator (the handover draw must repeat on resume); then a DAgger round of two
+# glides, flown on two worker processes (a round interrupted is flown again from its start)
 TINY_RUN = {"launch": "LC2", "reward": "range", "steps": 300, "exploration_steps": 60, "chunk_size": 16,
             "eval_interval": 2, "checkpoint_interval": 1, "pretrain_steps": 30, "max_flight_time_s": 10.0,
             "exploration": "lqr", "demonstrator": "lqr-integral", "demonstrator_labels": True,
             "handover_share": 0.5, "handover_energy_ft": [41_700.0, 42_100.0],  # LC2 starts at 42,200 ft
-            "dagger_rounds": 1, "dagger_episodes": 1, "dagger_fit_steps": 20,
+            "dagger_rounds": 1, "dagger_episodes": 2, "dagger_fit_steps": 20,
             "agent": {"buffer_size": 200, "hidden": [32, 32], "n_step": 3, "bc_weight": 2.5, "td3": True}}
 
 
@@ -421,6 +437,7 @@ def test_train_on_a_full_disk_is_one_line_exit_1(small_disk, uninterrupted) -> N
     assert not list((disk / "run").glob(".*.tmp"))  # no half-written checkpoint left behind
 
 
+@BOTH_CORES
 def test_a_stopped_sweep_resumes_to_the_uninterrupted_trials(tmp_path: Path, uninterrupted) -> None:
     """Ctrl-C stops the Tune sweep; --resume restores it, and each trial resumes from its own last.pt."""
     import torch

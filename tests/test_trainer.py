@@ -314,15 +314,18 @@ def test_a_dagger_round_flies_the_final_actor_without_noise_and_refits_it_to_the
 
 def test_a_finished_run_extended_by_dagger_rounds_equals_one_trained_with_them(tmp_path: Path) -> None:
     """glider-train --resume --dagger-rounds N: the rounds may be added to a finished run (its budget is spent the
-    same way), and the result is the run trained with them; once a round has run, the budget may not grow."""
+    same way), and the result is the run trained with them, its round flown here in this process and there on two
+    worker processes (jobs 2); once a round has run, the budget may not grow."""
     train(tmp_path / "with", DAGGER)
     train(tmp_path / "extended", replace(DAGGER, dagger_rounds=0))
-    extended = Trainer(DAGGER, tmp_path / "extended")
+    extended = Trainer(DAGGER, tmp_path / "extended", jobs=2)
     extended.resume()
     assert not extended.finished()
     extended.run(progress=False)
-    actors = [load_checkpoint(tmp_path / name / "last.pt")["agent"]["actor"] for name in ("with", "extended")]
+    states = [load_checkpoint(tmp_path / name / "last.pt") for name in ("with", "extended")]
+    actors, buffers = [state["agent"]["actor"] for state in states], [state["buffer"] for state in states]
     assert all(torch.equal(actors[0][key], actors[1][key]) for key in actors[0])
+    assert all(np.array_equal(buffers[0][key], buffers[1][key]) for key in buffers[0])
     with pytest.raises(ValueError, match=r"differs in episodes \(3 in last.pt, 4 now\)"):
         Trainer(replace(DAGGER, episodes=4), tmp_path / "with").resume()
 

@@ -58,9 +58,13 @@ def main(argv: list[str] | None = None) -> int:
     run.add_argument("--no-save-buffer", action="store_true",
                      help="leave the replay buffer out of last.pt (about 100 bytes per transition); a resume "
                           "then starts from an empty buffer and is not a continuation")
+    run.add_argument("--jobs", type=int, default=None,
+                     help="processes that fly a DAgger round's glides, at most the cores (default: the cores); the "
+                          "run does not depend on it")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.add_argument("--list-configs", action="store_true", help="list the shipped recipes and exit")
     args = parser.parse_args(argv)
+    from glider_rl.parallel.workers import WorkerLost
     from glider_rl.rl.ddpg import CheckpointError  # torch: imported once the options are parsed, not for --help
 
     if args.list_configs:
@@ -72,6 +76,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.resume and args.config is not None:
             raise ValueError("--resume continues the run with its own config.json; --config cannot change it")
         check_force_or_resume(args, ValueError)
+        args.jobs = _jobs(args.jobs)
         config = _train_config(args)
         folder.prepare(force=args.force, resume=args.resume)
     except (UnknownLaunchConditionError, UnknownConditionError, UnknownRewardError, CheckpointError,
@@ -86,6 +91,9 @@ def main(argv: list[str] | None = None) -> int:
     except (UnknownLaunchConditionError, UnknownConditionError, UnknownRewardError, CheckpointError,
             ValueError) as error:
         return fail("glider-train", error)
+    except WorkerLost as error:  # a DAgger glide killed its worker twice; last.pt holds the run before the round
+        print(f"glider-train: error: {error}", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:  # before the loop took over Ctrl-C (building the env, loading a checkpoint)
         print(f"glider-train: {stopped_by()} before training started; nothing was changed", file=sys.stderr)
         return 130
@@ -97,7 +105,7 @@ def _train(args: argparse.Namespace, config) -> int:
     from glider_rl.training.trainer import Trainer, configure_torch
 
     configure_torch(config.torch_threads)
-    trainer = Trainer(config, args.out, save_buffer=not args.no_save_buffer)
+    trainer = Trainer(config, args.out, save_buffer=not args.no_save_buffer, jobs=args.jobs)
     if args.resume:
         trainer.resume()
         if trainer.finished():
@@ -114,6 +122,15 @@ def _train(args: argparse.Namespace, config) -> int:
     print(f"glider-train: {trainer.episode} episodes, {trainer.env_steps} env steps in {trainer.wall_s:.0f} s; "
           f"best evaluation return {trainer.best_score:.6g} in {args.out / 'best.pt'}")
     return 0
+
+
+def _jobs(asked: int | None) -> int:
+    """--jobs: at least 1, at most the cores (more would only share them)."""
+    from glider_rl.parallel.workers import available_cores
+
+    if asked is not None and asked < 1:
+        raise ValueError(f"--jobs must be at least 1, got {asked}")
+    return min(asked or available_cores(), available_cores())
 
 
 def _list_configs() -> int:

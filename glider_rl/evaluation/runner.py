@@ -229,7 +229,7 @@ def run_all(todo: Sequence[Scenario], learner: Learner, trajectory_dir: Path | N
     else:
         parent = os.getpid()
         work = [(s, learner, where, disperse, env_kwargs or {}, limit_mode, parent, False) for s in todo]
-        results = run_tasks(flown, work, jobs, on_lost=lost)
+        results = run_tasks(flown, work, jobs, on_lost=lost, preload=("torch",) if learner is not None else ())
     rows = list(done)
     try:
         for row in progress(results):

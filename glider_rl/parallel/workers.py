@@ -5,10 +5,12 @@ the OOM killer, a crash inside JSBSim) the tasks that fail with it are the ones 
 really running. Those are flown again one at a time in a fresh pool; a task that kills its
 worker alone as well is reported through ``on_lost`` instead of hanging the run.
 
-Workers ignore SIGINT and SIGTERM (the terminal sends Ctrl-C, and ``timeout`` or Slurm SIGTERM, to
-the whole process group; the parent decides), run torch on one thread (the workers are the
-parallelism), and watch their parent: when it is gone they exit within ``PARENT_POLL_S``, so a
-killed comparison stops writing.
+Workers fork from a forkserver that has imported the task's module (and ``preload``) once: a
+worker then starts in milliseconds instead of importing torch, python-control and the package
+again (3-5 s of CPU each, on every pool of every comparison). They ignore SIGINT and SIGTERM
+(the terminal sends Ctrl-C, and ``timeout`` or Slurm SIGTERM, to the whole process group; the
+parent decides), run torch on one thread (the workers are the parallelism), and watch their
+parent: when it is gone they exit within ``PARENT_POLL_S``, so a killed comparison stops writing.
 
 In the parent, Ctrl-C while a pool runs only sets a flag; the pool loop raises
 ``KeyboardInterrupt`` itself at its next poll (``INTERRUPT_POLL_S``), where it holds none of
@@ -26,6 +28,7 @@ import ctypes
 import multiprocessing as mp
 import os
 import signal
+import sys
 import threading
 import time
 import warnings
@@ -66,6 +69,8 @@ def _watch_parent(pid: int) -> None:
 
 def _init_worker(parent_pid: int) -> None:
     os.environ["OMP_NUM_THREADS"] = "1"  # before torch is imported here
+    if "torch" in sys.modules:  # preloaded by the forkserver, before the line above could reach it
+        sys.modules["torch"].set_num_threads(1)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     # SIGTERM to the process group (timeout, Slurm) is the parent's to handle, as Ctrl-C is: it stops the pool
     signal.signal(signal.SIGTERM, signal.SIG_IGN)
@@ -86,15 +91,18 @@ def available_cores() -> int:
 
 
 def run_tasks(fn: Callable[[Any], Any], tasks: Sequence[Any], jobs: int,
-              on_lost: Callable[[Any, Exception], Any]) -> Iterator[Any]:
+              on_lost: Callable[[Any, Exception], Any], preload: Sequence[str] = ()) -> Iterator[Any]:
     """Yield ``fn(task)`` for every task as it finishes (any order); a task lost twice yields ``on_lost(task, error)``.
 
     ``fn`` must be picklable (a module-level function). With ``jobs == 1`` the tasks run in this process.
+    ``preload``: modules besides ``fn``'s that the tasks import (the forkserver imports them once, when this
+    process first starts a pool; later pools fork from that same server).
     """
     if jobs == 1:
         for task in tasks:
             yield fn(task)
         return
+    mp.get_context("forkserver").set_forkserver_preload([fn.__module__, *preload])
     suspects: list[Any] = []
     yield from _pool_pass(fn, list(tasks), jobs, suspects.append)
     for task in suspects:  # alone now: if it kills its worker again, it is the culprit

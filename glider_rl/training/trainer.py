@@ -52,6 +52,7 @@ from glider_rl.sim.assets import aircraft_digest
 from glider_rl.training.calibration import Calibration
 from glider_rl.training.collector import Collector, EpisodeEnd, make_env
 from glider_rl.training.config import TrainConfig
+from glider_rl.training.dagger import fly_round
 from glider_rl.training.run_files import RunFiles
 
 _RANGE_RANKS = 1_000.0  # km: more than any glide's range, so one more success outranks any range
@@ -92,12 +93,13 @@ class Trainer:
     """The loop: collects episodes, feeds them to the buffer, calibrates, pretrains, learns and evaluates.
 
     The pieces it drives: the envs, the agent (``ddpg.DDPG``), the buffer and its ``Feeder``,
-    the exploration data's ``Calibration`` and the run's files (``RunFiles``).
+    the exploration data's ``Calibration`` and the run's files (``RunFiles``). ``jobs``: the processes that fly a
+    DAgger round's glides (``training.dagger``); the run does not depend on it.
     """
 
-    def __init__(self, config: TrainConfig, out: Path, save_buffer: bool = True) -> None:
+    def __init__(self, config: TrainConfig, out: Path, save_buffer: bool = True, jobs: int = 1) -> None:
         config.validate()
-        self.config, self.files, self.save_buffer = config, RunFiles(out), save_buffer
+        self.config, self.files, self.save_buffer, self.jobs = config, RunFiles(out), save_buffer, jobs
         self.collector = Collector(config)
         self.eval_envs = [make_env(config, launch, dispersion=False) for launch in config.training_launches()]
         self.course_rad = self.collector.course_rad
@@ -245,26 +247,22 @@ class Trainer:
 
     def _dagger_round(self, started: float) -> None:
         """One DAgger round (``dagger_rounds``): the actor flies ``dagger_episodes`` glides without noise, each state
-        labelled by the demonstrator, the glides go to the buffer and the actor is refitted to every label there.
+        labelled by the demonstrator (``jobs`` at a time: ``training.dagger``), the glides go to the buffer and the
+        actor is refitted to every label there.
 
         Nothing is learned while they are flown (the labels are of this actor's states, not of a moving one);
         an interruption restores the round's start and a resumed run flies it again.
         """
-        cfg, nstep, transitions = self.config, NStep(self.config.agent.n_step, self.config.agent.gamma), []
-
-        def own(x: np.ndarray, advice: np.ndarray | None, exploring: bool) -> np.ndarray:
-            return self.agent.act(x, explore=False)
-
-        def label(step: Step, reward_terms: dict[str, float]) -> None:
-            pause_point("train.dagger")
-            transitions.extend(nstep.push(*step))
-
-        for _ in range(cfg.dagger_episodes):
-            end = self.collector.fly(self.episode, self.env_steps, own, label, self._check_stop)
+        episodes = range(self.episode, self.episode + self.config.dagger_episodes)
+        try:
+            glides = fly_round(self.collector, self.agent, episodes, self.env_steps, self._check_stop, self.jobs)
+        except KeyboardInterrupt:  # Ctrl-C or SIGTERM while worker processes flew the glides
+            raise Interrupted from None
+        self.wall_s = time.perf_counter() - started
+        for glide in glides:
             self.episode += 1
-            self.wall_s = time.perf_counter() - started
-            self.rows.append({**self._train_row(end), "kind": "dagger", "wall_s": self.wall_s})
-        self.buffer.add_many(transitions)
+            self.rows.append({**self._train_row(glide.end), "kind": "dagger", "wall_s": self.wall_s})
+        self.buffer.add_many([t for glide in glides for t in glide.transitions])
         self._refit()
         self.dagger_round += 1
         self.wall_s = time.perf_counter() - started
