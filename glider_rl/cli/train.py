@@ -91,7 +91,7 @@ def main(argv: list[str] | None = None) -> int:
     except (UnknownLaunchConditionError, UnknownConditionError, UnknownRewardError, CheckpointError,
             ValueError) as error:
         return fail("glider-train", error)
-    except WorkerLost as error:  # a DAgger glide killed its worker twice; last.pt holds the run before the round
+    except WorkerLost as error:  # a DAgger glide killed its worker twice; last.pt holds the last checkpoint
         print(f"glider-train: error: {error}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:  # before the loop took over Ctrl-C (building the env, loading a checkpoint)
