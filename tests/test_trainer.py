@@ -113,8 +113,8 @@ def test_pretraining_has_its_own_batch_and_annealed_rate(tmp_path: Path, monkeyp
     from glider_rl.rl.ddpg import DDPG
 
     pretrain = DDPG.pretrain_actor
-    monkeypatch.setattr(DDPG, "pretrain_actor",
-                        lambda self, batch: rates.append(self.actor_opt.param_groups[0]["lr"]) or pretrain(self, batch))
+    monkeypatch.setattr(DDPG, "pretrain_actor", lambda self, batch, optimiser: rates.append(
+        self.actor_opt.param_groups[0]["lr"]) or pretrain(self, batch, optimiser))
     config = replace(TINY, episodes=1, exploration="lqr", exploration_steps=100, pretrain_steps=50,
                      pretrain_batch_size=128, pretrain_lr=1e-2, max_flight_time_s=12.0,
                      agent=DDPGConfig(buffer_size=5000, actor_lr=3e-4))

@@ -232,12 +232,11 @@ class DDPG:
                 net.norm.update(batch)
 
     # ----------------------------------------------------------------- learning
-    def pretrain_actor(self, batch: Batch, optimiser: torch.optim.Optimizer | None = None) -> float:
+    def pretrain_actor(self, batch: Batch, optimiser: torch.optim.Optimizer) -> float:
         """One behaviour-cloning step: the actor regresses the batch's advice (the demonstrator's actions), with
-        ``optimiser`` (default: the actor's own)."""
+        ``optimiser`` (the actor's own ``actor_opt`` in pretraining, a fresh one in a DAgger refit)."""
         self.actor.train()
         loss = nn.functional.mse_loss(self.actor(batch.obs), batch.advice)
-        optimiser = optimiser or self.actor_opt
         optimiser.zero_grad(set_to_none=True)
         loss.backward()
         optimiser.step()

@@ -270,15 +270,22 @@ class Trainer:
     def _refit(self) -> None:
         """Clone every label in the buffer into the actor: ``dagger_fit_steps`` steps of a fresh Adam, its learning
         rate cosine-annealed from ``dagger_lr`` to 0 (the learning phase's optimiser is left as it was)."""
-        cfg, rng = self.config, self.agent.rng
+        cfg = self.config
         optimiser = torch.optim.Adam(self.agent.actor.parameters(), lr=cfg.dagger_lr, betas=cfg.agent.betas)
         schedule = torch.optim.lr_scheduler.CosineAnnealingLR(optimiser, T_max=cfg.dagger_fit_steps)
+        self._clone(cfg.dagger_fit_steps, optimiser, schedule, "train.refit")
+
+    def _clone(self, steps: int, optimiser: torch.optim.Optimizer, schedule: Any, point: str) -> None:
+        """``steps`` behaviour-cloning steps on buffer minibatches of ``pretrain_batch_size`` (or the agent's batch),
+        each after a Ctrl-C check and the pause point ``point``; ``schedule`` (or None) steps after each."""
+        cfg, rng = self.config, self.agent.rng
         batch_size = cfg.pretrain_batch_size or cfg.agent.batch_size
-        for _ in range(cfg.dagger_fit_steps):
+        for _ in range(steps):
             self._check_stop()
-            pause_point("train.refit")
+            pause_point(point)
             self.agent.pretrain_actor(self.buffer.sample(batch_size, rng), optimiser)
-            schedule.step()
+            if schedule is not None:
+                schedule.step()
 
     def _take(self, step: Step, reward_terms: dict[str, float]) -> None:
         self.env_steps += 1
@@ -329,23 +336,17 @@ class Trainer:
         if self.config.pretrain_steps <= 0 or self.buffer.size == 0:
             return
         cfg, rng = self.config, self.agent.rng
-        batch_size, clone_batch = cfg.agent.batch_size, cfg.pretrain_batch_size or cfg.agent.batch_size
         optimiser, schedule = self.agent.actor_opt, None
         if cfg.pretrain_lr is not None:  # cosine from pretrain_lr to 0; an interruption restores the optimiser
             for group in optimiser.param_groups:
                 group["lr"] = cfg.pretrain_lr
             schedule = torch.optim.lr_scheduler.CosineAnnealingLR(optimiser, T_max=cfg.pretrain_steps)
-        for _ in range(cfg.pretrain_steps):
-            self._check_stop()
-            pause_point("train.pretrain")
-            self.agent.pretrain_actor(self.buffer.sample(clone_batch, rng))
-            if schedule is not None:
-                schedule.step()
+        self._clone(cfg.pretrain_steps, optimiser, schedule, "train.pretrain")
         for group in optimiser.param_groups:  # learning goes on at the agent's own rate
             group["lr"] = cfg.agent.actor_lr
         for _ in range(cfg.pretrain_steps):
             self._check_stop()
-            self.agent.update(self.buffer.sample(batch_size, rng), train_actor=False)
+            self.agent.update(self.buffer.sample(cfg.agent.batch_size, rng), train_actor=False)
 
     def _set_reward_weights(self, weights: list[float]) -> None:
         self.reward_weights = weights
