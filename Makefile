@@ -15,8 +15,8 @@ $(STAMP): pyproject.toml
 
 # The comparison clears results/demo (--force: a repeated demo starts clean), then the stock script writes beside it.
 demo: $(STAMP)
-	$(BIN)/glider-compare --policy results/policies/ddpg.pt \
-		--controllers ddpg lqr lqr-decoupled lqr-glide lqr-optimal \
+	$(BIN)/glider-compare --policy results/policies/robust-dagger.pt --label robust-dagger \
+		--controllers learned lqr lqr-decoupled lqr-glide lqr-optimal \
 		--launch LC1 LC2 --condition calm turbulence --runs 3 --seed 0 --out results/demo --force
 	$(BIN)/glider-jsbsim vtail_glider_lc2 --out results/demo > /dev/null
 	$(BIN)/python -m glider_rl.cli.script_summary results/demo/vtail_glider_lc2.csv

@@ -107,6 +107,22 @@ def test_glider_train_bad_inputs_are_one_line_exit_2(tmp_path, capsys):
     assert len(err) == 1 and "is not a glider-train run's config (no 'train' entry" in err[0], err
 
 
+def test_every_command_takes_jobs_the_same_way(capsys):
+    """glider-train, glider-compare and glider-sweep share --jobs: the cores by default, under 1 refused with the
+    command's own error, more than the cores capped with one line on stderr."""
+    from glider_rl.cli.runner import worker_jobs
+    from glider_rl.evaluation.scenarios import CompareError
+    from glider_rl.parallel.workers import available_cores
+
+    cores = available_cores()
+    assert worker_jobs("glider-x", None, ValueError) == cores and worker_jobs("glider-x", 1, ValueError) == 1
+    assert capsys.readouterr().err == ""
+    assert worker_jobs("glider-x", cores + 5, ValueError) == cores
+    assert capsys.readouterr().err == f"glider-x: --jobs {cores + 5} capped at the {cores} cores available\n"
+    with pytest.raises(CompareError, match=r"^--jobs must be at least 1, got -1$"):
+        worker_jobs("glider-x", -1, CompareError)
+
+
 def test_trim_refuses_a_launch_outside_the_envelope(capsys):
     assert trim_main(["--launch", "LC1", "--mach", "0"]) == 2
     assert capsys.readouterr().err.strip().splitlines() == [

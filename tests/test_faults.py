@@ -7,6 +7,7 @@ so that the kill or the signal lands exactly there, not by timing luck.
 from __future__ import annotations
 
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -366,6 +367,52 @@ def test_train_resumes_to_the_uninterrupted_result(tmp_path: Path, uninterrupted
             assert torch.equal(state[part][name], tensor), (part, name)
     for name, tensor in expected["buffer"].items():
         assert torch.equal(torch.as_tensor(state["buffer"][name]), torch.as_tensor(tensor)), name
+
+
+def pool_workers(trainer: int) -> set[int]:
+    """The worker processes of ``trainer``'s pool now: the children of its forkserver."""
+    listed = subprocess.run(["ps", "-o", "pid=,ppid=,args=", "-s", str(trainer)], capture_output=True, text=True)
+    rows = [line.split(None, 2) for line in listed.stdout.splitlines()]
+    servers = {int(pid) for pid, ppid, args in rows if int(ppid) == trainer and "forkserver" in args}
+    return {int(pid) for pid, ppid, _ in rows if int(ppid) in servers}
+
+
+def test_a_dagger_glide_that_kills_its_worker_twice_ends_the_run_in_one_line(tmp_path: Path, uninterrupted) -> None:
+    """Both workers of the round killed under their glides, then the worker that flies the first of them again
+    alone: WorkerLost, exit 1, one line naming the glide; last.pt is the checkpoint before the round, so --resume
+    ends as the whole run."""
+    import torch
+
+    config, whole = uninterrupted
+    hook, out = tmp_path / "hook", tmp_path / "run"
+    hook.mkdir()
+    proc = train_run(["--config", str(config), "--out", str(out), "--jobs", "2"], "train.dagger", hook)
+    first = int(wait_for(hook / "paused"))
+    deadline = time.monotonic() + 30.0
+    while len(workers := pool_workers(proc.pid)) < 2:  # the round's two glides, each on its own worker
+        assert time.monotonic() < deadline, workers
+        time.sleep(0.05)
+    assert first in workers
+    # both: a worker that stays up keeps the pool from seeing the other's death until its glide ends (CPython
+    # 3.11 wakes the pool's manager thread before it spawns a submitted task's worker)
+    for pid in workers:
+        os.kill(pid, signal.SIGKILL)
+    (hook / "paused").unlink()  # the next to pause flies a glide again alone
+    again = int(wait_for(hook / "paused"))
+    assert again not in workers
+    os.kill(again, signal.SIGKILL)
+    (hook / "release").touch()
+    _, err = communicate(proc, timeout=120)
+    assert proc.returncode == 1, err
+    assert re.fullmatch(r"glider-train: error: DAgger glide \d+: its worker process died twice \(killed, or "
+                        r"crashed\); --resume flies the round again", err.strip()), err
+    resumed = train_run(["--out", str(out), "--resume"])
+    _, err = communicate(resumed, timeout=300)
+    assert resumed.returncode == 0, err
+    _, state = finished_state(out)
+    _, expected = finished_state(whole)
+    for name, tensor in expected["last"].items():
+        assert torch.equal(state["last"][name], tensor), name
 
 
 def test_a_second_ctrl_c_is_clean_and_a_finished_run_is_not_extended(tmp_path: Path, uninterrupted) -> None:

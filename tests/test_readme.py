@@ -17,6 +17,7 @@ import pytest
 REPO = Path(__file__).resolve().parents[1]
 README = (REPO / "README.md").read_text()
 POLICY = REPO / "results" / "policies" / "ddpg"
+LEARNED = "robust-dagger"  # the demo's --label: the main policy's rows
 DDPG_TOLERANCE_PCT = 1.5  # the torch policy's glide lands elsewhere on another CPU; the LQR rows must match exactly
 
 
@@ -63,7 +64,7 @@ def test_the_demo_table_is_what_make_demo_writes(demo_summary) -> None:
     shown = [row for row in table if row[1] == DEMO_LAUNCH]
     assert [row[:4] for row in shown] == [row[:4] for row in demo_summary]
     for readme, written in zip(shown, demo_summary, strict=True):
-        if readme[0] == "ddpg":  # success and failures as written, % of limit to the tolerance
+        if readme[0] == LEARNED:  # success and failures as written, % of limit to the tolerance
             assert readme[4] == written[4] and readme[-1] == written[-1], (readme, written)
             assert float(readme[6]) == pytest.approx(float(written[6]), abs=DDPG_TOLERANCE_PCT), (readme, written)
         else:
@@ -72,7 +73,7 @@ def test_the_demo_table_is_what_make_demo_writes(demo_summary) -> None:
 
 def test_the_matrix_table_is_matrix_stats_csv() -> None:
     stats = pd.read_csv(POLICY / "matrix_stats.csv").set_index(["controller", "launch", "condition"])
-    shown = table_after("**The shipped policy on the issue-11 matrix**")
+    shown = table_after("**`ddpg.pt` on the issue-11 matrix**")
     controllers = ("ddpg", "lqr-integral", "lqr-glide", "lqr-optimal")
     assert len(shown) == 10
     for row in shown:

@@ -9,7 +9,15 @@ import math
 import sys
 from pathlib import Path
 
-from glider_rl.cli.runner import airframe, airframe_arguments, argument_parser, check_folder_and_backend, command, fail
+from glider_rl.cli.runner import (
+    airframe,
+    airframe_arguments,
+    argument_parser,
+    check_folder_and_backend,
+    command,
+    fail,
+    worker_jobs,
+)
 from glider_rl.common.termination import stopped_by
 from glider_rl.controllers.variants import BASELINES, GUIDANCE_BASELINES, TARGET_GUIDANCE, VARIANTS
 from glider_rl.envs.observations import OBSERVATIONS
@@ -33,7 +41,6 @@ def main(argv: list[str] | None = None) -> int:
     from glider_rl.common.records import OutputDirectoryError, RunDirectory
     from glider_rl.evaluation import rollout, scenarios
     from glider_rl.parallel.cluster import BACKENDS, BackendError
-    from glider_rl.parallel.workers import available_cores
     from glider_rl.sim.conditions import UnknownConditionError
 
     parser = argument_parser("glider-compare", main.__doc__)
@@ -101,7 +108,8 @@ def main(argv: list[str] | None = None) -> int:
                              "every controller (trajectories/cell_*.acmi); --task target adds the run's aim point")
     output.add_argument("--quiet", action="store_true", help="no progress bar")
     execution = parser.add_argument_group("execution", "where the glides run")
-    execution.add_argument("--jobs", type=int, default=available_cores(), help="worker processes (capped at the cores)")
+    execution.add_argument("--jobs", type=int, default=None,
+                           help="worker processes, at most the cores (default: the cores)")
     execution.add_argument("--backend", default="pool", choices=BACKENDS,
                            help="pool: processes on this machine (--jobs); ray: Ray tasks, one CPU each, on a local "
                                 "Ray instance or the cluster at --address (needs the ray extra)")
@@ -160,7 +168,6 @@ def _check_compare_args(args: argparse.Namespace) -> tuple[str, object] | None:
     (its label and PolicySource) if a learned controller is compared."""
 
     from glider_rl.evaluation import scenarios
-    from glider_rl.parallel.workers import available_cores
 
     _check_task(args)
     scenarios.check_inputs(args.controllers, args.launch, args.condition, args.runs, args.policy, args.limit,
@@ -181,10 +188,6 @@ def _check_compare_args(args: argparse.Namespace) -> tuple[str, object] | None:
     learner = _learner(args)
     _check_numbers(args)
     check_folder_and_backend(args, scenarios.CompareError)
-    cores = available_cores()
-    if args.jobs > cores:
-        print(f"glider-compare: --jobs {args.jobs} capped at the {cores} cores available", file=sys.stderr)
-        args.jobs = cores
     return learner
 
 
@@ -225,8 +228,7 @@ def _check_numbers(args: argparse.Namespace) -> None:
 
     if args.seed < 0:
         raise CompareError(f"--seed must be a non-negative integer, got {args.seed}")
-    if args.jobs < 1:
-        raise CompareError(f"--jobs must be at least 1, got {args.jobs}")
+    args.jobs = worker_jobs("glider-compare", args.jobs, CompareError)
     if args.max_flight_time_s is not None and not (math.isfinite(args.max_flight_time_s)
                                                    and args.max_flight_time_s > 0):
         raise CompareError(f"--max-flight-time-s must be a positive number, got {args.max_flight_time_s}")

@@ -109,3 +109,18 @@ def check_folder_and_backend(args: argparse.Namespace, error: type[Exception]) -
         require_ray()
     elif args.address is not None:
         raise error("--address names a Ray cluster: it needs --backend ray")
+
+
+def worker_jobs(prog: str, asked: int | None, error: type[Exception]) -> int:
+    """--jobs as every command takes it: None is the cores; under 1 is refused (``error``); more than the cores is
+    capped at them, said once on stderr (more processes would only share the cores)."""
+    from glider_rl.parallel.workers import available_cores
+
+    cores = available_cores()
+    if asked is None:
+        return cores
+    if asked < 1:
+        raise error(f"--jobs must be at least 1, got {asked}")
+    if asked > cores:
+        print(f"{prog}: --jobs {asked} capped at the {cores} cores available", file=sys.stderr)
+    return min(asked, cores)

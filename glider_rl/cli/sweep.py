@@ -6,7 +6,7 @@ import dataclasses
 import sys
 from pathlib import Path
 
-from glider_rl.cli.runner import argument_parser, check_folder_and_backend, command, fail
+from glider_rl.cli.runner import argument_parser, check_folder_and_backend, command, fail, worker_jobs
 from glider_rl.common.termination import stopped_by
 from glider_rl.sim.launch import (
     UnknownLaunchConditionError,
@@ -23,7 +23,6 @@ def main(argv: list[str] | None = None) -> int:
     from glider_rl.common.records import OutputDirectoryError, RunDirectory, read_json, run_metadata, write_json
     from glider_rl.evaluation import scenarios
     from glider_rl.parallel.cluster import BackendError
-    from glider_rl.parallel.workers import available_cores
     from glider_rl.training import sweep
 
     parser = argument_parser("glider-sweep", main.__doc__)
@@ -48,11 +47,13 @@ def main(argv: list[str] | None = None) -> int:
     execution.add_argument("--backend", default="ray", choices=("ray", "local"),
                            help="ray: Ray Tune trials of one CPU each; local: one after another in this process")
     execution.add_argument("--address", default=None, help="with --backend ray: a running cluster, e.g. HOST:6379")
-    execution.add_argument("--jobs", type=int, default=available_cores(), help="evaluation worker processes (local)")
+    execution.add_argument("--jobs", type=int, default=None,
+                           help="evaluation worker processes (local), at most the cores (default: the cores)")
     args = parser.parse_args(argv)
     folder = RunDirectory(args.out)
     try:
         check_folder_and_backend(args, sweep.SweepError)
+        args.jobs = worker_jobs("glider-sweep", args.jobs, sweep.SweepError)
         if any(seed < 0 for seed in args.seeds):
             raise sweep.SweepError(f"--seeds must be non-negative, got {args.seeds}")
         repeated = [s for i, s in enumerate(args.seeds) if s in args.seeds[:i]]

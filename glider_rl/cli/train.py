@@ -7,7 +7,7 @@ import dataclasses
 import sys
 from pathlib import Path
 
-from glider_rl.cli.runner import argument_parser, check_force_or_resume, command, fail
+from glider_rl.cli.runner import argument_parser, check_force_or_resume, command, fail, worker_jobs
 from glider_rl.common.termination import stopped_by
 from glider_rl.sim.launch import (
     LAUNCH_CONDITIONS,
@@ -76,7 +76,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.resume and args.config is not None:
             raise ValueError("--resume continues the run with its own config.json; --config cannot change it")
         check_force_or_resume(args, ValueError)
-        args.jobs = _jobs(args.jobs)
+        args.jobs = worker_jobs("glider-train", args.jobs, ValueError)
         config = _train_config(args)
         folder.prepare(force=args.force, resume=args.resume)
     except (UnknownLaunchConditionError, UnknownConditionError, UnknownRewardError, CheckpointError,
@@ -122,15 +122,6 @@ def _train(args: argparse.Namespace, config) -> int:
     print(f"glider-train: {trainer.episode} episodes, {trainer.env_steps} env steps in {trainer.wall_s:.0f} s; "
           f"best evaluation return {trainer.best_score:.6g} in {args.out / 'best.pt'}")
     return 0
-
-
-def _jobs(asked: int | None) -> int:
-    """--jobs: at least 1, at most the cores (more would only share them)."""
-    from glider_rl.parallel.workers import available_cores
-
-    if asked is not None and asked < 1:
-        raise ValueError(f"--jobs must be at least 1, got {asked}")
-    return min(asked or available_cores(), available_cores())
 
 
 def _list_configs() -> int:
