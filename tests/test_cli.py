@@ -79,6 +79,8 @@ def test_glider_train_bad_inputs_are_one_line_exit_2(tmp_path, capsys):
         (["--reward", "fun", "--episodes", "1", "--out", str(out)], "unknown reward 'fun'"),
         (["--episodes", "-3", "--out", str(out)], "budget must be positive"),
         (["--episodes", "1", "--jobs", "0", "--out", str(out)], "--jobs must be at least 1, got 0"),
+        (["--launch", "LC7", "--episodes", "1", "--jobs", "1000000000", "--out", str(out)],
+         "unknown launch condition 'LC7'"),  # the error alone: --jobs is capped only once the input is good
         (["--episodes", "1", "--out", str(out), "--resume"], "cannot resume"),
     ]
     for argv, message in cases:

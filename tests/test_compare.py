@@ -141,6 +141,7 @@ def test_bad_inputs_are_one_line_exit_2(tmp_path, capsys, monkeypatch):
         (["--controllers", "lqr", "--runs", "1000000000", "--out", out], "--runs must be between 1 and 10000"),
         (["--controllers", "lqr", "--seed", "-1", "--out", out], "--seed must be a non-negative integer, got -1"),
         (["--controllers", "lqr", "--jobs", "0", "--out", out], "--jobs must be at least 1, got 0"),
+        (["--controllers", "lqr", "--jobs", "1000000000", "--runs", "0", "--out", out], "--runs must be between 1"),
         (["--controllers", "lqr", "--max-flight-time-s", "0", "--out", out], "--max-flight-time-s must be a positive"),
         (["--controllers", "lqr", "--max-flight-time-s", "nan", "--out", out], "--max-flight-time-s must be a posit"),
         (["--controllers", "lqr", "--max-flight-time-s", "-5", "--out", out], "--max-flight-time-s must be a posit"),

@@ -37,7 +37,8 @@ def test_repeated_seeds_and_grid_values_are_refused(tmp_path, capsys) -> None:
     for extra, message in [(["--seeds", "0", "0"], "--seeds gives 0 twice"),
                            (["--grid", "agent.tau=0.005,0.005"], "--grid 'agent.tau=0.005,0.005' gives 0.005 twice"),
                            (["--grid", "agent.tau=0.1", "agent.tau=0.2"], "--grid names 'agent.tau' twice"),
-                           (["--jobs", "0"], "--jobs must be at least 1, got 0")]:
+                           (["--jobs", "0"], "--jobs must be at least 1, got 0"),
+                           (["--jobs", "1000000000", "--seeds", "0", "0"], "--seeds gives 0 twice")]:
         assert _sweep(tmp_path / "out", config, *extra) == 2
         err = capsys.readouterr().err.strip().splitlines()
         assert len(err) == 1 and message in err[0], (extra, err)

@@ -188,6 +188,7 @@ def _check_compare_args(args: argparse.Namespace) -> tuple[str, object] | None:
     learner = _learner(args)
     _check_numbers(args)
     check_folder_and_backend(args, scenarios.CompareError)
+    args.jobs = worker_jobs("glider-compare", args.jobs, scenarios.CompareError)  # last: said of good input only
     return learner
 
 
@@ -228,7 +229,6 @@ def _check_numbers(args: argparse.Namespace) -> None:
 
     if args.seed < 0:
         raise CompareError(f"--seed must be a non-negative integer, got {args.seed}")
-    args.jobs = worker_jobs("glider-compare", args.jobs, CompareError)
     if args.max_flight_time_s is not None and not (math.isfinite(args.max_flight_time_s)
                                                    and args.max_flight_time_s > 0):
         raise CompareError(f"--max-flight-time-s must be a positive number, got {args.max_flight_time_s}")

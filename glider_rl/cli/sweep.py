@@ -53,7 +53,6 @@ def main(argv: list[str] | None = None) -> int:
     folder = RunDirectory(args.out)
     try:
         check_folder_and_backend(args, sweep.SweepError)
-        args.jobs = worker_jobs("glider-sweep", args.jobs, sweep.SweepError)
         if any(seed < 0 for seed in args.seeds):
             raise sweep.SweepError(f"--seeds must be non-negative, got {args.seeds}")
         repeated = [s for i, s in enumerate(args.seeds) if s in args.seeds[:i]]
@@ -68,6 +67,7 @@ def main(argv: list[str] | None = None) -> int:
         identity = {"config": base, "seeds": sorted(args.seeds), "grid": grid,
                     "eval_launch": [a.upper() for a in args.eval_launch], "eval_condition": args.eval_condition,
                     "eval_runs": args.eval_runs, "eval_max_flight_time_s": args.eval_max_flight_time_s}
+        args.jobs = worker_jobs("glider-sweep", args.jobs, sweep.SweepError)  # last: said of good input only
         folder.prepare(force=args.force, resume=args.resume)
         if args.resume:
             sweep.check_resume(args.out, identity)

@@ -76,8 +76,8 @@ def main(argv: list[str] | None = None) -> int:
         if args.resume and args.config is not None:
             raise ValueError("--resume continues the run with its own config.json; --config cannot change it")
         check_force_or_resume(args, ValueError)
-        args.jobs = worker_jobs("glider-train", args.jobs, ValueError)
         config = _train_config(args)
+        args.jobs = worker_jobs("glider-train", args.jobs, ValueError)  # last: a capped --jobs is said of good input
         folder.prepare(force=args.force, resume=args.resume)
     except (UnknownLaunchConditionError, UnknownConditionError, UnknownRewardError, CheckpointError,
             OutputDirectoryError, ValueError, OSError) as error:
