@@ -49,7 +49,7 @@ def communicate(proc: subprocess.Popen, timeout: float) -> tuple[str, str]:
         return proc.communicate(timeout=timeout)
     except subprocess.TimeoutExpired:
         exited = proc.poll()  # None: the process itself hangs; a code: something it started holds its pipes open
-        session = subprocess.run(["ps", "-o", "pid,ppid,stat,etime,args", "-s", str(proc.pid)], capture_output=True,
+        session = subprocess.run(["ps", "-ww", "-o", "pid,ppid,stat,etime,args", "-s", str(proc.pid)], capture_output=True,
                                  text=True).stdout
         if exited is None:
             os.kill(proc.pid, signal.SIGABRT)
@@ -371,7 +371,9 @@ def test_train_resumes_to_the_uninterrupted_result(tmp_path: Path, uninterrupted
 
 def pool_workers(trainer: int) -> set[int]:
     """The worker processes of ``trainer``'s pool now: the children of its forkserver."""
-    listed = subprocess.run(["ps", "-o", "pid=,ppid=,args=", "-s", str(trainer)], capture_output=True, text=True)
+    # -ww: a narrow COLUMNS in the environment cuts the args column before "forkserver" (a CI run failed on it)
+    listed = subprocess.run(["ps", "-ww", "-o", "pid=,ppid=,args=", "-s", str(trainer)], capture_output=True,
+                            text=True)
     rows = [line.split(None, 2) for line in listed.stdout.splitlines()]
     servers = {int(pid) for pid, ppid, args in rows if int(ppid) == trainer and "forkserver" in args}
     return {int(pid) for pid, ppid, _ in rows if int(ppid) in servers}
