@@ -49,8 +49,8 @@ def communicate(proc: subprocess.Popen, timeout: float) -> tuple[str, str]:
         return proc.communicate(timeout=timeout)
     except subprocess.TimeoutExpired:
         exited = proc.poll()  # None: the process itself hangs; a code: something it started holds its pipes open
-        session = subprocess.run(["ps", "-ww", "-o", "pid,ppid,stat,etime,args", "-s", str(proc.pid)], capture_output=True,
-                                 text=True).stdout
+        session = subprocess.run(["ps", "-ww", "-o", "pid,ppid,stat,etime,args", "-s", str(proc.pid)],
+                                 capture_output=True, text=True).stdout
         if exited is None:
             os.kill(proc.pid, signal.SIGABRT)
             time.sleep(2.0)  # faulthandler writes the stacks

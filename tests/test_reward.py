@@ -44,6 +44,11 @@ def test_paper_reward_matches_eqs_7_and_8_by_hand() -> None:
     assert terms["w10_ydis"] == pytest.approx(7000.0)
 
 
+def test_paper_reward_refuses_other_than_ten_weights() -> None:
+    with pytest.raises(ValueError, match=r"takes 10 weights \(w1..w10 of eq. \(7\)\), got 9"):
+        PaperRewardConfig(weights=(1.0,) * 9)
+
+
 def test_calibration_gives_each_term_its_share() -> None:
     rng = np.random.default_rng(0)
     raw = rng.uniform(0.0, 5.0, size=(500, 10))

@@ -236,9 +236,8 @@ class GliderEnv(gym.Env):
         self._state_low, self._state_high = low[:12].tolist(), high[:12].tolist()
         self._kept = [i for i in range(len(low)) if not (cfg.exclude_position and i in POSITION)]
         kept_low, kept_high = low[self._kept], high[self._kept]
-        self._bounds = list(zip(kept_low.tolist(), kept_high.tolist(), strict=True))  # per step, as Python floats
-        self.observation_space = gym.spaces.Box(kept_low.astype(np.float32), kept_high.astype(np.float32),
-                                                dtype=np.float32)
+        self._low, self._high = kept_low.astype(np.float32), kept_high.astype(np.float32)  # this class's channels
+        self.observation_space = gym.spaces.Box(self._low, self._high, dtype=np.float32)
         self.metadata = {**self.metadata, "render_fps": cfg.control_hz}
         self._picture = None  # the renderer (matplotlib), built only for a render mode
         if render_mode is not None:
@@ -399,11 +398,13 @@ class GliderEnv(gym.Env):
             x.append(self._crossrange_integral_ft_s)
         if self.config.exclude_position:
             x = [x[i] for i in self._kept]
-        # clipped as Python floats, then rounded once to float32: NumPy's calls cost more than the list per step
-        values = [low if v < low else high if v > high else v for v, (low, high) in zip(x, self._bounds, strict=True)]
-        if any(v != v for v in values):  # NaN
-            values = [p if v != v else v for v, p in zip(values, self._obs.tolist(), strict=True)]
-        self._obs = obs = np.array(values, dtype=np.float32)
+        # rounded to float32, then clipped to the float32 bounds: rounding is monotonic, so these are the floats
+        # of clipping first; one array call beats a Python list per channel
+        obs = np.array(x, dtype=np.float32).clip(self._low, self._high)
+        if math.isnan(sum(x)):  # a NaN (or inf - inf, which the mask below leaves alone)
+            nan = np.isnan(obs)
+            obs[nan] = self._obs[nan]
+        self._obs = obs
         return obs.copy()
 
     def _remember(self, info: Mapping[str, Any], flight: Flight) -> None:

@@ -89,6 +89,11 @@ class PaperRewardConfig:
     x_coefficient: float = 1e-3  # eq. (8), per ft
     z_reference_ft: float = 36_000.0  # eq. (8)
 
+    def __post_init__(self) -> None:
+        if len(self.weights) != len(PAPER_PENALTY_TERMS):
+            raise ValueError(f"the paper reward takes {len(PAPER_PENALTY_TERMS)} weights (w1..w10 of eq. (7)), "
+                             f"got {len(self.weights)}")
+
 
 @dataclass(frozen=True)
 class PaperReward:
@@ -111,7 +116,7 @@ class PaperReward:
         pen = sum(weighted)
         terms = dict(zip(PAPER_PENALTY_TERMS, weighted, strict=True))
         r = cfg.x_coefficient * now.downrange_ft ** 2 + (cfg.z_reference_ft - now.h_ft)
-        terms.update(pen=pen, r=r)
+        terms["pen"], terms["r"] = pen, r
         return r - pen, terms
 
 
