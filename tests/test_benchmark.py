@@ -123,6 +123,8 @@ def test_a_smoke_run_on_ray_tune_writes_the_table_and_resumes_without_training(t
 def test_the_scored_rung_keeps_what_the_policy_was_trained_to_see() -> None:
     entry = {"env_kwargs": {"exclude_position": True, "reward": "glide", "glide": {"level": 1.0}}}
     assert benchmark.seen_kwargs(entry) == {"exclude_position": True}
+    held = {"env_kwargs": {**entry["env_kwargs"], "control_hz": 2.0}}  # a policy that acts at 2 Hz is scored at 2 Hz
+    assert benchmark.seen_kwargs(held) == {"exclude_position": True, "control_hz": 2.0}
     shapes = []
 
     def hard_over(obs):

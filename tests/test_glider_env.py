@@ -107,6 +107,20 @@ def test_paper_reward_terms_by_hand(trim_fins: tuple[float, float]) -> None:
     assert info["downrange_m"] == pytest.approx(x_ft * 0.3048, rel=1e-12)
 
 
+def test_action_change_weight_charges_the_squared_fin_change_and_nothing_for_a_held_action(trim_fins) -> None:
+    plain = GliderEnv(launch="LC2", reward="glide", initial_fins=trim_fins)
+    smooth = GliderEnv(launch="LC2", reward="glide", initial_fins=trim_fins, action_change_weight=0.02)
+    moved = (trim_fins[0] + 0.5, trim_fins[1] - 0.25)
+    for env in (plain, smooth):
+        env.reset(seed=3)
+    for a, cost in ((trim_fins, 0.0), (moved, 0.02 * (0.5**2 + 0.25**2)), (moved, 0.0)):  # held, moved, held
+        _, r_plain, _, _, _ = plain.step(np.array(a, dtype=np.float32))
+        _, r_smooth, _, _, info = smooth.step(np.array(a, dtype=np.float32))
+        assert r_smooth == pytest.approx(r_plain - cost, abs=1e-7)  # the same flight: only the charge differs
+        assert info["reward_terms"]["action_change"] == pytest.approx(-cost, abs=1e-7)
+    assert "action_change" not in plain.step(np.array(moved, dtype=np.float32))[4]["reward_terms"]
+
+
 def test_nan_action_raises_and_leaves_state(trim_fins: tuple[float, float]) -> None:
     env = GliderEnv(launch="LC2", initial_fins=trim_fins)
     ref = GliderEnv(launch="LC2", initial_fins=trim_fins)

@@ -10,7 +10,7 @@ from stable_baselines3 import A2C, DDPG, PPO, SAC, TD3
 from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
 from glider_rl.cli import compare_main
-from glider_rl.controllers.learned import PolicyError, sb3_algorithm
+from glider_rl.controllers.learned import PolicyError, PolicySource, load, sb3_algorithm
 from glider_rl.envs.glider_env import GliderEnv
 from glider_rl.evaluation.scenarios import NOMINAL_RUN, scenario_seed
 
@@ -100,6 +100,20 @@ def test_the_observation_mode_comes_from_the_model(tmp_path) -> None:
     assert set(summary.controller) == {"sac-extended"}
     nominal = summary[summary.run == NOMINAL_RUN].range_km.iloc[0]
     assert nominal == pytest.approx(_nominal_range(model, observation="extended", exclude_position=True), abs=1e-6)
+
+
+def test_a_benchmark_trials_control_rate_comes_from_its_result_json(tmp_path) -> None:
+    model = PPO("MlpPolicy", _env(control_hz=5.0), n_steps=16, batch_size=16, seed=0, device="cpu",
+                policy_kwargs=tiny())
+    model.save(tmp_path / "model.zip")
+    (tmp_path / "result.json").write_text('{"hyperparams": {"env_kwargs": {"control_hz": 5.0, "reward": "glide"}}}')
+    summary = _compare(tmp_path, "out", "--policy", str(tmp_path / "model.zip"))
+    nominal = summary[summary.run == NOMINAL_RUN].range_km.iloc[0]
+    assert nominal == pytest.approx(_nominal_range(model, control_hz=5.0), abs=1e-6)
+    assert nominal != pytest.approx(_nominal_range(model), abs=1e-3)  # at 10 Hz it flies another glide
+    (tmp_path / "result.json").write_text("{not json")
+    with pytest.raises(PolicyError, match=r"result\.json beside policy .* is not a glider-benchmark result"):
+        load(PolicySource(str(tmp_path / "model.zip")), course_deg=0.0)
 
 
 def test_a_model_for_another_env_is_refused_before_flying(tmp_path, capsys) -> None:

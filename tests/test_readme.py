@@ -84,6 +84,18 @@ def test_the_matrix_table_is_matrix_stats_csv() -> None:
                 f" · {s.range_mean_km:.1f} ({s.range_pct_of_limit_mean:.1f})", (row[0], controller)
 
 
+def test_the_from_scratch_pilots_matrix_table_is_its_matrix_stats_csv() -> None:
+    stats = pd.read_csv(REPO / "results" / "ladder" / "glide-pilots" / "batch-3m" / "matrix_stats.csv")
+    stats = stats.set_index(["controller", "launch", "condition"])
+    shown = table_after("**`batch-3m` on the goal's matrix**")
+    cells = [("LC1", "calm"), ("LC1", "random-wind+turbulence"), ("LC2", "calm"), ("LC2", "random-wind+turbulence")]
+    assert [row[0] for row in shown] == list(stats.index.get_level_values(0).unique())
+    for row in shown:
+        for cell, key in zip(row[1:], cells, strict=True):
+            s = stats.loc[(row[0], *key)]
+            assert cell == f"{s.success_rate:.0%} · {s.range_pct_of_limit_mean:.1f}", (row[0], key)
+
+
 def test_the_seed_table_is_sweep_csv() -> None:
     sweep = pd.read_csv(POLICY / "sweep.csv").set_index("seed")
     shown = table_after("The same recipe, all five seeds")

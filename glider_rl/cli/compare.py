@@ -65,7 +65,8 @@ def main(argv: list[str] | None = None) -> int:
     controllers.add_argument("--observation", default=None, choices=OBSERVATIONS,
                              help="the observation the model was trained on (default: from the model)")
     controllers.add_argument("--control-hz", type=float, default=None,
-                             help="the control rate the model was trained at (default: from a .pt checkpoint, else 10)")
+                             help="the control rate the model was trained at (default: from a .pt checkpoint or "
+                                  "the glider-benchmark result.json beside a .zip, else 10)")
     scenarios_group = parser.add_argument_group("scenarios", "the scenarios every controller flies")
     scenarios_group.add_argument("--task", default="glide", choices=("glide", "target"),
                                  help="glide: the maximum-range glide along the course; target: glide to an aim point "

@@ -9,7 +9,8 @@ Three kinds of source (a shipped policy by name, e.g. ``ddpg_lc1``, is the first
 - a Stable-Baselines3 model (``.zip``): the algorithm is read from the zip's saved data (TD3, SAC,
   DDPG, PPO, A2C), the observation mode from its observation space (the shape and bounds of one
   of GliderEnv's six: ``state``, ``extended`` or ``navigation``, with or without the position), the control
-  rate from ``control_hz`` (SB3 does not store it); ``vecnormalize`` applies the statistics a
+  rate from ``control_hz`` (SB3 does not store it), else from a ``glider-benchmark`` trial's ``result.json``
+  beside the zip (its ``env_kwargs``), else 10 Hz; ``vecnormalize`` applies the statistics a
   ``VecNormalize`` wrapper saved during training;
 - ``module:attr``: a :class:`~glider_rl.controllers.policy.Policy`, a class or a factory returning one, with
   the current directory importable.
@@ -156,7 +157,7 @@ def _sb3(source: PolicySource) -> Learned:
         raise PolicyError("an SB3 .zip needs Stable-Baselines3: pip install 'glider-rl[sb3]'") from None
     algorithm = sb3_algorithm(path)
     model = getattr(sb3, algorithm).load(path, device="cpu")
-    env = _env_for_spaces(path, model.observation_space, model.action_space)
+    env = {**_env_for_spaces(path, model.observation_space, model.action_space), **_trial_rate(path)}
     if source.observation is not None:
         env["observation"] = source.observation
     normalise = None
@@ -170,6 +171,19 @@ def _sb3(source: PolicySource) -> Learned:
             raise PolicyError(f"--vecnormalize {source.vecnormalize}: {error}") from None
         normalise.training = False
     return Learned(SB3Policy(model, normalise), algorithm.lower(), env)
+
+
+def _trial_rate(path: str) -> dict[str, float]:
+    """``{"control_hz": ...}`` from the ``result.json`` that ``glider-benchmark`` writes beside a trial's model, where
+    its ``env_kwargs`` set one (a policy that acts at 5 Hz flown at 10 would fly another controller); else empty."""
+    record = Path(path).with_name("result.json")
+    if not record.is_file():
+        return {}
+    try:
+        kwargs = json.loads(record.read_text()).get("hyperparams", {}).get("env_kwargs") or {}
+    except (ValueError, OSError, AttributeError) as error:
+        raise PolicyError(f"{record} beside policy {path} is not a glider-benchmark result: {error}") from None
+    return {"control_hz": float(kwargs["control_hz"])} if "control_hz" in kwargs else {}
 
 
 def _env_for_spaces(path: str, observation_space: Any, action_space: Any) -> dict[str, Any]:

@@ -61,6 +61,7 @@ class EnvConfig:
     aircraft: str = AIRCRAFT_NAME  # needs the fcs/rcf-cmd-norm and fcs/lcf-cmd-norm inputs (properties.py)
     flightgear_port: int | None = None  # stream JSBSim's FlightGear packets to UDP localhost:port (60 Hz)
     uncertainty: str | Level = "none"  # what the controller does not know (glider_rl.sim.uncertainty.LEVELS)
+    action_change_weight: float = 0.0  # reward units per squared change of the normalised fins (Rewards); 0: none
 
 
 class GliderEnv(gym.Env):
@@ -138,6 +139,11 @@ class GliderEnv(gym.Env):
     LC2); normalise it (or calibrate its weights, ``reward.calibrate_paper_weights``) before
     learning on it. ``range`` steps are O(0.1-1), returns O(1e3). ``glide`` steps are
     O(0.01) km, about 0 on the optimal glide, with one step of O(1-100) km at the end.
+
+    ``action_change_weight=w`` subtracts ``w * ((RCF - RCF_prev)^2 + (LCF - LCF_prev)^2)`` of the
+    normalised fins from any reward (``info["reward_terms"]["action_change"]``): the temporal
+    smoothness term of CAPS (Mysore et al. 2021) put in the reward, so a learner that chatters
+    its fins pays for it where a steady glide pays nothing. In the reward's units (km for ``glide``).
 
     ## Starting State
 
@@ -329,10 +335,12 @@ class GliderEnv(gym.Env):
         x = self.sim.state_values()
         flight = self._read_flight(x)
         termination, value = self._termination(x, flight, airborne)
-        self._action = (rcf, lcf)
+        previous, self._action = self._action, (rcf, lcf)
         if termination in ("nonfinite", "state_bounds"):  # no NaN or runaway state reaches a learner or a summary:
             flight = self._flight  # the last flight inside the bounds, and the end's penalty
         reward, terms = self.reward_fn(self._flight, flight, self._action, termination)
+        if self.config.action_change_weight:
+            reward, terms = self._smoothed(reward, terms, previous)
         self._crossrange_integral_ft_s += self._seen.crossrange_ft * self.dt_s  # over the steps before this one
         self._flight = flight
         seen_x, self._seen = self._sense(x, flight)
@@ -378,6 +386,13 @@ class GliderEnv(gym.Env):
             x[6], x[7], x[8], x[9], downrange_ft, crossrange_ft, wrap_pi(track - self._course), vt_fps, alpha_rad,
             beta_rad, mach,
         )
+
+    def _smoothed(self, reward: float, terms: dict[str, float],
+                  previous: tuple[float, float]) -> tuple[float, dict[str, float]]:
+        """The reward less ``action_change_weight`` times the squared change of the fins since the last step."""
+        change = sum((now - before) ** 2 for now, before in zip(self._action, previous, strict=True))
+        cost = self.config.action_change_weight * change
+        return reward - cost, {**terms, "action_change": -cost}
 
     def _sense(self, x: list[float], flight: Flight) -> tuple[list[float], Flight]:
         """The state and flight as the sensors read them (``glider_rl.envs.sensors``); the truth with perfect ones."""

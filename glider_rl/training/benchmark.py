@@ -44,7 +44,7 @@ FROM_SCRATCH = ("sac", "td3", "ppo")  # the standard baselines, glider-benchmark
 RUNGS = ("Stabilise", "Heading", "Glide")
 EXPERIMENT = "benchmark"  # the Tune experiment under <out>/tune/
 EVAL_SEED_BASE = 1_000_000  # evaluation episodes' seeds: far from any seed a training env draws (seed + rank)
-_SEEN = ("observation", "exclude_position")  # env_kwargs that the scored rung keeps (seen_kwargs)
+_SEEN = ("observation", "exclude_position", "control_hz")  # env_kwargs that the scored rung keeps (seen_kwargs)
 _ZOO_ONLY = ("n_timesteps", "policy", "n_envs", "normalize", "env_kwargs", "noise_type", "noise_std")
 
 
@@ -123,8 +123,9 @@ def normalize_kwargs(entry: Mapping[str, Any]) -> dict[str, Any]:
 
 
 def seen_kwargs(entry: Mapping[str, Any]) -> dict[str, Any]:
-    """The ``env_kwargs`` of a zoo entry that shape the observation (its mode, the position dropped): the scored
-    rung keeps them, so the policy is evaluated on the inputs it learned from."""
+    """The ``env_kwargs`` of a zoo entry that shape what the policy sees and when it acts (the observation's mode,
+    the position dropped, the control rate): the scored rung keeps them, so the policy is evaluated on the inputs
+    and at the rate it learned."""
     return {k: v for k, v in (entry.get("env_kwargs") or {}).items() if k in _SEEN}
 
 
@@ -147,7 +148,7 @@ def evaluate(policy: Callable[[np.ndarray], np.ndarray], env_id: str, seeds: Seq
 
     The registered rung is the scored task: the Stabilise and Heading at curriculum level 1, the Glide from the
     launch with its limit solved, whatever the training env's ``env_kwargs`` changed, except what the policy
-    sees: ``seen`` (:func:`seen_kwargs`) gives the observation it was trained on.
+    sees and when it acts: ``seen`` (:func:`seen_kwargs`) gives the observation and the control rate it was trained on.
     """
     import gymnasium as gym
 
