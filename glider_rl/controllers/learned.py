@@ -32,6 +32,7 @@ from typing import Any
 
 import numpy as np
 
+from glider_rl.common.records import read_json
 from glider_rl.controllers.policy import Policy
 from glider_rl.envs.glider_env import CONTROL_HZ, GliderEnv
 from glider_rl.envs.observations import OBSERVATIONS, check_observation
@@ -180,7 +181,7 @@ def _trial_rate(path: str) -> dict[str, float]:
     if not record.is_file():
         return {}
     try:
-        kwargs = json.loads(record.read_text()).get("hyperparams", {}).get("env_kwargs") or {}
+        kwargs = read_json(record, "the file").get("hyperparams", {}).get("env_kwargs") or {}
     except (ValueError, OSError, AttributeError) as error:
         raise PolicyError(f"{record} beside policy {path} is not a glider-benchmark result: {error}") from None
     return {"control_hz": float(kwargs["control_hz"])} if "control_hz" in kwargs else {}
