@@ -23,7 +23,7 @@ def test_the_shipped_hyperparameters_cover_every_rung_and_algorithm() -> None:
     for algo in benchmark.ALGOS:
         for rung in benchmark.RUNGS:
             entry = benchmark.hyperparams(algo, LADDER[rung], HYPERPARAMS)
-            assert entry["n_timesteps"] > 0 and entry["normalize"] is True
+            assert entry["n_timesteps"] > 0 and entry["normalize"]  # true, or VecNormalize's keywords
             benchmark.check_entry(algo, LADDER[rung], entry)  # every keyword SB3's, every env_kwargs the rung's
     assert benchmark.hyperparams("td3", LADDER["Glide"], HYPERPARAMS)["env_kwargs"]["glide"]["level"] == 1.0
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from gymnasium.utils import seeding
 
 from glider_rl.common.units import FT_TO_M, energy_height_ft
 from glider_rl.controllers.lqr import make_lqr
@@ -106,3 +107,16 @@ def test_the_conditions_are_drawn_per_episode() -> None:
     assert drawn == {True, False}
     with pytest.raises(Exception, match="unknown condition"):
         GlideEnv(glide={"conditions": ["stormy"]})
+
+
+def test_a_launch_share_starts_that_share_of_episodes_at_the_launch_and_leaves_the_others_as_they_were() -> None:
+    """launch_share 0.25: about a quarter of 80 level-1 episodes start at the launch itself (35,000 ft, LC2); the
+    default draws no extra number, so a seed's starts without it are the ones it always gave."""
+    shared = GlideEnv(glide=GlideConfig(level=1.0, score=False, launch_share=0.25))
+    at_launch = [shared.reset(seed=seed)[1]["start_share"] == 0.0 for seed in range(80)]
+    assert 12 <= sum(at_launch) <= 28  # binomial(80, 0.25): mean 20, sd 3.9
+    assert shared.reset(seed=int(np.argmax(at_launch)))[1]["h_ft"] == pytest.approx(35_000.0)
+    plain = GlideEnv(glide=GlideConfig(level=1.0, score=False))
+    assert plain.reset(seed=3)[1]["start_share"] == seeding.np_random(3)[0].uniform(0.0, 1.0)  # the seed's first draw
+    with pytest.raises(ValueError, match=r"launch_share must be in \[0, 1\], got 1.5"):
+        GlideConfig(launch_share=1.5)

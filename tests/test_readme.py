@@ -84,18 +84,6 @@ def test_the_matrix_table_is_matrix_stats_csv() -> None:
                 f" · {s.range_mean_km:.1f} ({s.range_pct_of_limit_mean:.1f})", (row[0], controller)
 
 
-def test_the_from_scratch_pilots_matrix_table_is_its_matrix_stats_csv() -> None:
-    stats = pd.read_csv(REPO / "results" / "ladder" / "glide-pilots" / "batch-3m" / "matrix_stats.csv")
-    stats = stats.set_index(["controller", "launch", "condition"])
-    shown = table_after("**`batch-3m` on the goal's matrix**")
-    cells = [("LC1", "calm"), ("LC1", "random-wind+turbulence"), ("LC2", "calm"), ("LC2", "random-wind+turbulence")]
-    assert [row[0] for row in shown] == list(stats.index.get_level_values(0).unique())
-    for row in shown:
-        for cell, key in zip(row[1:], cells, strict=True):
-            s = stats.loc[(row[0], *key)]
-            assert cell == f"{s.success_rate:.0%} · {s.range_pct_of_limit_mean:.1f}", (row[0], key)
-
-
 def test_the_seed_table_is_sweep_csv() -> None:
     sweep = pd.read_csv(POLICY / "sweep.csv").set_index("seed")
     shown = table_after("The same recipe, all five seeds")
@@ -214,6 +202,7 @@ def test_the_readme_sb3_script_trains_as_a_script(tmp_path: Path) -> None:
 @pytest.mark.parametrize(("marker", "folder"), [("**From scratch on the first rung**", "ladder"),
                                               ("**PPO from scratch up the ladder**", "ladder/ppo"),
                                               ("**The glide from scratch**", "ladder/glide"),
+                                              ("**The first recipe**", "ladder/glide-800k"),
                                               ("**The paper's DDPG on every rung**", "ladder/ddpg")])
 def test_the_benchmark_tables_are_their_summary_md(marker: str, folder: str) -> None:
     written = (REPO / "results" / folder / "summary.md").read_text().splitlines()[4:]
@@ -221,10 +210,15 @@ def test_the_benchmark_tables_are_their_summary_md(marker: str, folder: str) -> 
     assert table_after(marker) == rows
 
 
-def test_the_scratch_matrix_is_matrix_stats_csv() -> None:
-    stats = pd.read_csv(REPO / "results" / "ladder" / "glide" / "matrix_stats.csv")
+@pytest.mark.parametrize(("marker", "folder"), [("**Every seed of the glide from scratch on the goal's matrix**",
+                                               "ladder/glide"),
+                                              ("**Every seed of the first recipe on the goal's matrix**",
+                                               "ladder/glide-800k"),
+                                              ("**`batch-3m` on the goal's matrix**", "ladder/glide-pilots/batch-3m")])
+def test_the_scratch_matrix_is_matrix_stats_csv(marker: str, folder: str) -> None:
+    stats = pd.read_csv(REPO / "results" / folder / "matrix_stats.csv")
     stats = stats.set_index(["controller", "launch", "condition"])
-    shown = table_after("**Every seed of the glide from scratch on the goal's matrix**")
+    shown = table_after(marker)
     cells = [(launch, condition) for launch in ("LC1", "LC2") for condition in ("calm", "random-wind+turbulence")]
     assert [row[0] for row in shown] == list(dict.fromkeys(stats.index.get_level_values(0)))
     for row in shown:

@@ -15,18 +15,24 @@ glider_rl/VTailGlider-Heading-v0:
   normalize: true
   n_steps: 512
 
-# The Glide: the range reward shaped by the range limit's potential (reward.GlideReward), the position dropped (a
-# policy trained on 120 s episodes never saw P_N beyond 25 km; the full glide flies 150), a smaller first action
-# spread (std 0.37 of the fins' range, not 1), episodes drawn over both launches and both conditions.
+# The Glide (README "The glide from scratch", and how each choice was found): the range reward shaped by the range
+# limit's potential (reward.GlideReward), unnormalised; the position dropped (a policy trained on 120 s episodes never
+# saw P_N beyond 25 km; the full glide flies 150); a smaller first action spread (std 0.37 of the fins' range, not 1);
+# episodes drawn over both launches and both conditions, a quarter of them started at the launch itself; acting at
+# 5 Hz with a 20 s horizon (gamma 0.99), four envs of 2,048 steps per update in minibatches of 256, 3 M steps.
 glider_rl/VTailGlider-Glide-v0:
-  n_timesteps: !!float 8e5
+  n_timesteps: !!float 3e6
+  gamma: 0.99
+  gae_lambda: 0.95
   policy: 'MlpPolicy'
   n_envs: 4
-  normalize: true
-  n_steps: 512
+  normalize: {norm_reward: false}
+  n_steps: 2048
+  batch_size: 256
   policy_kwargs: {log_std_init: -1.0}
   env_kwargs:
     reward: glide
     exclude_position: true
+    control_hz: 5.0
     glide: {level: 1.0, episode_s: 120.0, score: false, launches: [LC1, LC2],
-            conditions: [calm, random-wind+turbulence]}
+            conditions: [calm, random-wind+turbulence], launch_share: 0.25, mach: 0.08}

@@ -39,6 +39,9 @@ class GlideConfig:
     """The start's angle-of-attack half-width about the optimal glide's."""
     mach: float = 0.05
     """The start's Mach half-width about the optimal glide's."""
+    launch_share: float = 0.0
+    """The chance, in [0, 1], that an episode starts at the launch itself whatever the level: the first seconds of
+    every glide that ``glider-compare`` flies, which a uniform draw along the glide reaches in few episodes."""
     episode_s: float = MAX_FLIGHT_TIME_S
     """The truncation time: a short one with a curriculum gives short episodes that bootstrap at truncation and
     still cover the whole glide."""
@@ -52,6 +55,10 @@ class GlideConfig:
     """Solve the range limit from each start (cached; a new start or wind costs one IPOPT solve, seconds) to give
     ``info["score"]``. Off for training envs whose starts are all new."""
 
+    def __post_init__(self) -> None:
+        if not 0.0 <= self.launch_share <= 1.0:
+            raise ValueError(f"launch_share must be in [0, 1], got {self.launch_share}")
+
 
 class GlideEnv(Curriculum, GliderEnv):
     """Today's maximum-range glide (:class:`GliderEnv`) as a rung of the ladder.
@@ -63,6 +70,7 @@ class GlideEnv(Curriculum, GliderEnv):
     uniform on ``[0, L]`` of the way along the launch's optimal glide in calm air (by time, the
     cached range limit of ``glider_rl.dynamics.optimal``): its altitude, Mach, flight-path angle
     and alpha there, with alpha and Mach off by uniform ``+-L`` times 3 deg and 0.05.
+    ``GlideConfig.launch_share`` of the episodes start at the launch whatever the level.
     Downrange is measured from where the episode starts.
 
     ## Observation and Action Space
@@ -121,9 +129,13 @@ class GlideEnv(Curriculum, GliderEnv):
         return choices[int(self.np_random.integers(len(choices)))] if choices else default
 
     def start(self, launch: LaunchCondition, level: float) -> LaunchCondition:
-        """The start at ``level``: the launch itself at 0, else a point along its optimal glide, drawn."""
-        self._share = share = float(self.np_random.uniform(0.0, level)) if level > 0 else 0.0
-        if level == 0.0:
+        """The start at ``level``: the launch itself at 0 (and in ``launch_share`` of episodes), else a point along
+        its optimal glide, drawn."""
+        # drawn only when asked for, so that a config without it keeps its seeds' starts
+        chance = self.glide.launch_share
+        at_launch = level == 0.0 or (chance > 0.0 and float(self.np_random.uniform()) < chance)
+        self._share = share = 0.0 if at_launch else float(self.np_random.uniform(0.0, level))
+        if at_launch:
             return launch
         path, envelope = self._path(launch).schedule, self.config.envelope
         t = share * float(path["t_s"].iloc[-1])
