@@ -64,3 +64,13 @@ def test_a_folder_that_is_no_glide_trial_is_one_line_and_exit_2(tmp_path: Path, 
     assert err == [f"critic: error: {tmp_path} is not a glider-benchmark trial folder (no model.zip, result.json)"]
     assert critic_main([str(trial_dir), "--band-ft", "0"]) == 2
     assert "band_ft must be a positive number of feet, got 0.0" in capsys.readouterr().err
+
+
+def test_a_trial_whose_critic_values_actions_is_refused_by_name(tmp_path: Path, capsys) -> None:
+    (tmp_path / "sac.yml").write_text(ENTRY.replace("n_steps: 32\n  batch_size: 32\n", "learning_starts: 16\n")
+                                      .replace("n_timesteps: 64", "n_timesteps: 32"))
+    spec = benchmark.BenchmarkTrial("sac", "Glide", 0, steps=32, eval_every=32, curve_episodes=1, eval_episodes=1)
+    benchmark.train_trial(spec.__dict__, str(tmp_path / "trial"), str(tmp_path))
+    assert critic_main([str(tmp_path / "trial")]) == 2
+    assert capsys.readouterr().err.strip() == (f"critic: error: {tmp_path / 'trial'} is a SAC trial, whose critic "
+                                               "values actions; this reads the state value of PPO or A2C")

@@ -43,6 +43,9 @@ def trial(folder: Path, launch: str) -> tuple[SB3Policy, dict[str, Any]]:
     normalise = folder / "vecnormalize.pkl"
     learned: Learned = load(PolicySource(str(folder / "model.zip"),
                                          str(normalise) if normalise.is_file() else None), 0.0, launch)
+    if not hasattr(learned.policy.model.policy, "predict_values"):
+        raise PolicyError(f"{folder} is a {learned.label.upper()} trial, whose critic values actions; this reads the "
+                          "state value of PPO or A2C")
     return learned.policy, dict(result.get("hyperparams", {}).get("env_kwargs") or {})
 
 
