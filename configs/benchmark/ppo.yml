@@ -1,6 +1,7 @@
 # glider-benchmark's PPO, in rl-zoo3's format (python -m rl_zoo3.train --algo ppo --env <id> --gym-packages glider_rl
 # -conf configs/benchmark/ppo.yml). SB3's defaults (Schulman et al. 2017's clip 0.2, GAE 0.95, 10 epochs, lr 3e-4),
-# untuned, on four envs of 512 steps per update (2,048 transitions, SB3's default batch) and VecNormalize.
+# untuned, on four envs of 512 steps per update (2,048 transitions, SB3's default batch) and VecNormalize; the Glide's
+# entry is tuned (below).
 glider_rl/VTailGlider-Stabilise-v0:
   n_timesteps: !!float 2e5
   policy: 'MlpPolicy'
