@@ -28,6 +28,20 @@ COLUMNS = ("t_s", "U_fps", "V_fps", "W_fps", "h_ft", "downrange_m", "crossrange_
            "lcf_cmd")
 
 
+def check_band_ft(band_ft: float) -> None:
+    """ValueError unless ``band_ft`` is a positive number of feet."""
+    if not (isinstance(band_ft, int | float) and math.isfinite(band_ft) and band_ft > 0):
+        raise ValueError(f"band_ft must be a positive number of feet, got {band_ft!r}")
+
+
+def by_band(rows: pd.DataFrame, band_ft: float) -> list[tuple[float, float, pd.DataFrame]]:
+    """``rows`` grouped by the altitude band of their ``h_ft`` (below the ground: the lowest band), from the top:
+    ``(h_low_ft, h_high_ft, group)`` per band that holds a row."""
+    band = np.floor(np.maximum(rows["h_ft"].to_numpy(), 0.0) / band_ft).astype(int)
+    return [(b * band_ft, (b + 1) * band_ft, group)
+            for b, group in sorted(rows.groupby(band), key=lambda item: -item[0])]
+
+
 def _checked(trajectory: pd.DataFrame) -> pd.DataFrame:
     missing = [c for c in COLUMNS if c not in trajectory.columns]
     if missing or len(trajectory) < 2:
@@ -55,22 +69,21 @@ def bands(trajectory: pd.DataFrame, band_ft: float = 4000.0, reward: GlideReward
     ``alpha_deg_mean``, ``alpha_deg_std``, ``mach_mean``, ``fin_change_per_step`` (mean |dRCF| + |dLCF| of the
     normalised commands), ``shaped_km`` (the ``glide`` reward's sum: range wasted against the limit, negative).
     """
-    if not (isinstance(band_ft, int | float) and math.isfinite(band_ft) and band_ft > 0):
-        raise ValueError(f"band_ft must be a positive number of feet, got {band_ft!r}")
+    check_band_ft(band_ft)
     traj = _checked(trajectory)
     after = traj.iloc[1:]  # each step's end
     step = pd.DataFrame({
-        "band": np.floor(np.maximum(after.h_ft.to_numpy(), 0.0) / band_ft).astype(int),
-        "dt_s": np.diff(traj.t_s.to_numpy()), "dx_km": np.diff(traj.downrange_m.to_numpy()) / 1000.0,
+        "h_ft": after.h_ft.to_numpy(), "dt_s": np.diff(traj.t_s.to_numpy()),
+        "dx_km": np.diff(traj.downrange_m.to_numpy()) / 1000.0,
         "dE_km": np.diff(_energy_ft(traj)) * FT_TO_M / 1000.0, "alpha_deg": after.alpha_deg.to_numpy(),
         "mach": after.mach.to_numpy(), "shaped_km": shaped_km(traj, reward),
         "fin_change": (traj.rcf_cmd.diff().abs() + traj.lcf_cmd.diff().abs()).iloc[1:].to_numpy(),
     })
     rows = []
-    for band, group in sorted(step.groupby("band"), key=lambda item: -item[0]):
+    for low_ft, high_ft, group in by_band(step, band_ft):
         spent = -group.dE_km.sum()
         rows.append({
-            "h_low_ft": band * band_ft, "h_high_ft": (band + 1) * band_ft, "time_s": group.dt_s.sum(),
+            "h_low_ft": low_ft, "h_high_ft": high_ft, "time_s": group.dt_s.sum(),
             "downrange_km": group.dx_km.sum(), "glide_ratio": group.dx_km.sum() / spent if spent > 0 else math.nan,
             "alpha_deg_mean": group.alpha_deg.mean(), "alpha_deg_std": group.alpha_deg.std(ddof=0),
             "mach_mean": group.mach.mean(), "fin_change_per_step": group.fin_change.mean(),

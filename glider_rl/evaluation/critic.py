@@ -28,6 +28,7 @@ from glider_rl.common.records import read_json
 from glider_rl.controllers.learned import Learned, PolicyError, PolicySource, SB3Policy, load
 from glider_rl.envs.glide import GlideEnv
 from glider_rl.envs.glider_env import MAX_FLIGHT_TIME_S
+from glider_rl.evaluation.bands import by_band, check_band_ft
 
 TRIAL_FILES = ("model.zip", "result.json")  # vecnormalize.pkl as well where the trial normalised
 
@@ -102,14 +103,11 @@ def _discounted(rewards: np.ndarray, gamma: float) -> np.ndarray:
 def value_bands(frame: pd.DataFrame, band_ft: float = 4000.0) -> pd.DataFrame:
     """Per altitude band, from the top: the steps' time, the mean ``value`` and ``return``, and the critic's error
     ``value - return`` (mean and root mean square)."""
-    if not (isinstance(band_ft, int | float) and math.isfinite(band_ft) and band_ft > 0):
-        raise ValueError(f"band_ft must be a positive number of feet, got {band_ft!r}")
+    check_band_ft(band_ft)
     error = frame["value"] - frame["return"]
-    step = frame.assign(band=np.floor(np.maximum(frame["h_ft"], 0.0) / band_ft).astype(int), error=error,
-                        squared=error ** 2)
     rows = []
-    for band, group in sorted(step.groupby("band"), key=lambda item: -item[0]):
-        rows.append({"h_low_ft": band * band_ft, "h_high_ft": (band + 1) * band_ft, "steps": len(group),
+    for low_ft, high_ft, group in by_band(frame.assign(error=error, squared=error ** 2), band_ft):
+        rows.append({"h_low_ft": low_ft, "h_high_ft": high_ft, "steps": len(group),
                      "value_mean": group["value"].mean(), "return_mean": group["return"].mean(),
                      "error_mean": group["error"].mean(), "error_rms": math.sqrt(group["squared"].mean())})
     return pd.DataFrame(rows)
