@@ -64,6 +64,8 @@ def test_a_folder_that_is_no_glide_trial_is_one_line_and_exit_2(tmp_path: Path, 
     assert err == [f"critic: error: {tmp_path} is not a glider-benchmark trial folder (no model.zip, result.json)"]
     assert critic_main([str(trial_dir), "--band-ft", "0"]) == 2
     assert "band_ft must be a positive number of feet, got 0.0" in capsys.readouterr().err
+    assert critic_main([str(trial_dir), "--seed", "-1"]) == 2
+    assert capsys.readouterr().err.strip() == "critic: error: --seed must be a non-negative integer, got -1"
 
 
 def test_a_trial_whose_critic_values_actions_is_refused_by_name(tmp_path: Path, capsys) -> None:

@@ -14,8 +14,9 @@ from pathlib import Path
 
 from tabulate import tabulate
 
-from glider_rl.cli.runner import HelpFormatter, command
+from glider_rl.cli.runner import HelpFormatter, command, fail
 from glider_rl.common.records import write_text
+from glider_rl.common.termination import INTERRUPTED_STATUS, stopped_by
 from glider_rl.evaluation.critic import trial, value_bands, values_along, whole_glide
 
 PROG = "python -m glider_rl.cli.critic"
@@ -36,12 +37,16 @@ def _parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
+        if args.seed < 0:
+            raise ValueError(f"--seed must be a non-negative integer, got {args.seed}")
         policy, env_kwargs = trial(args.trial, args.launch)
         steps = values_along(policy, whole_glide(env_kwargs, args.launch, args.condition), args.seed)
         table = value_bands(steps, args.band_ft)
     except (OSError, ValueError) as error:
-        print(f"critic: error: {error}", file=sys.stderr)
-        return 2
+        return fail("critic", error)
+    except KeyboardInterrupt:
+        print(f"critic: {stopped_by()}; nothing was written", file=sys.stderr)
+        return INTERRUPTED_STATUS
     print(f"{args.trial}: {len(steps)} steps from {args.launch} ({args.condition}), ended by "
           f"{steps.attrs['termination']}; value and return in the reward's units")
     print(tabulate(table, headers="keys", showindex=False, floatfmt=".2f"))
