@@ -125,6 +125,8 @@ def test_the_scored_rung_keeps_what_the_policy_was_trained_to_see() -> None:
     assert benchmark.seen_kwargs(entry) == {"exclude_position": True}
     held = {"env_kwargs": {**entry["env_kwargs"], "control_hz": 2.0}}  # a policy that acts at 2 Hz is scored at 2 Hz
     assert benchmark.seen_kwargs(held) == {"exclude_position": True, "control_hz": 2.0}
+    radar = {"env_kwargs": {**entry["env_kwargs"], "low_altitude": True}}  # a channel the policy learned on
+    assert benchmark.seen_kwargs(radar) == {"exclude_position": True, "low_altitude": True}
     shapes = []
 
     def hard_over(obs):

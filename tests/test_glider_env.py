@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 import re
 import warnings
+from dataclasses import replace
 
 import gymnasium as gym
 import numpy as np
@@ -18,6 +19,7 @@ from glider_rl.dynamics.trim import trim_glide
 from glider_rl.envs.glider_env import Dispersion, GliderEnv
 from glider_rl.sim import properties as prop
 from glider_rl.sim.conditions import Conditions, Gust
+from glider_rl.sim.launch import get_launch
 from glider_rl.sim.simulator import GliderSim
 
 
@@ -119,6 +121,30 @@ def test_action_change_weight_charges_the_squared_fin_change_and_nothing_for_a_h
         assert r_smooth == pytest.approx(r_plain - cost, abs=1e-7)  # the same flight: only the charge differs
         assert info["reward_terms"]["action_change"] == pytest.approx(-cost, abs=1e-7)
     assert "action_change" not in plain.step(np.array(moved, dtype=np.float32))[4]["reward_terms"]
+
+
+@pytest.mark.parametrize("uncertainty", ["none", "moderate"])
+def test_low_altitude_appends_the_height_above_the_ground_as_the_altimeter_reads_it(trim_fins, uncertainty) -> None:
+    """The channel is min(h above ground, 2,500 ft) of the sensed altitude (the barometric error carried over), the
+    other channels as without it; at LC2's 35,000 ft it reads the top of its range."""
+    low = replace(get_launch("LC2"), name="low", altitude_ft=1_200.0)
+    env = GliderEnv(launch=low, observation="extended", low_altitude=True, uncertainty=uncertainty,
+                    initial_fins=trim_fins)
+    plain = GliderEnv(launch=low, observation="extended", uncertainty=uncertainty, initial_fins=trim_fins)
+    assert env.observation_space.shape == (20,) and env.observation_space.high[-1] == 2_500.0
+    obs = env.reset(seed=3)[0]
+    readings = []
+    for step in range(40):
+        ref = plain.reset(seed=3)[0] if step == 0 else plain.step(np.array(trim_fins, dtype=np.float32))[0]
+        assert np.array_equal(obs[:-1], ref)
+        sensor_error_ft = obs[9] - env.sim.state_values()[9]
+        assert obs[-1] == pytest.approx(env.sim.h_agl_ft + sensor_error_ft, abs=0.01)
+        assert (sensor_error_ft == 0.0) == (uncertainty == "none")
+        readings.append(float(obs[-1]))
+        obs, *_ = env.step(np.array(trim_fins, dtype=np.float32))
+    assert len(set(readings)) == 40 and max(readings) < 2_500.0  # it follows the flight, below the altimeter's top
+    high = GliderEnv(launch="LC2", observation="extended", low_altitude=True)
+    assert high.reset(seed=3)[0][-1] == 2_500.0
 
 
 def test_nan_action_raises_and_leaves_state(trim_fins: tuple[float, float]) -> None:

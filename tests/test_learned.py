@@ -102,6 +102,16 @@ def test_the_observation_mode_comes_from_the_model(tmp_path) -> None:
     assert nominal == pytest.approx(_nominal_range(model, observation="extended", exclude_position=True), abs=1e-6)
 
 
+def test_a_low_altitude_model_is_told_from_a_navigation_model_of_the_same_shape(tmp_path) -> None:
+    """Both observe 18 values without the position; the bounds of the last (0-2,500 ft against +-1e10 ft s) tell."""
+    for low_altitude, observation in ((True, "extended"), (False, "navigation")):
+        env = _env(observation=observation, exclude_position=True, low_altitude=low_altitude)
+        assert env.observation_space.shape == (18,)
+        PPO("MlpPolicy", env, n_steps=16, batch_size=16, device="cpu", policy_kwargs=tiny()).save(tmp_path / "m.zip")
+        learned = load(PolicySource(str(tmp_path / "m.zip")), course_deg=0.0)
+        assert learned.env == {"observation": observation, "exclude_position": True, "low_altitude": low_altitude}
+
+
 def test_a_benchmark_trials_control_rate_comes_from_its_result_json(tmp_path) -> None:
     model = PPO("MlpPolicy", _env(control_hz=5.0), n_steps=16, batch_size=16, seed=0, device="cpu",
                 policy_kwargs=tiny())

@@ -8,7 +8,8 @@ Three kinds of source (a shipped policy by name, e.g. ``ddpg_lc1``, is the first
   launch (``controllers.commanded``);
 - a Stable-Baselines3 model (``.zip``): the algorithm is read from the zip's saved data (TD3, SAC,
   DDPG, PPO, A2C), the observation mode from its observation space (the shape and bounds of one
-  of GliderEnv's six: ``state``, ``extended`` or ``navigation``, with or without the position), the control
+  of GliderEnv's twelve: ``state``, ``extended`` or ``navigation``, with or without the position, with or without
+  the low altitude), the control
   rate from ``control_hz`` (SB3 does not store it), else from a ``glider-benchmark`` trial's ``result.json``
   beside the zip (its ``env_kwargs``), else 10 Hz; ``vecnormalize`` applies the statistics a
   ``VecNormalize`` wrapper saved during training;
@@ -22,6 +23,7 @@ from __future__ import annotations
 
 import importlib
 import importlib.util
+import itertools
 import json
 import re
 import sys
@@ -193,15 +195,15 @@ def _env_for_spaces(path: str, observation_space: Any, action_space: Any) -> dic
                                                            and np.allclose(action_space.high, 1.0)):
         raise PolicyError(f"policy {path} acts in {action_space}, not GliderEnv's Box(-1, 1, (2,)) fin commands")
     candidates = []
-    for observation in OBSERVATIONS:
-        for exclude in (False, True):
-            space = GliderEnv(max_flight_time_s=1.0, observation=observation, exclude_position=exclude
-                              ).observation_space
-            candidates.append(f"{space.shape} ({observation}{', no position' if exclude else ''})")
-            if (space.shape == getattr(observation_space, "shape", None)
-                    and np.allclose(space.low, observation_space.low)
-                    and np.allclose(space.high, observation_space.high)):
-                return {"observation": observation, "exclude_position": exclude}
+    for observation, exclude, low in itertools.product(OBSERVATIONS, (False, True), (False, True)):
+        options = {"observation": observation, "exclude_position": exclude, "low_altitude": low}
+        space = GliderEnv(max_flight_time_s=1.0, **options).observation_space
+        candidates.append(f"{space.shape} ({observation}{', no position' if exclude else ''}"
+                          f"{', low altitude' if low else ''})")
+        if (space.shape == getattr(observation_space, "shape", None)
+                and np.allclose(space.low, observation_space.low)
+                and np.allclose(space.high, observation_space.high)):
+            return options
     raise PolicyError(f"policy {path} observes {observation_space}, which is none of GliderEnv's observation "
                       f"spaces: {'; '.join(candidates)}")
 

@@ -13,7 +13,7 @@ import gymnasium as gym
 import numpy as np
 
 from glider_rl.common.units import FT_TO_M, KT_TO_FPS, RAD_TO_DEG, to_course_frame, wrap_pi
-from glider_rl.envs.observations import POSITION, bounds, check_observation
+from glider_rl.envs.observations import LOW_ALTITUDE_FT, POSITION, bounds, check_observation
 from glider_rl.envs.reward import Flight, Reward, make_reward
 from glider_rl.envs.sensors import Sensors
 from glider_rl.sim import properties as prop
@@ -62,6 +62,7 @@ class EnvConfig:
     flightgear_port: int | None = None  # stream JSBSim's FlightGear packets to UDP localhost:port (60 Hz)
     uncertainty: str | Level = "none"  # what the controller does not know (glider_rl.sim.uncertainty.LEVELS)
     action_change_weight: float = 0.0  # reward units per squared change of the normalised fins (Rewards); 0: none
+    low_altitude: bool = False  # append a radar altimeter's reading, min(h above ground, 2,500 ft) (Observation Space)
 
 
 class GliderEnv(gym.Env):
@@ -119,6 +120,17 @@ class GliderEnv(gym.Env):
     It is the one state ``lqr-integral``'s law keeps (``LQRController`` sums the same way), so a
     memoryless policy that observes it can hold a course against a steady crosswind as that law
     does; an INS-aided autopilot has it. It is zero at reset.
+
+    ``low_altitude=True`` appends one channel after those of the mode (13, 20 or 21 in all):
+
+    | Num | Observation | Unit | Min | Max |
+    |-----|-------------|------|-----|-----|
+    | last | height above the ground, clipped: a radar altimeter's reading | ft | 0 | 2500 |
+
+    The optimal glide's final float (a level run at about 200 ft that bleeds the speed: 13 km of
+    LC1's 154) lies in the last 1-2 % of h's range, which a normalised h cannot resolve; over
+    this channel it spans the input. With the sensor model it is the sensed altitude over the
+    ground (the barometric channel's error applies).
 
     ``exclude_position=True`` drops P_N and P_E (obs 10-11; 10, 17 or 18 in all), as Gymnasium's
     MuJoCo envs drop x and y: a policy then cannot depend on where the launch was.
@@ -239,6 +251,8 @@ class GliderEnv(gym.Env):
 
         self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
         low, high = bounds(cfg.observation)
+        if cfg.low_altitude:
+            low, high = np.append(low, 0.0), np.append(high, LOW_ALTITUDE_FT)
         self._state_low, self._state_high = low[:12].tolist(), high[:12].tolist()
         self._kept = [i for i in range(len(low)) if not (cfg.exclude_position and i in POSITION)]
         kept_low, kept_high = low[self._kept], high[self._kept]
@@ -411,6 +425,8 @@ class GliderEnv(gym.Env):
                  flight.crossrange_ft, flight.course_error_rad, *self._action]
         if self.config.observation == "navigation":
             x.append(self._crossrange_integral_ft_s)
+        if self.config.low_altitude:  # the sensed altitude over the ground below: the truth's plus the sensor's error
+            x.append(self.sim.h_agl_ft + x[9] - self._flight.h_ft)
         if self.config.exclude_position:
             x = [x[i] for i in self._kept]
         # rounded to float32, then clipped to the float32 bounds: rounding is monotonic, so these are the floats

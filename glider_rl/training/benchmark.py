@@ -44,7 +44,8 @@ FROM_SCRATCH = ("sac", "td3", "ppo")  # the standard baselines, glider-benchmark
 RUNGS = ("Stabilise", "Heading", "Glide")
 EXPERIMENT = "benchmark"  # the Tune experiment under <out>/tune/
 EVAL_SEED_BASE = 1_000_000  # evaluation episodes' seeds: far from any seed a training env draws (seed + rank)
-_SEEN = ("observation", "exclude_position", "control_hz")  # env_kwargs that the scored rung keeps (seen_kwargs)
+# env_kwargs that the scored rung keeps (seen_kwargs)
+_SEEN = ("observation", "exclude_position", "control_hz", "low_altitude")
 _ZOO_ONLY = ("n_timesteps", "policy", "n_envs", "normalize", "env_kwargs", "noise_type", "noise_std")
 
 
@@ -124,8 +125,8 @@ def normalize_kwargs(entry: Mapping[str, Any]) -> dict[str, Any]:
 
 def seen_kwargs(entry: Mapping[str, Any]) -> dict[str, Any]:
     """The ``env_kwargs`` of a zoo entry that shape what the policy sees and when it acts (the observation's mode,
-    the position dropped, the control rate): the scored rung keeps them, so the policy is evaluated on the inputs
-    and at the rate it learned."""
+    the position dropped, the low altitude, the control rate): the scored rung keeps them, so the policy is
+    evaluated on the inputs and at the rate it learned."""
     return {k: v for k, v in (entry.get("env_kwargs") or {}).items() if k in _SEEN}
 
 
