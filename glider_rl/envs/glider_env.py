@@ -218,7 +218,7 @@ class GliderEnv(gym.Env):
     ``condition`` ("calm", "wind", "random-wind", "turbulence", "gusts", combined with "+", or a
     ``Conditions``), ``reward`` ("paper", "range" or a callable), ``observation``,
     ``control_hz`` (a divisor of 120), ``max_flight_time_s``, ``dispersion``,
-    ``envelope``, ``initial_fins``, ``course_deg``, ``exclude_position``, ``root`` and
+    ``envelope``, ``initial_fins``, ``course_deg``, ``exclude_position``, ``low_altitude``, ``root`` and
     ``aircraft`` (a JSBSim root and aircraft name: your own airframe, with the two fin command
     inputs of ``properties.py``), ``flightgear_port`` (JSBSim streams FlightGear's native-fdm
     packets there; watch with ``fgfs --fdm=null --native-fdm=socket,in,60,,PORT,udp``).
