@@ -214,7 +214,9 @@ def test_the_benchmark_tables_are_their_summary_md(marker: str, folder: str) -> 
                                                "ladder/glide"),
                                               ("**Every seed of the first recipe on the goal's matrix**",
                                                "ladder/glide-800k"),
-                                              ("**`batch-3m` on the goal's matrix**", "ladder/glide-pilots/batch-3m")])
+                                              ("**`batch-3m` on the goal's matrix**", "ladder/glide-pilots/batch-3m"),
+                                              ("**`launch-wide` on the goal's matrix**",
+                                               "ladder/glide-pilots/launch-wide")])
 def test_the_scratch_matrix_is_matrix_stats_csv(marker: str, folder: str) -> None:
     stats = pd.read_csv(REPO / "results" / folder / "matrix_stats.csv")
     stats = stats.set_index(["controller", "launch", "condition"])

@@ -19,8 +19,10 @@ glider_rl/VTailGlider-Heading-v0:
 # The Glide (README "The glide from scratch", and how each choice was found): the range reward shaped by the range
 # limit's potential (reward.GlideReward), unnormalised; the position dropped (a policy trained on 120 s episodes never
 # saw P_N beyond 25 km; the full glide flies 150); a smaller first action spread (std 0.37 of the fins' range, not 1);
-# episodes drawn over both launches and both conditions, a quarter of them started at the launch itself; acting at
-# 5 Hz with a 20 s horizon (gamma 0.99), four envs of 2,048 steps per update in minibatches of 256, 3 M steps.
+# episodes drawn over both launches and both conditions, a quarter of them started at the launch itself; a radar
+# altimeter's channel in the observation (low_altitude: the final float below 300 ft, which a normalised h does not
+# resolve); acting at 5 Hz with a 20 s horizon (gamma 0.99), four envs of 2,048 steps per update in minibatches of 256,
+# 3 M steps.
 glider_rl/VTailGlider-Glide-v0:
   n_timesteps: !!float 3e6
   gamma: 0.99
@@ -34,6 +36,7 @@ glider_rl/VTailGlider-Glide-v0:
   env_kwargs:
     reward: glide
     exclude_position: true
+    low_altitude: true
     control_hz: 5.0
     glide: {level: 1.0, episode_s: 120.0, score: false, launches: [LC1, LC2],
             conditions: [calm, random-wind+turbulence], launch_share: 0.25, mach: 0.08}
