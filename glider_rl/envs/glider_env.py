@@ -127,8 +127,8 @@ class GliderEnv(gym.Env):
     |-----|-------------|------|-----|-----|
     | last | height above the ground, clipped: a radar altimeter's reading | ft | 0 | 2500 |
 
-    The optimal glide's final float (a level run at about 200 ft that bleeds the speed: 13 km of
-    LC1's 154) lies in the last 1-2 % of h's range, which a normalised h cannot resolve; over
+    The optimal glide's final float (a nearly level run below 300 ft that bleeds the speed: 13 km
+    of LC1's 154) lies in the last 0.5 % of h's range, which a normalised h cannot resolve; over
     this channel it spans the input. With the sensor model it is the sensed altitude over the
     ground (the barometric channel's error applies).
 
