@@ -123,10 +123,12 @@ class SB3Policy:
     def reset(self) -> None:
         """Stateless."""
 
+    def normalised(self, obs: np.ndarray) -> np.ndarray:
+        """What the model reads: ``obs`` through the saved VecNormalize statistics, or as it is without them."""
+        return obs if self.normalise is None else self.normalise.normalize_obs(obs)
+
     def __call__(self, obs: np.ndarray) -> np.ndarray:
-        if self.normalise is not None:
-            obs = self.normalise.normalize_obs(obs)
-        return self.model.predict(obs, deterministic=True)[0]
+        return self.model.predict(self.normalised(obs), deterministic=True)[0]
 
 
 def sb3_algorithm(path: str) -> str:

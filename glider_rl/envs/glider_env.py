@@ -13,7 +13,7 @@ import gymnasium as gym
 import numpy as np
 
 from glider_rl.common.units import FT_TO_M, KT_TO_FPS, RAD_TO_DEG, to_course_frame, wrap_pi
-from glider_rl.envs.observations import LOW_ALTITUDE_FT, POSITION, bounds, check_observation
+from glider_rl.envs.observations import POSITION, bounds, check_observation
 from glider_rl.envs.reward import Flight, Reward, make_reward
 from glider_rl.envs.sensors import Sensors
 from glider_rl.sim import properties as prop
@@ -250,9 +250,7 @@ class GliderEnv(gym.Env):
         self.dt_s = self.substeps / SIM_RATE_HZ
 
         self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
-        low, high = bounds(cfg.observation)
-        if cfg.low_altitude:
-            low, high = np.append(low, 0.0), np.append(high, LOW_ALTITUDE_FT)
+        low, high = bounds(cfg.observation, cfg.low_altitude)
         self._state_low, self._state_high = low[:12].tolist(), high[:12].tolist()
         self._kept = [i for i in range(len(low)) if not (cfg.exclude_position and i in POSITION)]
         kept_low, kept_high = low[self._kept], high[self._kept]

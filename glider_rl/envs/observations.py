@@ -46,14 +46,17 @@ def observation_names(observation: str) -> tuple[str, ...]:
     return _LAYOUTS[check_observation(observation)]
 
 
-def bounds(observation: str) -> tuple[np.ndarray, np.ndarray]:
-    """The full observation's lower and upper bounds (float64), in ``observation_names`` order."""
+def bounds(observation: str, low_altitude: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """The full observation's lower and upper bounds (float64), in ``observation_names`` order; ``low_altitude``:
+    the radar altimeter's channel appended, 0 to ``LOW_ALTITUDE_FT``."""
     low = np.array([p.low for p in prop.STATE])
     high = np.array([p.high for p in prop.STATE])
     if check_observation(observation) != "state":
         low, high = np.concatenate([low, _EXTENDED_LOW]), np.concatenate([high, _EXTENDED_HIGH])
     if observation == "navigation":
         low, high = np.append(low, -_INTEGRAL_BOUND_FT_S), np.append(high, _INTEGRAL_BOUND_FT_S)
+    if low_altitude:
+        low, high = np.append(low, 0.0), np.append(high, LOW_ALTITUDE_FT)
     return low, high
 
 

@@ -55,7 +55,7 @@ def whole_glide(env_kwargs: Mapping[str, Any], launch: str, condition: str) -> G
     truncation before ``GliderEnv``'s 1500 s, no score to solve."""
     kwargs = dict(env_kwargs)
     glide = {**kwargs.pop("glide", {}), "level": 0.0, "episode_s": MAX_FLIGHT_TIME_S, "launches": [launch],
-             "conditions": [condition], "score": False, "launch_share": 0.0}
+             "conditions": [condition], "score": False}  # at level 0 every episode starts at the launch
     return GlideEnv(glide=glide, **kwargs)
 
 
@@ -77,7 +77,7 @@ def values_along(policy: SB3Policy, env: GlideEnv, seed: int = 0) -> pd.DataFram
     obs, info = env.reset(seed=seed)
     rows, done = [], False
     while not done:
-        seen = policy.normalise.normalize_obs(obs) if policy.normalise is not None else obs
+        seen = policy.normalised(obs)
         with torch.no_grad():
             value = float(model.policy.predict_values(torch.as_tensor(seen[None], dtype=torch.float32))[0, 0])
         row = {"t_s": info["time_s"], "h_ft": info["h_ft"], "mach": info["mach"], "alpha_deg": info["alpha_deg"],
