@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import json
 import math
+import pickle
 import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
@@ -37,12 +38,13 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from glider_rl.common.records import run_metadata, write_json, write_text
+from glider_rl.common.records import atomic_write, run_metadata, write_json, write_text
 
 ALGOS = ("sac", "td3", "ppo", "ddpg")  # ddpg: the paper's hyperparameters (configs/benchmark/ddpg.yml)
 FROM_SCRATCH = ("sac", "td3", "ppo")  # the standard baselines, glider-benchmark's default
 RUNGS = ("Stabilise", "Heading", "Glide")
 EXPERIMENT = "benchmark"  # the Tune experiment under <out>/tune/
+BEST = "best"  # a trial's sub-folder: the learner at its best curve point (rl-zoo3's best_model)
 EVAL_SEED_BASE = 1_000_000  # evaluation episodes' seeds: far from any seed a training env draws (seed + rank)
 # env_kwargs that the scored rung keeps (seen_kwargs)
 _SEEN = ("observation", "exclude_position", "control_hz", "low_altitude")
@@ -206,19 +208,47 @@ def train_trial(trial: dict[str, Any], run_dir: str, folder: str) -> dict[str, A
         done_steps = model.num_timesteps
         seeds = [EVAL_SEED_BASE + i for i in range(spec.curve_episodes)]
         scores = evaluate(_acting(model, env), env_id, seeds, seen=seen)
+        if not curve or np.mean(scores) > max(point["score"] for point in curve):
+            _save_learner(model, env, out / BEST)
+            best_steps = done_steps
         curve.append({"env_steps": done_steps, "wall_s": time.perf_counter() - start, "train_s": trained_s,
                       "score": float(np.mean(scores))})
         write_text(out / "curve.csv", pd.DataFrame(curve).to_csv(index=False))
-    final = evaluate(_acting(model, env), env_id, [EVAL_SEED_BASE + i for i in range(spec.eval_episodes)], seen=seen)
-    model.save(out / "model.zip")
-    if isinstance(env, VecNormalize):
-        env.save(str(out / "vecnormalize.pkl"))
+    eval_seeds = [EVAL_SEED_BASE + i for i in range(spec.eval_episodes)]
+    final = evaluate(_acting(model, env), env_id, eval_seeds, seen=seen)
+    _save_learner(model, env, out)
+    best = evaluate(_acting(*_load_learner(spec.algo, out / BEST, env)), env_id, eval_seeds, seen=seen)
     result = {"trial": spec.name, "spec": trial, "algo": spec.algo, "rung": spec.rung, "seed": spec.seed,
               "env_steps": int(model.num_timesteps), "wall_s": time.perf_counter() - start,
               "steps_per_s": model.num_timesteps / trained_s, "scores": final, "score": float(np.mean(final)),
+              "best": {"env_steps": best_steps, "scores": best, "score": float(np.mean(best))},
               "hyperparams": entry, **run_metadata(spec.seed), "finished": True}
     write_json(out / "result.json", result)
     return result
+
+
+def _save_learner(model: Any, env: Any, folder: Path) -> None:
+    """``model.zip`` and, under VecNormalize, ``vecnormalize.pkl`` into ``folder``, each file written atomically.
+
+    The pair is one unit only once ``result.json`` names it: a trial without one starts again from step 0.
+    """
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    folder.mkdir(parents=True, exist_ok=True)
+    atomic_write(folder / "model.zip", model.save)
+    if isinstance(env, VecNormalize):
+        atomic_write(folder / "vecnormalize.pkl", lambda f: pickle.dump(env, f))
+
+
+def _load_learner(algo: str, folder: Path, env: Any) -> tuple[Any, Any]:
+    """A saved learner and its normaliser (on the training env's envs), as :func:`_save_learner` wrote them."""
+    import stable_baselines3 as sb3
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    model = getattr(sb3, algo.upper()).load(folder / "model.zip", device="cpu")
+    if isinstance(env, VecNormalize):
+        env = VecNormalize.load(str(folder / "vecnormalize.pkl"), env.venv)
+    return model, env
 
 
 def _acting(model: Any, env: Any) -> Callable[[np.ndarray], np.ndarray]:
