@@ -91,6 +91,29 @@ def test_a_trial_from_the_same_seed_trains_the_same_learner(tmp_path: Path) -> N
     assert all(torch.equal(params[0][k], params[1][k]) for k in params[0])
 
 
+def test_a_trial_keeps_its_learner_at_its_best_curve_point(tmp_path: Path) -> None:
+    (tmp_path / "sac.yml").write_text("glider_rl/VTailGlider-Stabilise-v0:\n  normalize: true\n"
+                                      "  learning_starts: 50\n")  # learning from step 50: every curve point differs
+    trial = benchmark.BenchmarkTrial("sac", "Stabilise", 1, steps=400, eval_every=100, curve_episodes=1,
+                                     eval_episodes=1).__dict__
+    result = benchmark.train_trial(trial, str(tmp_path / "full"), str(tmp_path))
+    curve = pd.read_csv(tmp_path / "full" / "curve.csv")
+    best = curve.loc[curve["score"].idxmax()]  # the first of equal scores: a later one must beat it
+    assert result["best"]["env_steps"] == best["env_steps"]
+    assert result["best"]["score"] == pytest.approx(best["score"], abs=1e-12)  # one episode, the curve's seed
+    # the same seed trained to the best point alone (SAC's constant rate: the budget does not steer it)
+    upto = benchmark.train_trial({**trial, "steps": int(best["env_steps"])}, str(tmp_path / "upto"), str(tmp_path))
+    assert upto["score"] == result["best"]["score"]
+    import torch
+    from stable_baselines3 import SAC
+
+    kept, alone = (SAC.load(tmp_path / sub / "model.zip", device="cpu").policy.state_dict()
+                   for sub in ("full/best", "upto"))
+    assert all(torch.equal(kept[k], alone[k]) for k in kept)
+    assert (tmp_path / "full" / "best" / "vecnormalize.pkl").read_bytes() == (
+        tmp_path / "upto" / "vecnormalize.pkl").read_bytes()
+
+
 def test_a_smoke_run_on_ray_tune_writes_the_table_and_resumes_without_training(tmp_path: Path, capsys) -> None:
     pytest.importorskip("ray")
     import ray
@@ -109,6 +132,7 @@ def test_a_smoke_run_on_ray_tune_writes_the_table_and_resumes_without_training(t
     results = {t: json.loads((out / "trials" / f"Stabilise_ppo_seed{t}" / "result.json").read_text()) for t in (0, 1)}
     assert all(r["finished"] and r["steps_per_s"] > 0 for r in results.values())
     assert "| Stabilise | PPO | 2 | 2,048 |" in (out / "summary.md").read_text()
+    assert ppo["best_iqm_low"] <= ppo["best_iqm"] <= ppo["best_iqm_high"]
     stamp = (out / "trials" / "Stabilise_ppo_seed0" / "model.zip").stat().st_mtime_ns
     capsys.readouterr()
     assert benchmark_main([*TINY, "--seeds", "0", "1", "--out", str(out), "--resume", "--backend", "local"]) == 0

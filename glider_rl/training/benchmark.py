@@ -10,11 +10,13 @@ seeds training never drew:
 * each trial is a Tune trial of one CPU (``--backend ray``, the default; ``local`` runs them
   one after another), so the table scales to a cluster unchanged. A trial writes
   ``trials/<name>/``: ``curve.csv`` (score against env steps and wall time), ``model.zip``,
-  ``vecnormalize.pkl`` and ``result.json``, last. A trial with a ``result.json`` is kept by
-  ``--resume``; any other starts again from step 0 (SB3's learners do not checkpoint their
-  replay buffers), to the same result on one machine;
+  ``vecnormalize.pkl``, ``best/`` (the two at the curve's best point, as rl-zoo3's EvalCallback
+  keeps ``best_model.zip``, the paper's "best model saved") and ``result.json``, last. A trial
+  with a ``result.json`` is kept by ``--resume``; any other starts again from step 0 (SB3's
+  learners do not checkpoint their replay buffers), to the same result on one machine;
 * ``summary.csv`` and ``summary.md``: per rung and method the final score's IQM and median
   across seeds (``rliable.metrics``) with 95 % percentile-bootstrap intervals over seeds, the
+  best points' IQM on the same evaluation episodes, the
   env steps per second, and the reference rows (the rung's LQR, a random policy, and for the
   Glide the limit, 1 by definition); ``curves.png`` the learning curves against env steps and
   wall time.
@@ -329,29 +331,38 @@ def references(rungs: Sequence[str], episodes: int) -> pd.DataFrame:
 
 
 def summary(results: Sequence[dict[str, Any]], refs: pd.DataFrame) -> pd.DataFrame:
-    """Per rung and method: seeds, budget, IQM and median of the final score with their intervals, steps/s."""
+    """Per rung and method: seeds, budget, IQM and median of the final score with their intervals, the best
+    points' IQM with its interval, steps/s."""
     from rliable import metrics
 
     from glider_rl.evaluation.statistics import bootstrap_interval, iqm
 
-    runs = pd.DataFrame([{k: r[k] for k in ("rung", "algo", "seed", "score", "env_steps", "steps_per_s", "wall_s")}
+    def interval(scores: np.ndarray) -> tuple[float, float, float]:
+        point = float(metrics.aggregate_iqm(scores[:, None]))  # runs x one task, rliable's layout
+        return (point, *(bootstrap_interval(scores, iqm, n_resamples=2000) or (point, point)))
+
+    keys = ("rung", "algo", "seed", "score", "env_steps", "steps_per_s", "wall_s")
+    # a trial kept from before best/ existed has no best: its group's best columns are NaN
+    runs = pd.DataFrame([{**{k: r[k] for k in keys}, "best": r["best"]["score"] if "best" in r else math.nan}
                          for r in results])
     rows = []
     for (rung, algo), group in runs.groupby(["rung", "algo"], sort=False):
-        scores = group["score"].to_numpy(dtype=float)
-        point = float(metrics.aggregate_iqm(scores[:, None]))  # runs x one task, rliable's layout
-        low, high = bootstrap_interval(scores, iqm, n_resamples=2000) or (point, point)
+        scores, best = group["score"].to_numpy(dtype=float), group["best"].to_numpy(dtype=float)
+        point, low, high = interval(scores)
+        best_point, best_low, best_high = interval(best) if np.isfinite(best).all() else (math.nan,) * 3
         rows.append({"rung": rung, "method": algo.upper(), "seeds": len(scores),
                      "env_steps": int(group["env_steps"].max()), "iqm": point, "iqm_low": low, "iqm_high": high,
                      "median": float(np.median(scores)), "min": scores.min(),  # over seeds (rliable's
                      # aggregate_median is the median over tasks of the mean over runs: here the mean)
                      "max": scores.max(),
+                     "best_iqm": best_point, "best_iqm_low": best_low, "best_iqm_high": best_high,
                      "steps_per_s": float(group["steps_per_s"].median()),
                      "wall_min": float(group["wall_s"].median() / 60.0)})
     for _, ref in refs.iterrows():
         rows.append({"rung": ref["rung"], "method": ref["method"], "seeds": 1, "env_steps": 0, "iqm": ref["score"],
                      "iqm_low": math.nan, "iqm_high": math.nan, "median": ref["score"], "min": ref["score"],
-                     "max": ref["score"], "steps_per_s": math.nan, "wall_min": math.nan})
+                     "max": ref["score"], "best_iqm": math.nan, "best_iqm_low": math.nan, "best_iqm_high": math.nan,
+                     "steps_per_s": math.nan, "wall_min": math.nan})
     order = {r: i for i, r in enumerate(RUNGS)}
     table = pd.DataFrame(rows)
     return table.sort_values("rung", key=lambda s: s.map(order), kind="stable").reset_index(drop=True)
@@ -360,21 +371,28 @@ def summary(results: Sequence[dict[str, Any]], refs: pd.DataFrame) -> pd.DataFra
 def summary_markdown(table: pd.DataFrame, eval_episodes: int) -> str:
     """The benchmark table: one row per rung and method, the learners' IQM with its 95 % interval."""
     lines = [f"Final score in [0, 1] on {eval_episodes} evaluation episodes per seed (seeds training never drew); "
-             "IQM across seeds with a 95 % bootstrap interval; references flown once on the same episodes.", "",
-             "| rung | method | seeds | env steps | IQM [95 % CI] | median | min-max | steps/s | wall min |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "IQM across seeds with a 95 % bootstrap interval; best: the learner at its best curve point "
+             "(trials/<name>/best/) on the same episodes; references flown once on the same episodes.", "",
+             "| rung | method | seeds | env steps | IQM [95 % CI] | median | min-max | best IQM [95 % CI] | steps/s "
+             "| wall min |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for r in table.itertuples():
-        ci = f" [{r.iqm_low:.2f}, {r.iqm_high:.2f}]" if math.isfinite(r.iqm_low) else ""
         steps = f"{r.env_steps:,}" if r.env_steps else "-"
         speed = f"{r.steps_per_s:.0f}" if math.isfinite(r.steps_per_s) else "-"
         wall = f"{r.wall_min:.1f}" if math.isfinite(r.wall_min) else "-"
-        lines.append(f"| {r.rung} | {r.method} | {r.seeds} | {steps} | {r.iqm:.2f}{ci} | {r.median:.2f} | "
-                     f"{r.min:.2f}-{r.max:.2f} | {speed} | {wall} |")
+        best = _iqm_cell(r.best_iqm, r.best_iqm_low, r.best_iqm_high) if math.isfinite(r.best_iqm) else "-"
+        lines.append(f"| {r.rung} | {r.method} | {r.seeds} | {steps} | {_iqm_cell(r.iqm, r.iqm_low, r.iqm_high)} | "
+                     f"{r.median:.2f} | {r.min:.2f}-{r.max:.2f} | {best} | {speed} | {wall} |")
     return "\n".join(lines) + "\n"
 
 
+def _iqm_cell(point: float, low: float, high: float) -> str:
+    return f"{point:.2f} [{low:.2f}, {high:.2f}]" if math.isfinite(low) else f"{point:.2f}"
+
+
 def curves_figure(todo: Sequence[BenchmarkTrial], out: Path, png: Path) -> Path:
-    """Every trial's evaluation score against env steps (top) and wall time (bottom), one column per rung."""
+    """Every trial's evaluation score against env steps (top) and wall time (bottom), one column per rung; a dot
+    marks the point each trial's ``best/`` keeps."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -388,9 +406,11 @@ def curves_figure(todo: Sequence[BenchmarkTrial], out: Path, png: Path) -> Path:
         for t in (t for t in todo if t.rung == rung):
             curve = pd.read_csv(out / "trials" / t.name / "curve.csv")
             label = t.algo.upper() if t.seed == min(s.seed for s in todo if s.algo == t.algo) else None
+            best = curve["score"].idxmax()  # the point best/ keeps: the first of equal scores
             for row, x in enumerate(("env_steps", "wall_s")):
-                axes[row, col].plot(curve[x] / (60.0 if x == "wall_s" else 1.0), curve["score"],
-                                    color=colours[t.algo], alpha=0.7, label=label)
+                xs = curve[x] / (60.0 if x == "wall_s" else 1.0)
+                axes[row, col].plot(xs, curve["score"], color=colours[t.algo], alpha=0.7, label=label)
+                axes[row, col].plot(xs[best], curve["score"][best], "o", color=colours[t.algo], ms=4)
         axes[0, col].set(title=rung, xlabel="env steps (thousands)", ylabel="score", ylim=(-0.02, 1.02))
         axes[0, col].xaxis.set_major_formatter(FuncFormatter(lambda x, _: f"{x / 1000:g}"))
         axes[1, col].set(xlabel="wall time (min, one CPU)", ylabel="score", ylim=(-0.02, 1.02))
