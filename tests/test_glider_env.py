@@ -463,6 +463,8 @@ def test_flightgear_output_streams_the_glider_position() -> None:
     ({"reward": 5}, "reward must be a name (paper, range, glide) or a callable"),
     ({"dispersion": "yes"}, "dispersion must be a Dispersion or None, got 'yes'"),
     ({"max_flight_time_s": 0.0}, "max_flight_time_s must be a positive number, got 0.0"),
+    ({"low_altitude": "no"}, "low_altitude must be true or false, got 'no'"),
+    ({"exclude_position": 1}, "exclude_position must be true or false, got 1"),
     ({"flightgear_port": 0}, "flightgear_port must be an integer port 1-65535, got 0"),
 ])
 def test_bad_arguments_are_refused_at_construction(kwargs, message) -> None:

@@ -242,6 +242,9 @@ class GliderEnv(gym.Env):
             raise ValueError(f"dispersion must be a Dispersion or None, got {cfg.dispersion!r}")
         if not (math.isfinite(cfg.max_flight_time_s) and cfg.max_flight_time_s > 0):
             raise ValueError(f"max_flight_time_s must be a positive number, got {cfg.max_flight_time_s}")
+        for name in ("exclude_position", "low_altitude"):  # a truthy string would switch a channel silently
+            if not isinstance(getattr(cfg, name), bool):
+                raise ValueError(f"{name} must be true or false, got {getattr(cfg, name)!r}")
         self.conditions = get_conditions(cfg.condition)
         self.reward_fn = make_reward(cfg.reward)
         check_observation(cfg.observation)

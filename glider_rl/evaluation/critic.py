@@ -92,12 +92,10 @@ def values_along(policy: SB3Policy, env: GlideEnv, seed: int = 0) -> pd.DataFram
 
 
 def _discounted(rewards: np.ndarray, gamma: float) -> np.ndarray:
-    """G_t = r_t + gamma G_{t+1}, from the last step back."""
-    returns, following = np.empty_like(rewards), 0.0
-    for t in range(len(rewards) - 1, -1, -1):
-        following = rewards[t] + gamma * following
-        returns[t] = following
-    return returns
+    """G_t = r_t + gamma G_{t+1}, from the last step back: the filter 1 / (1 - gamma z^-1) on reversed time."""
+    from scipy.signal import lfilter
+
+    return lfilter([1.0], [1.0, -gamma], rewards[::-1])[::-1]
 
 
 def value_bands(frame: pd.DataFrame, band_ft: float = 4000.0) -> pd.DataFrame:
