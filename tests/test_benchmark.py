@@ -110,6 +110,10 @@ def test_a_trial_keeps_its_learner_at_its_best_curve_point(tmp_path: Path) -> No
     kept, alone = (SAC.load(tmp_path / sub / "model.zip", device="cpu").policy.state_dict()
                    for sub in ("full/best", "upto"))
     assert all(torch.equal(kept[k], alone[k]) for k in kept)
+    record = json.loads((tmp_path / "full" / "best" / "result.json").read_text())  # best/ reads as a trial
+    assert (record["env_steps"], record["score"], record["best_of"]) == (best["env_steps"], result["best"]["score"],
+                                                                         "Stabilise_sac_seed1")
+    assert record["hyperparams"] == result["hyperparams"] and "best" not in record
     assert (tmp_path / "full" / "best" / "vecnormalize.pkl").read_bytes() == (
         tmp_path / "upto" / "vecnormalize.pkl").read_bytes()
 

@@ -225,8 +225,19 @@ def train_trial(trial: dict[str, Any], run_dir: str, folder: str) -> dict[str, A
               "steps_per_s": model.num_timesteps / trained_s, "scores": final, "score": float(np.mean(final)),
               "best": {"env_steps": best_steps, "scores": best, "score": float(np.mean(best))},
               "hyperparams": entry, **run_metadata(spec.seed), "finished": True}
+    write_best_record(out, result)
     write_json(out / "result.json", result)
     return result
+
+
+def write_best_record(trial_dir: Path, result: Mapping[str, Any]) -> Path:
+    """``best/result.json``: the trial's record for the learner ``best/`` holds (its env steps and scores), so that
+    ``best/`` is read as a trial is: ``glider-compare`` takes the control rate from it, the critic the env."""
+    best = result["best"]
+    record = {k: v for k, v in result.items() if k != "best"}
+    return write_json(trial_dir / BEST / "result.json", {**record, "env_steps": best["env_steps"],
+                                                          "scores": best["scores"], "score": best["score"],
+                                                          "best_of": result["trial"]})
 
 
 def _save_learner(model: Any, env: Any, folder: Path) -> None:
