@@ -216,7 +216,9 @@ def test_the_benchmark_tables_are_their_summary_md(marker: str, folder: str) -> 
                                                "ladder/glide-800k"),
                                               ("**`batch-3m` on the goal's matrix**", "ladder/glide-pilots/batch-3m"),
                                               ("**`launch-wide` on the goal's matrix**",
-                                               "ladder/glide-pilots/launch-wide")])
+                                               "ladder/glide-pilots/launch-wide"),
+                                              ("**`low-altitude`'s final models on the goal's matrix**",
+                                               "ladder/glide-pilots/low-altitude")])
 def test_the_scratch_matrix_is_matrix_stats_csv(marker: str, folder: str) -> None:
     stats = pd.read_csv(REPO / "results" / folder / "matrix_stats.csv")
     stats = stats.set_index(["controller", "launch", "condition"])

@@ -22,7 +22,7 @@ glider_rl/VTailGlider-Heading-v0:
 # episodes drawn over both launches and both conditions, a quarter of them started at the launch itself; a radar
 # altimeter's channel in the observation (low_altitude: the final float below 300 ft, which a normalised h does not
 # resolve); acting at 5 Hz with a 20 s horizon (gamma 0.99), four envs of 2,048 steps per update in minibatches of 256,
-# 3 M steps.
+# 3 M steps; the trial flown at its best curve point (glider-benchmark's best/, on the calm nominal LC2 glide).
 glider_rl/VTailGlider-Glide-v0:
   n_timesteps: !!float 3e6
   gamma: 0.99
