@@ -209,17 +209,18 @@ def train_trial(trial: dict[str, Any], run_dir: str, folder: str) -> dict[str, A
         trained_s += time.perf_counter() - tick
         done_steps = model.num_timesteps
         seeds = [EVAL_SEED_BASE + i for i in range(spec.curve_episodes)]
-        scores = evaluate(_acting(model, env), env_id, seeds, seen=seen)
-        if not curve or np.mean(scores) > max(point["score"] for point in curve):
+        score = float(np.mean(evaluate(_acting(model, env), env_id, seeds, seen=seen)))
+        if not curve or score > max(point["score"] for point in curve):
             _save_learner(model, env, out / BEST)
             best_steps = done_steps
         curve.append({"env_steps": done_steps, "wall_s": time.perf_counter() - start, "train_s": trained_s,
-                      "score": float(np.mean(scores))})
+                      "score": score})
         write_text(out / "curve.csv", pd.DataFrame(curve).to_csv(index=False))
     eval_seeds = [EVAL_SEED_BASE + i for i in range(spec.eval_episodes)]
     final = evaluate(_acting(model, env), env_id, eval_seeds, seen=seen)
     _save_learner(model, env, out)
-    best = evaluate(_acting(*_load_learner(spec.algo, out / BEST, env)), env_id, eval_seeds, seen=seen)
+    best = final if best_steps == done_steps else (  # best/ is the final learner: the same episodes, flown once
+        evaluate(_acting(*_load_learner(spec.algo, out / BEST, env)), env_id, eval_seeds, seen=seen))
     result = {"trial": spec.name, "spec": trial, "algo": spec.algo, "rung": spec.rung, "seed": spec.seed,
               "env_steps": int(model.num_timesteps), "wall_s": time.perf_counter() - start,
               "steps_per_s": model.num_timesteps / trained_s, "scores": final, "score": float(np.mean(final)),
