@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -68,6 +70,22 @@ def test_privileged_labels_read_the_truth_the_student_reads_its_sensors() -> Non
         gaps.append(np.abs(step.advice - np.clip(naive(obs), -1.0, 1.0)).max())
         obs, _, _, _, info = env.step(step.action)
     assert max(gaps) > 1e-3  # the observation is not the truth: labels from it would differ
+
+
+def test_an_alpha_limited_demonstrator_labels_nose_down_above_its_limit() -> None:
+    """``demo_alpha_limit_deg``: each label is the demonstrator's fins plus 0.06 per degree of alpha above the limit
+    on both fins (nose down); at LC2's launch alpha of 2 deg a limit of 1 deg moves every label."""
+    config = replace(CONFIG, demo_alpha_limit_deg=1.0)
+    steps, _, _ = fly(config, episode=1, env_steps=0)
+    env = GliderEnv(launch="LC2", reward="range", max_flight_time_s=3.0)
+    obs, _ = env.reset(seed=episode_seed(config.seed, 1))
+    teacher, pushes = make_lqr("lqr-glide", "LC2"), []
+    for step in steps:
+        push = 0.06 * max(0.0, np.degrees(np.arctan2(obs[2], obs[0])) - 1.0)
+        np.testing.assert_allclose(step.advice, np.clip(teacher(obs) + push, -1.0, 1.0), atol=1e-6)
+        pushes.append(push)
+        obs, _, _, _, _ = env.step(step.action)
+    assert min(pushes) > 0.03
 
 
 def test_the_oracle_demonstrator_is_planned_again_on_each_episodes_truth() -> None:

@@ -46,6 +46,8 @@ BASE = TrainConfig(launch="LC2", reward="range", episodes=2, exploration_steps=4
     ("footprint_bearings", 3, "footprint_bearings must be at least 4 and footprint_nodes at least 10, got 3 and 80"),
     ("updates_per_step", -1.0, r"updates_per_step must be > 0, got -1.0"),
     ("demo_fin_norm", 0.0, r"demo_fin_norm must be in \(0, 1\], got 0.0"),
+    ("demo_alpha_limit_deg", 25.0, r"demo_alpha_limit_deg must be in \(0, 20\) deg, the envelope's alpha, or null, "
+                                   "got 25.0"),
     ("demonstrator", "lqr-optimal-oracle", "demonstrator 'lqr-optimal-oracle' is planned on the truth and labels "
                                            "from it: it needs privileged_labels"),
     ("agent.policy_delay", 0, "agent.policy_delay must be >= 1, got 0"),

@@ -205,3 +205,22 @@ def test_a_gentler_fin_weight_keeps_the_tracker_in_the_envelope_with_a_slow_fin(
         ends[fin_norm] = _share_of_limit(env, tracker, seed=2)
     assert ends[0.25][1] == "alpha" and ends[0.25][0] < 0.5
     assert ends[0.1][1] == "ground" and ends[0.1][0] > 0.99
+
+
+def test_the_alpha_limiter_keeps_the_float_off_the_stall_for_a_few_metres() -> None:
+    """LC2 calm, the robust recipe's teacher (fin limit 0.1, the float at 400 ft): past the reference's Mach floor
+    the tracker pulls to alpha 15 deg and Mach 0.24 in its float; limited at 8 deg it floats at most 12 deg, faster,
+    and lands within 0.2 km of the same range (``LQRConfig.alpha_limit_deg``, ``TrainConfig.demo_alpha_limit_deg``)."""
+    env = GliderEnv(launch="LC2")
+    floats = {}
+    for limit_deg in (None, 8.0):
+        design_ = LQRConfig(limits=BrysonLimits(fin_norm=0.1), flare_clearance_ft=400.0, alpha_limit_deg=limit_deg)
+        episode = fly(env, make_lqr("lqr-optimal", "LC2", design_), seed=0)
+        low = episode.trajectory[episode.trajectory.h_ft < 1000.0]
+        floats[limit_deg] = (episode.summary.termination, episode.summary.range_km, low.alpha_deg.max(),
+                             low.mach.min())
+    (free_end, free_km, free_alpha, free_mach), (end, km, alpha, mach) = floats[None], floats[8.0]
+    assert (free_end, end) == ("ground", "ground")
+    assert free_alpha > 14.0 and alpha < 12.0
+    assert mach > free_mach + 0.015
+    assert km == pytest.approx(free_km, abs=0.2)

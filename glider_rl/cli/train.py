@@ -50,7 +50,7 @@ def main(argv: list[str] | None = None) -> int:
     budget.add_argument("--steps", type=int, default=None, help="training budget in env steps")
     budget_group.add_argument("--dagger-rounds", type=int, default=None,
                               help="DAgger rounds after the budget (TrainConfig.dagger_rounds); with --resume, a "
-                                   "finished run is extended by them")
+                                   "finished run is extended to this many in all")
     run = parser.add_argument_group("the run", "where it is written, and how")
     run.add_argument("--out", type=Path, default=None, help="run directory, required (locked while the run writes)")
     run.add_argument("--resume", action="store_true", help="continue the run in --out from its last.pt")

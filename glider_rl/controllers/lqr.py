@@ -113,6 +113,11 @@ class LQRConfig:
     flare_clearance_ft: float = 5.0  # optimal: the reference altitude's floor, so the float is flown above the ground
     reference_mach_floor: float = 0.3  # optimal: the float is tracked down to this Mach, then held to touchdown
     reference_alpha_margin_deg: float = 5.0  # optimal: the reference alpha stays this far inside the envelope
+    # an alpha limiter (stall protection): above alpha_limit_deg both fins get alpha_limit_gain per degree of the
+    # excess, nose down (positive). Past the reference's Mach floor the held reference asks for height the glider no
+    # longer has, and the law pulls toward the stall; None: off (every baseline)
+    alpha_limit_deg: float | None = None
+    alpha_limit_gain: float = 0.06  # fin_norm per degree: 0.1 of the robust student's actor range (action_scale 0.6)
 
     @property
     def states(self) -> tuple[str, ...]:
@@ -280,9 +285,11 @@ class LQRController:
     """
 
     def __init__(self, points: Sequence[DesignPoint], states: Sequence[str], course_deg: float = 0.0,
-                 control_dt_s: float = 0.1, schedule_on: str = "altitude") -> None:
+                 control_dt_s: float = 0.1, schedule_on: str = "altitude",
+                 alpha_limit: tuple[float, float] | None = None) -> None:
         if schedule_on not in ("altitude", "energy"):
             raise ValueError(f"schedule_on must be 'altitude' or 'energy', got {schedule_on!r}")
+        self._alpha_limit = alpha_limit  # (alpha_deg, gain per degree) of LQRConfig.alpha_limit_deg, or None
         self._energy = schedule_on == "energy"
         self.states = tuple(states)
         keyed = [(self._schedule_value(p), p) for p in points]
@@ -381,6 +388,10 @@ class LQRController:
         z, value = self.regulated(obs)
         K, z0, u0 = self.gains(value)
         rcf, lcf = (u0 - K @ (np.array(z) - z0)).tolist()
+        if self._alpha_limit is not None:
+            limit_deg, gain = self._alpha_limit
+            push = gain * max(0.0, math.degrees(math.atan2(obs[2], obs[0])) - limit_deg)  # alpha = atan(W / U)
+            rcf, lcf = rcf + push, lcf + push
         return np.array([min(max(rcf, -1.0), 1.0), min(max(lcf, -1.0), 1.0)], dtype=np.float32)
 
 
@@ -395,8 +406,9 @@ def make_lqr(name: str, launch: str | LaunchCondition, config: LQRConfig | None 
     """
     lc, cfg = get_launch(launch), variant_config(name, config)
     points = design(lc, cfg, sim, wind, model)
+    limit = None if cfg.alpha_limit_deg is None else (cfg.alpha_limit_deg, cfg.alpha_limit_gain)
     return LQRController(points, cfg.states, lc.heading_deg if course_deg is None else course_deg,
-                         schedule_on="energy" if cfg.set_point == "optimal" else "altitude")
+                         schedule_on="energy" if cfg.set_point == "optimal" else "altitude", alpha_limit=limit)
 
 
 def oracle_tracker(env: GliderEnv, config: LQRConfig | None = None) -> LQRController:

@@ -189,7 +189,7 @@ class Collector:
         from glider_rl.controllers.lqr import BrysonLimits, LQRConfig, make_lqr, oracle_tracker
 
         design = LQRConfig(alpha_deg=alpha_deg, flare_clearance_ft=cfg.demo_flare_clearance_ft,
-                           limits=BrysonLimits(fin_norm=cfg.demo_fin_norm))
+                           limits=BrysonLimits(fin_norm=cfg.demo_fin_norm), alpha_limit_deg=cfg.demo_alpha_limit_deg)
         if cfg.demonstrator == ORACLE:
             return oracle_tracker(env, design)
         return make_lqr(cfg.demonstrator, env.launch, design, course_deg=math.degrees(self.course_rad))

@@ -16,6 +16,7 @@ from glider_rl.common.fields import check_field_types
 from glider_rl.envs.observations import OBSERVATIONS, feature_names
 from glider_rl.rl.buffer import ReplayBuffer
 from glider_rl.rl.ddpg import DDPGConfig, config_from_dict
+from glider_rl.sim.envelope import Envelope
 from glider_rl.sim.launch import get_launch
 from glider_rl.sim.uncertainty import get_level
 
@@ -67,6 +68,10 @@ class TrainConfig:
     # the demonstrator LQR's Bryson fin limit (LQRConfig.limits.fin_norm, R = 1/fin^2): a smaller one is a gentler
     # tracker, which stays inside the envelope with a slower fin (uncertainty "moderate" doubles its lag)
     demo_fin_norm: float = 0.25
+    # the demonstrator LQR's alpha limiter (LQRConfig.alpha_limit_deg; None: off): above it, its fins and so its
+    # labels push the nose down. Past the float's Mach floor the labels at a student's slower states pulled toward the
+    # stall (-0.45 to -0.53 in actor units at alpha 13-17 deg, below 1,000 ft), and the student fitted them
+    demo_alpha_limit_deg: float | None = None
     pretrain_steps: int = 0  # option: behaviour-cloning steps of the actor, then as many critic-only steps
     pretrain_batch_size: int | None = None  # the cloning steps' minibatch (None: agent.batch_size)
     pretrain_lr: float | None = None  # the cloning steps' learning rate, cosine-annealed to 0 (None: agent.actor_lr)
@@ -115,6 +120,7 @@ class TrainConfig:
         self._check_budget()
         self._check_choices()
         self._check_ranges()
+        self._check_demonstrator_design()
         self._check_options()
         self.agent.validate()
         self._check_buffer_fits()
@@ -147,8 +153,6 @@ class TrainConfig:
         for name in ("pretrain_batch_size", "pretrain_lr"):
             if getattr(self, name) is not None and getattr(self, name) <= 0:
                 raise ValueError(f"{name} must be positive (or null for the agent's own), got {getattr(self, name)}")
-        if self.demo_flare_clearance_ft < 0.0:
-            raise ValueError(f"demo_flare_clearance_ft must be >= 0, got {self.demo_flare_clearance_ft}")
         if not 0.0 <= self.handover_share < 1.0:  # some whole glides: those are what is evaluated, and they progress
             raise ValueError(f"handover_share must be in [0, 1), got {self.handover_share}")
         low, high = self.handover_energy_ft
@@ -167,6 +171,15 @@ class TrainConfig:
                                    ("dagger_lr", self.dagger_lr > 0.0, "> 0")):
             if not ok:
                 raise ValueError(f"config field {name} must be {expected}, got {getattr(self, name)!r}")
+
+    def _check_demonstrator_design(self) -> None:
+        """The demonstrator LQR's design fields."""
+        if self.demo_flare_clearance_ft < 0.0:
+            raise ValueError(f"demo_flare_clearance_ft must be >= 0, got {self.demo_flare_clearance_ft}")
+        limit, highest = self.demo_alpha_limit_deg, Envelope().alpha_deg[1]
+        if limit is not None and not 0.0 < limit < highest:
+            raise ValueError(f"demo_alpha_limit_deg must be in (0, {highest:g}) deg, the envelope's alpha, or null, "
+                             f"got {limit}")
 
     def _check_options(self) -> None:
         """The options that only mean something with a demonstrator."""
