@@ -123,7 +123,8 @@ def test_the_degradation_tables_are_their_files(marker: str, table: str) -> None
                                              ("`configs/robust-authority.json`, seeds", "authority/seeds.csv"),
                                              ("`configs/robust-final.json`, seeds", "final/seeds.csv"),
                                              ("**20 runs per cell** at `moderate`", "final/seeds20.csv"),
-                                             ("`configs/robust-dagger.json`, 20 runs per cell", "dagger/seeds20.csv")])
+                                             ("`configs/robust-dagger.json`, 20 runs per cell", "dagger/seeds20.csv"),
+                                             ("**`configs/robust-limit.json`, seeds 0 and 3**", "limit/seeds20.csv")])
 def test_the_robust_seed_tables_are_their_csv(marker: str, table: str) -> None:
     """Each level flown's success and % of limit, then (where the table has it) calm air at none, then wall minutes."""
     seeds = pd.read_csv(REPO / "results" / "robustness" / table).set_index("seed")
