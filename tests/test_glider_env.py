@@ -361,10 +361,11 @@ def test_render_frame_shows_the_attitude() -> None:
         GliderEnv(render_mode="human")
 
 
-def test_a_reused_frame_is_a_fresh_frame_and_costs_milliseconds() -> None:
+def test_a_reused_frame_is_a_fresh_frame_and_costs_a_fraction_of_one() -> None:
     """The blitted figure draws what a figure built for the same history draws, pixel for pixel, at a small
-    fraction of its cost (issue 27: a new figure per frame cost about 0.25 s); the axes keep fixed minimum
-    spans and plain tick labels, so metre-scale noise never fills them."""
+    fraction of its cost (issue 27: a new figure per frame cost about 0.25 s, a reused one about 20 ms); the axes
+    keep fixed minimum spans and plain tick labels, so metre-scale noise never fills them. The two costs are timed
+    in alternating rounds, best of each, so a loaded machine slows both sides alike."""
     import time
 
     from glider_rl.controllers.lqr import make_lqr
@@ -374,14 +375,20 @@ def test_a_reused_frame_is_a_fresh_frame_and_costs_milliseconds() -> None:
     obs, _ = env.reset(seed=0)
     policy = make_lqr("lqr", "LC2")
     env.render()
-    costs = []
     for _ in range(60):
+        obs, *_ = env.step(policy(obs))
+        frame = env.render()
+    reused, fresh = [], []
+    for _ in range(5):
         obs, *_ = env.step(policy(obs))
         began = time.perf_counter()
         frame = env.render()
-        costs.append(time.perf_counter() - began)
-    np.testing.assert_array_equal(frame, FlightPicture(list(env._picture.history)).frame())
-    assert float(np.median(costs)) < 0.06  # 20 ms on the development machine; room for a slower CPU
+        reused.append(time.perf_counter() - began)
+        began = time.perf_counter()
+        built = FlightPicture(list(env._picture.history)).frame()
+        fresh.append(time.perf_counter() - began)
+    np.testing.assert_array_equal(frame, built)
+    assert min(reused) < 0.3 * min(fresh), (min(reused), min(fresh))
     track = env._picture._track_ax
     assert track.get_ylim() == (-0.5, 0.5) and not track.yaxis.get_major_formatter().get_offset()
 
