@@ -15,7 +15,7 @@ $(STAMP): pyproject.toml
 
 # The comparison clears results/demo (--force: a repeated demo starts clean), then the stock script writes beside it.
 demo: $(STAMP)
-	$(BIN)/glider-compare --policy results/policies/robust-dagger.pt --label robust-dagger \
+	$(BIN)/glider-compare --policy results/policies/robust-limit.pt --label robust-limit \
 		--controllers learned lqr lqr-decoupled lqr-glide lqr-optimal \
 		--launch LC1 LC2 --condition calm turbulence --runs 3 --seed 0 --out results/demo --force
 	$(BIN)/glider-jsbsim vtail_glider_lc2 --out results/demo > /dev/null

@@ -82,7 +82,7 @@ def test_bad_checkpoints_raise_checkpoint_error(tmp_path) -> None:
 
 @pytest.mark.parametrize(("name", "observation", "floor_km"),
                          [("ddpg", "navigation", 146.0), ("ddpg_lc1", "state", 120.0),
-                          ("robust-dagger", "navigation", 150.0)])
+                          ("robust-dagger", "navigation", 150.0), ("robust-limit", "navigation", 150.0)])
 def test_shipped_policy_is_small_and_glides_to_the_ground(name: str, observation: str, floor_km: float) -> None:
     """A shipped actor, flown through the env for a whole LC1 glide: it reaches the ground on course, and far
     (lqr flies 129.5 km and lqr-glide 142.6 km here; a collapsed policy would end far short, and ddpg's floor is

@@ -17,7 +17,7 @@ import pytest
 REPO = Path(__file__).resolve().parents[1]
 README = (REPO / "README.md").read_text()
 POLICY = REPO / "results" / "policies" / "ddpg"
-LEARNED = "robust-dagger"  # the demo's --label: the main policy's rows
+LEARNED = "robust-limit"  # the demo's --label: the main policy's rows
 DDPG_TOLERANCE_PCT = 1.5  # the torch policy's glide lands elsewhere on another CPU; the LQR rows must match exactly
 
 
@@ -124,9 +124,10 @@ def test_the_degradation_tables_are_their_files(marker: str, table: str) -> None
                                              ("`configs/robust-final.json`, seeds", "final/seeds.csv"),
                                              ("**20 runs per cell** at `moderate`", "final/seeds20.csv"),
                                              ("`configs/robust-dagger.json`, 20 runs per cell", "dagger/seeds20.csv"),
-                                             ("**`configs/robust-limit.json`, seeds 0 and 3**", "limit/seeds20.csv")])
+                                             ("**`configs/robust-limit.json`, five seeds", "limit/seeds20.csv")])
 def test_the_robust_seed_tables_are_their_csv(marker: str, table: str) -> None:
-    """Each level flown's success and % of limit, then (where the table has it) calm air at none, then wall minutes."""
+    """Each level's success and % of limit ("not flown" where the seed's row has none), then (where the table has it)
+    calm air at none, then wall minutes."""
     seeds = pd.read_csv(REPO / "results" / "robustness" / table).set_index("seed")
     shown = table_after(marker)
     assert [int(row[0]) for row in shown] == list(seeds.index)
@@ -134,7 +135,8 @@ def test_the_robust_seed_tables_are_their_csv(marker: str, table: str) -> None:
     levels = [lv for lv in ("none", "light", "moderate", "severe") if f"success_{lv}" in seeds]
     for row in shown:
         s = seeds.loc[int(row[0])]
-        assert row[1:1 + len(levels)] == [f"{s[f'success_{lv}']:.0%} · {s[f'pct_of_limit_{lv}']:.1f}" for lv in levels]
+        assert row[1:1 + len(levels)] == [f"{s[f'success_{lv}']:.0%} · {s[f'pct_of_limit_{lv}']:.1f}"
+                                          if pd.notna(s[f"success_{lv}"]) else "not flown" for lv in levels]
         assert row[1 + len(levels):] == [f"{s[c]:.1f}" for c in (*calm, "wall_min")]
 
 
