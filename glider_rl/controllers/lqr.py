@@ -390,7 +390,7 @@ class LQRController:
         rcf, lcf = (u0 - K @ (np.array(z) - z0)).tolist()
         if self._alpha_limit is not None:
             limit_deg, gain = self._alpha_limit
-            push = gain * max(0.0, math.degrees(math.atan2(obs[2], obs[0])) - limit_deg)  # alpha = atan(W / U)
+            push = gain * max(0.0, math.degrees(math.atan2(z[self._w], z[self._u])) - limit_deg)  # alpha = atan(W / U)
             rcf, lcf = rcf + push, lcf + push
         return np.array([min(max(rcf, -1.0), 1.0), min(max(lcf, -1.0), 1.0)], dtype=np.float32)
 
